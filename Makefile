@@ -1,0 +1,74 @@
+# motornet - build, test, benchmark. `make` builds build/motornet and build/libmotornet.a
+# (the physics core: no I/O). `make check` installs what is missing, then runs every test,
+# plainly and under AddressSanitizer + UBSan.
+
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+WARN     = -std=c11 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L
+INCS     = -Iinclude -I/usr/include/suitesparse
+OMP      = -fopenmp
+LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm
+TESTLIBS = -lcmocka
+
+CORE_SRC = $(wildcard src/core/*.c)
+APP_SRC  = $(filter-out src/app/main.c,$(wildcard src/app/*.c))
+TEST_SRC = $(wildcard tests/test_*.c)
+
+# One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
+define flavour
+$(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
+	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
+$(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
+	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
+$(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
+	ar rcs $$@ $$^
+$(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC))
+	ar rcs $$@ $$^
+$(1)/motornet: $(1)/app/main.o $(1)/libmotornet_app.a $(1)/libmotornet.a
+	$$(CC) $(2) $$(OMP) $$^ $$(LIBS) -o $$@
+$(1)/tests/%: tests/%.c $(1)/libmotornet_app.a $(1)/libmotornet.a tests/testutil.h | $(1)/tests
+	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) $$< $(1)/libmotornet_app.a $(1)/libmotornet.a $$(LIBS) $$(TESTLIBS) -o $$@
+$(1)/core $(1)/app $(1)/tests:
+	mkdir -p $$@
+endef
+
+ASAN = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+$(eval $(call flavour,build,$(CFLAGS)))
+$(eval $(call flavour,build/asan,$(ASAN)))
+
+TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
+ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
+
+.PHONY: all deps run check check-fast bench figures clean format
+all: build/motornet build/libmotornet.a
+
+# Debian packages the build, the tests and the peer checks need; installs only what is missing.
+DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
+       libcmocka-dev lammps python3 python3-matplotlib
+deps:
+	@missing=$$(for p in $(DEPS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+
+# The README's first command: the embedded default campaign into results.db.
+run: deps build/motornet
+	./build/motornet run jobs/quick.yaml --db results.db
+
+check: deps
+	$(MAKE) --no-print-directory check-fast
+
+check-fast: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
+	@MOTORNET=build/motornet sh tests/run_all.sh build/tests $(TESTS)
+	@MOTORNET=build/asan/motornet MOTORNET_ASAN=1 sh tests/run_all.sh build/asan/tests $(ASAN_TESTS)
+
+bench: deps build/motornet
+	sh tools/bench.sh
+
+clean:
+	rm -rf build
+
+format:
+	clang-format -i src/*/*.c include/*.h tests/*.c

@@ -1,0 +1,63 @@
+/* realize.h - one realization from parameters to measurements: build the network, relax it,
+ * measure. The pipeline the CLI's `realize` and the campaign runner both call. No I/O. */
+#ifndef MOTORNET_REALIZE_H
+#define MOTORNET_REALIZE_H
+
+#include "energy.h"
+#include "net.h"
+
+enum {
+    MEASURE_LINEAR = 1u << 0,    /* G by linear response, G_fd, G0, G_aff */
+    MEASURE_RAMP = 1u << 1,      /* strain ramp: curve and sigma_c */
+    MEASURE_NONAFFINE = 1u << 2, /* Gamma and the non-affine field */
+};
+
+typedef struct {
+    net_params net;
+    double gamma;       /* strain of the relaxed state (realize --gamma), 0 for campaigns */
+    double perturb;     /* symmetry-breaking amplitude (1e-3 l0) */
+    int relax;          /* 0: evaluate the perturbed affine state only (--no-relax) */
+    char method[16];    /* relaxer name ("cg") */
+    double ftol;        /* max force tolerance (mu) */
+    int max_iter;       /* per relaxation */
+    double max_seconds; /* per realization, <= 0: none */
+    unsigned measure;   /* MEASURE_* flags */
+    double ramp_min, ramp_max;
+    int ramp_steps, ramp_log;
+    double sigma_c_factor; /* c in K = c G0 (2) */
+    double fd_dgamma;      /* strain step of G_fd (1e-4) */
+} realize_params;
+
+void realize_params_default(realize_params *p);
+
+typedef struct {
+    double gamma, sigma, K, energy, bend_fraction;
+} curve_point;
+
+typedef struct {
+    /* network */
+    int n_nodes, n_bonds, n_bend, n_crosslinks, n_motors, n_filaments, maxwell;
+    double area;
+    /* final state (at gamma, after relaxation) */
+    energy_parts e;
+    double folded_fraction;
+    /* relaxation (summed over every relaxation of the realization) */
+    int iterations, evaluations, converged;
+    double max_force, wall_s;
+    char stop_reason[24];
+    /* measurements, NAN where not measured */
+    double G, G_fd, G0, G_aff, Gamma, sigma_c;
+    int n_curve;
+    curve_point *curve;
+    /* non-affine field per crosslink (x, y, dx, dy), n_na entries, with MEASURE_NONAFFINE */
+    int n_na;
+    double *na_field;
+} realize_result;
+
+/* Runs the realization. 0 on success (also when a relaxation did not converge: see
+ * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation
+ * failure. */
+int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen);
+void realize_result_free(realize_result *r);
+
+#endif
