@@ -4,7 +4,7 @@
 
 CC      ?= cc
 CFLAGS  ?= -O2 -g
-WARN     = -std=c11 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L
+WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 INCS     = -Iinclude -I/usr/include/suitesparse
 OMP      = -fopenmp
 LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm

@@ -12,8 +12,8 @@ typedef struct {
 } energy_parts;
 
 /* Energy of state pos (2 n_nodes) at shear gamma. grad (2 n_nodes) may be NULL.
- * Always fills e (including sigma). */
-void energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, double *grad);
+ * Fills e (including sigma). Returns 0, or -1 if its scratch space cannot be allocated. */
+int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, double *grad);
 
 /* Sparse symmetric Hessian d2E/du2 in compressed sparse row form (full pattern, both
  * triangles), plus E_ug = d2E/du dgamma and E_gg = d2E/dgamma2 (partials at fixed nodes). */
@@ -25,6 +25,8 @@ typedef struct {
     double *val;      /* nnz */
     double *e_ug;     /* n */
     double e_gg;
+    /* Private: for every term, where its 2x2 node blocks live in val (see energy.c). */
+    int *off_bond, *off_tri, *off_motor;
 } energy_hessian;
 
 /* Allocates the pattern of n's Hessian (fixed by the topology). NULL on allocation failure. */

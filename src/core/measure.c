@@ -1,0 +1,215 @@
+/* measure.c - exact linear response, non-affinity, affine reference and sigma_c.
+ *
+ * Linear response solves H v = -E_ug. H is singular (the two translations, and possibly
+ * floppy modes): one crosslink node is held fixed, which removes the translations, and the
+ * reduced system is factored by CHOLMOD. If that matrix is not positive definite (floppy
+ * modes, or a state that is not a minimum) a small diagonal shift makes it so, and the shifted
+ * factor then only preconditions a CG on the unshifted system. The pinned solution differs
+ * from the minimum-norm one by a translation, which is removed at the end. */
+#include "measure.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "chol.h"
+
+static double dot(int n, const double *a, const double *b)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* y = H x with the pinned rows and columns removed (x and y zero there). */
+static void reduced_mul(const energy_hessian *h, const int *pin, double *x, double *y)
+{
+    x[pin[0]] = x[pin[1]] = 0;
+    energy_hessian_mul(h, x, y);
+    y[pin[0]] = y[pin[1]] = 0;
+}
+
+/* Preconditioned CG on H v = b (reduced), preconditioner M = factor of H + shift I.
+ * Starts from v = M b; at shift 0 that is already the solution and CG only confirms it. */
+static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b, double *v,
+               double tol, int max_it, double *rel_res)
+{
+    const int n = h->n;
+    double *r = malloc(sizeof(double) * 4 * (size_t)n);
+    if (!r)
+        return -1;
+    double *z = r + n, *p = r + 2 * n, *q = r + 3 * n;
+    double bn = sqrt(dot(n, b, b));
+    chol_solve(M, b, v);
+    reduced_mul(h, pin, v, q);
+    for (int i = 0; i < n; i++)
+        r[i] = b[i] - q[i];
+    r[pin[0]] = r[pin[1]] = 0;
+    chol_solve(M, r, z);
+    memcpy(p, z, sizeof(double) * n);
+    double rz = dot(n, r, z), rn = sqrt(dot(n, r, r));
+    int it = 0;
+    while (rn > tol * bn && it < max_it) {
+        reduced_mul(h, pin, p, q);
+        double pq = dot(n, p, q);
+        if (!(pq > 0))
+            break; /* not positive on p: the state is not a minimum; keep what we have */
+        double a = rz / pq;
+        for (int i = 0; i < n; i++) {
+            v[i] += a * p[i];
+            r[i] -= a * q[i];
+        }
+        chol_solve(M, r, z);
+        double rz1 = dot(n, r, z);
+        for (int i = 0; i < n; i++)
+            p[i] = z[i] + (rz1 / rz) * p[i];
+        rz = rz1;
+        rn = sqrt(dot(n, r, r));
+        it++;
+    }
+    *rel_res = bn > 0 ? rn / bn : 0;
+    free(r);
+    return it;
+}
+
+int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
+                   double *du_dgamma, char *err, size_t errlen)
+{
+    const int N = n->n_nodes, n2 = 2 * N;
+    memset(info, 0, sizeof *info);
+    /* Hold the first crosslink (any node of a connected network would do). */
+    int p0 = 0;
+    for (int i = 0; i < N; i++)
+        if (n->is_crosslink[i]) {
+            p0 = i;
+            break;
+        }
+    int pin[2] = {2 * p0, 2 * p0 + 1};
+    energy_hessian *h = energy_hessian_alloc(n);
+    double *b = malloc(sizeof(double) * 2 * (size_t)n2);
+    chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
+    if (!h || !b || !c) {
+        snprintf(err, errlen, "linear response: out of memory (%d nodes)", N);
+        goto fail;
+    }
+    double *v = b + n2;
+    energy_hessian_eval(n, pos, gamma, h);
+    double dmax = 0;
+    for (int r = 0; r < h->n; r++)
+        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++)
+            if (h->col[q] == r)
+                dmax = fmax(dmax, fabs(h->val[q]));
+    int st = chol_factor(c, h->val, 0.0);
+    for (double shift = 1e-13 * dmax; st == 1 && shift < dmax; shift *= 10) {
+        st = chol_factor(c, h->val, shift);
+        info->shift = shift;
+    }
+    if (st != 0) {
+        snprintf(err, errlen, "linear response: factorization failed (status %d)", st);
+        goto fail;
+    }
+    for (int i = 0; i < n2; i++)
+        b[i] = -h->e_ug[i];
+    b[pin[0]] = b[pin[1]] = 0;
+    int it = pcg(h, c, pin, b, v, 1e-12, 2000, &info->residual);
+    if (it < 0) {
+        snprintf(err, errlen, "linear response: out of memory");
+        goto fail;
+    }
+    info->cg_iterations = it;
+    info->K = (h->e_gg + dot(n2, h->e_ug, v)) / net_area(n);
+    if (du_dgamma) {
+        double mx = 0, my = 0;
+        for (int i = 0; i < N; i++) {
+            mx += v[2 * i];
+            my += v[2 * i + 1];
+        }
+        for (int i = 0; i < N; i++) {
+            du_dgamma[2 * i] = v[2 * i] - mx / N;
+            du_dgamma[2 * i + 1] = v[2 * i + 1] - my / N;
+        }
+    }
+    chol_free(c);
+    energy_hessian_free(h);
+    free(b);
+    return 0;
+fail:
+    chol_free(c);
+    energy_hessian_free(h);
+    free(b);
+    return -1;
+}
+
+double measure_nonaffinity(const net *n, const double *pos, const double *v, double *field)
+{
+    double mx = 0, my = 0;
+    int nc = 0;
+    for (int i = 0; i < n->n_nodes; i++)
+        if (n->is_crosslink[i]) {
+            mx += v[2 * i] - pos[2 * i + 1];
+            my += v[2 * i + 1];
+            nc++;
+        }
+    if (nc == 0)
+        return NAN;
+    mx /= nc;
+    my /= nc;
+    double s = 0;
+    int k = 0;
+    for (int i = 0; i < n->n_nodes; i++)
+        if (n->is_crosslink[i]) {
+            double dx = v[2 * i] - pos[2 * i + 1] - mx, dy = v[2 * i + 1] - my;
+            s += dx * dx + dy * dy;
+            if (field) {
+                field[4 * k] = pos[2 * i];
+                field[4 * k + 1] = pos[2 * i + 1];
+                field[4 * k + 2] = dx;
+                field[4 * k + 3] = dy;
+            }
+            k++;
+        }
+    return s / nc;
+}
+
+void measure_affine(double Q, double gamma, double *e_per_area, double *sigma, double *K)
+{
+    /* Per direction theta: lambda = sqrt(1 + 2 g s c + g^2 s^2), lambda' = (s c + g s^2)/
+     * lambda, lambda'' = (s^2 - lambda'^2)/lambda; E/A = C sum (lambda - 1)^2. */
+    const double C = 0.5 * (2 / sqrt(3.0)) * (1 - Q);
+    double e = 0, d1 = 0, d2 = 0;
+    for (int k = 0; k < 3; k++) {
+        double th = k * M_PI / 3, s = sin(th), c = cos(th);
+        double lam = sqrt(1 + 2 * gamma * s * c + gamma * gamma * s * s);
+        double l1 = (s * c + gamma * s * s) / lam, l2 = (s * s - l1 * l1) / lam;
+        e += (lam - 1) * (lam - 1);
+        d1 += 2 * (lam - 1) * l1;
+        d2 += 2 * (l1 * l1 + (lam - 1) * l2);
+    }
+    if (e_per_area)
+        *e_per_area = C * e;
+    if (sigma)
+        *sigma = C * d1;
+    if (K)
+        *K = C * d2;
+}
+
+double measure_sigma_c(int n, const double *sigma, const double *K, double c, double G0)
+{
+    const double target = c * G0;
+    if (!(target > 0))
+        return NAN;
+    for (int i = 0; i < n; i++) {
+        if (!(K[i] >= target))
+            continue;
+        if (i == 0)
+            return sigma[0] > 0 ? sigma[0] : NAN;
+        double s0 = sigma[i - 1], s1 = sigma[i], k0 = K[i - 1], k1 = K[i];
+        if (!(s0 > 0 && s1 > 0 && k0 > 0 && k1 > 0) || k1 == k0)
+            return s1 > 0 ? s1 : NAN;
+        double t = (log(target) - log(k0)) / (log(k1) - log(k0));
+        return exp(log(s0) + t * (log(s1) - log(s0)));
+    }
+    return NAN;
+}
