@@ -1,0 +1,66 @@
+/* relax_impl.h - what the relaxer files share and nothing else sees: the run functions
+ * behind relax.c's method table, input checks, evaluation counting and the wall clock. */
+#ifndef MOTORNET_RELAX_IMPL_H
+#define MOTORNET_RELAX_IMPL_H
+
+#include <math.h>
+#include <time.h>
+
+#include "relax.h"
+
+relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, double *x,
+                          relax_report *r);
+relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, double *x,
+                            relax_report *r);
+relax_status relax_gsl_cg_run(const relax_problem *p, const relax_settings *s, double *x,
+                              relax_report *r);
+relax_status relax_gsl_bfgs2_run(const relax_problem *p, const relax_settings *s, double *x,
+                                 relax_report *r);
+
+/* Zeroes the report and checks what every method needs; RELAX_CONTINUE if usable. */
+relax_status relax_begin(const relax_problem *p, const relax_settings *s, const double *x,
+                         relax_report *r);
+
+/* Seconds on the monotonic clock: the budget must not jump with the wall clock. */
+static inline double relax_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* True once the budget (if any) is used up. */
+static inline int relax_out_of_time(const relax_settings *s, double t0)
+{
+    return s->max_seconds > 0 && relax_now() - t0 >= s->max_seconds;
+}
+
+/* One counted evaluation of the objective. */
+static inline double relax_eval(const relax_problem *p, const double *x, double *g, relax_report *r)
+{
+    r->evaluations++;
+    return p->fdf(p->ctx, x, g);
+}
+
+/* 1 if f and every g[i] are finite. */
+static inline int relax_all_finite(int n, double f, const double *g)
+{
+    if (!isfinite(f))
+        return 0;
+    for (int i = 0; i < n; i++)
+        if (!isfinite(g[i]))
+            return 0;
+    return 1;
+}
+
+/* Ends a run: fills the report's status and final values, returns the status. */
+static inline relax_status relax_end(relax_report *r, relax_status st, double f, int n,
+                                     const double *g)
+{
+    r->status = st;
+    r->energy = f;
+    r->max_force = relax_max_force(n, g);
+    return st;
+}
+
+#endif
