@@ -1,0 +1,113 @@
+/* store.h - the SQLite results store: the one place that knows the schema (schema/NNN_name.sql,
+ * embedded in store_schema.c), its forward migrations, the runner lock, and the few
+ * transactions of a campaign (submit, claim, write a result, fail, release). Every function
+ * returns 0 (or a count) on success and a negative STORE_* code with a message in err. */
+#ifndef MOTORNET_STORE_H
+#define MOTORNET_STORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <sqlite3.h>
+
+#include "job.h"
+#include "realize.h"
+
+#define STORE_APPLICATION_ID 0x4d4e4554 /* "MNET" */
+
+enum {
+    STORE_OK = 0,
+    STORE_ERROR = -1,   /* SQLite or I/O failure */
+    STORE_FULL = -2,    /* database or disk full: stop, free space, resume */
+    STORE_LOCKED = -3,  /* another live runner holds the database */
+    STORE_REFUSED = -4, /* not a motornet database, or written by a newer motornet */
+    STORE_CONFLICT = -5 /* the job contradicts the stored campaign (e.g. another seed) */
+};
+
+/* The migrations, in order: migration i takes user_version i to i + 1. */
+typedef struct {
+    const char *file; /* its source, schema/NNN_*.sql (the test compares the two) */
+    const char *sql;
+} store_migration;
+extern const store_migration store_migrations[];
+extern const int store_n_migrations; /* == the current schema version */
+
+typedef struct store store;
+
+enum { STORE_READWRITE = 0, STORE_READONLY = 1 };
+
+/* Opens (and with STORE_READWRITE creates) the database at path, refusing a file that is not
+ * SQLite, a SQLite file of another application (application_id, or tables without it) and a
+ * newer schema version, all without changing a byte of it. A read-write open sets WAL,
+ * foreign keys and a busy timeout and migrates an older schema forward. */
+int store_open(const char *path, int mode, store **out, char *err, size_t errlen);
+void store_close(store *s);
+
+/* The connection, for the CLI's own queries and for tests. */
+sqlite3 *store_db(store *s);
+
+/* The schema version of the open database. */
+int store_version(store *s);
+
+/* Takes the runner lock (an fcntl write lock on the file PATH.lock, held until store_close;
+ * the kernel drops it when the process dies, so a crash cannot leave it stuck, and the file
+ * itself stays). STORE_LOCKED with the holder's pid in the message when another live runner
+ * has it. */
+int store_lock(store *s, char *err, size_t errlen);
+
+/* The pid of a live runner holding path's lock (the caller's own lock included), 0 if none. */
+long store_runner_pid(const char *path);
+
+/* With the lock held: every row still 'running' belongs to a dead runner and goes back to
+ * 'pending' (its attempt stays counted). Returns the number of rows taken back. */
+int store_reclaim(store *s, char *err, size_t errlen);
+
+typedef struct {
+    int64_t campaign_id;
+    int created;            /* the campaign is new */
+    int new_points, new_realizations;
+} store_added;
+
+/* Adds the job's campaign, points and realizations (with their seeds) in one transaction;
+ * what exists already is left alone, so resubmitting the same job adds nothing and a new
+ * axis value adds only the new points. Fills point_ids[i] for job point i (may be NULL).
+ * STORE_CONFLICT if a campaign of that name has another seed. */
+int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
+                       int64_t *point_ids, char *err, size_t errlen);
+
+/* Restricts the following claims and counts to the job's points (their ids from
+ * store_add_campaign) and to realization indices below j->realizations. */
+int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen);
+
+typedef struct {
+    int64_t realization_id, point_id;
+    int point_index; /* into the job's points */
+    int idx, attempts;
+    uint64_t seed;
+} store_task;
+
+/* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
+ * max_attempts attempts, in order of (idx, point) so that a partial campaign covers the grid.
+ * Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if none is left. */
+int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
+                size_t errlen);
+
+/* One transaction: the results row, the curve rows, and the realization 'done'. */
+int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
+                       size_t errlen);
+
+/* The realization 'failed' with its error message (kept) and wall time. */
+int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
+               size_t errlen);
+
+/* Gives an unfinished claim back ('pending', the attempt not counted): a clean interruption. */
+int store_release(store *s, const store_task *t, char *err, size_t errlen);
+
+typedef struct {
+    long long total, done, failed, pending, running;
+    long long exhausted; /* failed with no attempt left */
+} store_counts;
+
+/* Counts over the run's realizations (after store_run_begin). */
+int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen);
+
+#endif

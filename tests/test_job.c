@@ -1,0 +1,295 @@
+/* test_job.c - the job loader: grid expansion (lists, ranges, zip), canonical texts and
+ * hashes, realization seeds, and every file of tests/bad_jobs with its exact message. Run from
+ * the repository root. */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <string.h>
+
+#include "job.h"
+
+static job *load(const char *text)
+{
+    job *j = NULL;
+    char err[512];
+    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
+        print_error("unexpected error: %s\n", err);
+        fail();
+    }
+    return j;
+}
+
+static void test_lists(void **state)
+{
+    (void)state;
+    job *j = load("name: lists\nW: 16\nkappa: [1e-3, 1e-2]\nf0: [0, 0.01, 0.02]\n"
+                  "realizations: 3\nseed: 7\n");
+    assert_string_equal(j->name, "lists");
+    assert_int_equal(j->seed, 7);
+    assert_int_equal(j->realizations, 3);
+    assert_int_equal(j->n_points, 6);
+    assert_int_equal(job_total(j), 18);
+    /* kappa outer, f0 inner (the last axis varies fastest) */
+    const double kappa[] = {1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2};
+    const double f0[] = {0, 0.01, 0.02, 0, 0.01, 0.02};
+    for (int i = 0; i < 6; i++) {
+        assert_true(j->points[i].p.net.kappa == kappa[i]);
+        assert_true(j->points[i].p.net.f0 == f0[i]);
+        assert_int_equal(j->points[i].p.net.W, 16);
+    }
+    /* all hashes distinct */
+    for (int a = 0; a < 6; a++)
+        for (int b = 0; b < a; b++)
+            assert_string_not_equal(j->points[a].hash, j->points[b].hash);
+    job_free(j);
+}
+
+static void test_defaults_and_name(void **state)
+{
+    (void)state;
+    realize_params d;
+    realize_params_default(&d);
+    job *j = load("kappa: 0.01\n");
+    assert_string_equal(j->name, "t"); /* the file's base name */
+    assert_int_equal(j->n_points, 1);
+    assert_int_equal(j->realizations, 1);
+    assert_int_equal(j->points[0].p.net.W, d.net.W);
+    assert_true(j->points[0].p.net.Q == d.net.Q);
+    assert_true(j->points[0].p.net.kappa == 0.01);
+    assert_int_equal(j->points[0].p.net.n_sub, d.net.n_sub);
+    assert_int_equal(j->points[0].p.measure, MEASURE_LINEAR);
+    job_free(j);
+}
+
+static void test_ranges(void **state)
+{
+    (void)state;
+    job *j = load("kappa: {logspace: [1e-5, 1e-1, 5]}\n");
+    const double want[] = {1e-5, 1e-4, 1e-3, 1e-2, 1e-1};
+    assert_int_equal(j->n_points, 5);
+    for (int i = 0; i < 5; i++)
+        assert_true(j->points[i].p.net.kappa == want[i]); /* exactly the written decimals */
+    job_free(j);
+    j = load("f0: {linspace: [0, 0.02, 5]}\nW: {linspace: [8, 32, 4]}\n");
+    const double f0[] = {0, 0.005, 0.01, 0.015, 0.02};
+    const int W[] = {8, 16, 24, 32};
+    assert_int_equal(j->n_points, 20);
+    for (int i = 0; i < 20; i++) {
+        assert_int_equal(j->points[i].p.net.W, W[i / 5]);
+        assert_true(j->points[i].p.net.f0 == f0[i % 5]);
+    }
+    job_free(j);
+    j = load("rho_M: {logspace: [0.061, 0.061, 1]}\n");
+    assert_int_equal(j->n_points, 1);
+    assert_true(j->points[0].p.net.rho_m == 0.061);
+    job_free(j);
+}
+
+static void test_zip(void **state)
+{
+    (void)state;
+    job *j = load("kappa: [1e-3, 1e-2, 1e-1]\nf0: [0.008, 0.08, 0.8]\nrho_M: [0, 0.061]\n"
+                  "motor: [dipole, restlength]\nzip: [[kappa, f0]]\nrealizations: 2\n");
+    assert_int_equal(j->n_points, 3 * 2 * 2);
+    for (int i = 0; i < j->n_points; i++) {
+        const net_params *n = &j->points[i].p.net;
+        assert_true(n->f0 == 8 * n->kappa || fabs(n->f0 - 8 * n->kappa) < 1e-15);
+    }
+    /* order: kappa/f0 group (at kappa's place), rho_M, motor */
+    assert_true(j->points[0].p.net.kappa == 1e-3 && j->points[0].p.net.rho_m == 0 &&
+                j->points[0].p.net.motor == MOTOR_DIPOLE);
+    assert_true(j->points[1].p.net.motor == MOTOR_RESTLENGTH);
+    assert_true(j->points[2].p.net.rho_m == 0.061);
+    assert_true(j->points[4].p.net.kappa == 1e-2 && j->points[4].p.net.f0 == 0.08);
+    job_free(j);
+    /* two groups */
+    j = load("kappa: [1e-3, 1e-2]\nf0: [0, 0.01]\nQ: [0.2, 0.3]\nrho_M: [0.05, 0.1]\n"
+             "zip: [[kappa, f0], [Q, rho_M]]\n");
+    assert_int_equal(j->n_points, 4);
+    job_free(j);
+}
+
+static void test_settings(void **state)
+{
+    (void)state;
+    job *j = load("measure: [sigma_c, nonaffine]\nramp: {min: 0.01, max: 2, steps: 30, spacing: lin}\n"
+                  "preset: fast\nrelax: {ftol: 1e-9, max_iter: 500}\nperturb: 0.002\n");
+    const realize_params *p = &j->points[0].p;
+    assert_int_equal(p->measure, MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE);
+    assert_true(p->ramp_min == 0.01 && p->ramp_max == 2 && p->ramp_steps == 30 && !p->ramp_log);
+    assert_true(p->ftol == 1e-9); /* relax overrides the preset */
+    assert_int_equal(p->max_iter, 500);
+    assert_true(p->perturb == 0.002);
+    assert_non_null(strstr(j->points[0].settings, "\"ramp\":{\"min\":0.01,\"max\":2,\"steps\":30"));
+    job_free(j);
+    j = load("relax: {method: cg}\npreset: fast\n");
+    p = &j->points[0].p;
+    assert_true(p->ftol == 1e-6); /* the preset, whatever the key order */
+    assert_string_equal(p->method, "cg");
+    job_free(j);
+}
+
+static void test_canonical_hash_stable(void **state)
+{
+    (void)state;
+    job *a = load("kappa: 1e-3\nf0: [0, 1e-2]\nrho_M: 0.061\nW: 16\n");
+    job *b = load("W: 16\nrho_M: 6.1e-2\nf0: [0.0, 0.010]\nkappa: 0.001\nseed: 1\n");
+    assert_int_equal(a->n_points, 2);
+    assert_int_equal(b->n_points, 2);
+    for (int i = 0; i < 2; i++) {
+        assert_string_equal(a->points[i].canon, b->points[i].canon);
+        assert_string_equal(a->points[i].hash, b->points[i].hash);
+    }
+    assert_string_not_equal(a->yaml_hash, b->yaml_hash);
+    assert_non_null(strstr(a->points[0].canon, "kappa=0.001;"));
+    /* keys sorted: W < f0 < kappa < ... < rho_m (strcmp order) */
+    const char *c = a->points[1].canon;
+    assert_true(strstr(c, "W=16;") < strstr(c, "f0=0.01;"));
+    assert_true(strstr(c, "f0=0.01;") < strstr(c, "kappa=0.001;"));
+    assert_true(strstr(c, "kappa=0.001;") < strstr(c, "rho_m=0.061;"));
+    /* ramp settings enter the hash only when the ramp is measured */
+    job *r1 = load("kappa: 1e-3\nramp: {min: 0.01, max: 1, steps: 10}\n");
+    job *r2 = load("kappa: 1e-3\n");
+    job *r3 = load("kappa: 1e-3\nmeasure: [linear, ramp]\n");
+    assert_string_equal(r1->points[0].hash, r2->points[0].hash);
+    assert_string_not_equal(r2->points[0].hash, r3->points[0].hash);
+    job_free(r1);
+    job_free(r2);
+    job_free(r3);
+    job_free(a);
+    job_free(b);
+}
+
+static void test_hash_functions_pinned(void **state)
+{
+    (void)state;
+    /* FNV-1a 64 reference values */
+    assert_true(job_fnv1a64("", 0) == 0xcbf29ce484222325ULL);
+    assert_true(job_fnv1a64("a", 1) == 0xaf63dc4c8601ec8cULL);
+    assert_true(job_fnv1a64("foobar", 6) == 0x85944171f73967e8ULL);
+    char buf[40];
+    assert_string_equal(job_format_double(1e-3, buf, sizeof buf), "0.001");
+    assert_string_equal(job_format_double(0.001, buf, sizeof buf), "0.001");
+    assert_string_equal(job_format_double(1e-5, buf, sizeof buf), "1e-05");
+    assert_string_equal(job_format_double(-0.0, buf, sizeof buf), "0");
+    assert_string_equal(job_format_double(0.1 + 0.2, buf, sizeof buf), "0.30000000000000004");
+    assert_string_equal(job_format_double(16, buf, sizeof buf), "16");
+    /* the seed mapping is part of the store's contract: pinned */
+    assert_true(job_seed(1, 16, 0.25, 0) == 0x54e44e08987627fdULL);
+    assert_true(job_seed(1, 16, 0.25, 0) < (1ULL << 63));
+}
+
+static void test_seeds_common_random_numbers(void **state)
+{
+    (void)state;
+    job *j = load("W: [16, 20]\nQ: [0.2, 0.25]\nkappa: [1e-3, 1e-2]\nrho_M: [0, 0.061]\n"
+                  "f0: [0, 0.01]\nmotor: [dipole, restlength]\nn_sub: [2, 3]\nseed: 42\n"
+                  "realizations: 2\n");
+    assert_int_equal(j->n_points, 128);
+    for (int a = 0; a < j->n_points; a++)
+        for (int b = 0; b < j->n_points; b++) {
+            const net_params *x = &j->points[a].p.net, *y = &j->points[b].p.net;
+            uint64_t sx = job_seed(42, x->W, x->Q, 1), sy = job_seed(42, y->W, y->Q, 1);
+            if (x->W == y->W && x->Q == y->Q)
+                assert_true(sx == sy);
+            else
+                assert_true(sx != sy);
+        }
+    assert_true(job_seed(42, 16, 0.25, 0) != job_seed(42, 16, 0.25, 1));
+    assert_true(job_seed(42, 16, 0.25, 0) != job_seed(43, 16, 0.25, 0));
+    assert_true(job_seed(42, 16, 0.25, 0) == job_seed(42, 16, 2.5e-1, 0));
+    job_free(j);
+}
+
+static void test_force(void **state)
+{
+    (void)state;
+    const char *big = "kappa: {logspace: [1e-5, 1e-1, 1000]}\nf0: {linspace: [0, 0.02, 200]}\n";
+    job *j = NULL;
+    char err[512];
+    assert_int_equal(job_load_text(big, strlen(big), "big.yaml", 0, &j, err, sizeof err), -1);
+    assert_null(j);
+    assert_int_equal(job_load_text(big, strlen(big), "big.yaml", 1, &j, err, sizeof err), 0);
+    assert_int_equal(j->n_points, 200000);
+    job_free(j);
+}
+
+static int read_text(const char *path, char *buf, size_t len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    size_t n = fread(buf, 1, len - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    while (n && (buf[n - 1] == '\n' || buf[n - 1] == '\r'))
+        buf[--n] = 0;
+    return 0;
+}
+
+/* Each tests/bad_jobs/NAME.yaml has NAME.expect: the exact one-line message. */
+static void test_bad_jobs(void **state)
+{
+    (void)state;
+    DIR *d = opendir("tests/bad_jobs");
+    assert_non_null(d);
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        size_t l = strlen(e->d_name);
+        if (l < 6 || strcmp(e->d_name + l - 5, ".yaml"))
+            continue;
+        char path[512], exp_path[512], want[1024], err[1024];
+        snprintf(path, sizeof path, "tests/bad_jobs/%s", e->d_name);
+        snprintf(exp_path, sizeof exp_path, "tests/bad_jobs/%.*s.expect", (int)(l - 5), e->d_name);
+        assert_int_equal(read_text(exp_path, want, sizeof want), 0);
+        job *j = (job *)1;
+        int rc = job_load(path, 0, &j, err, sizeof err);
+        if (rc != -1 || strcmp(err, want)) {
+            print_error("%s:\n  got  '%s'\n  want '%s'\n", path, rc ? err : "(accepted)", want);
+            fail();
+        }
+        assert_null(j);
+        n++;
+    }
+    closedir(d);
+    assert_true(n >= 15);
+}
+
+static void test_shipped_jobs_load(void **state)
+{
+    (void)state;
+    const char *files[] = {"jobs/example.yaml", "jobs/quick.yaml"};
+    for (int i = 0; i < 2; i++) {
+        job *j = NULL;
+        char err[512];
+        if (job_load(files[i], 0, &j, err, sizeof err)) {
+            print_error("%s\n", err);
+            fail();
+        }
+        assert_true(j->n_points >= 1);
+        job_free(j);
+    }
+    job *j = NULL;
+    char err[512];
+    assert_int_equal(job_load("tests/bad_jobs/no_such_file.yaml", 0, &j, err, sizeof err), -1);
+    assert_string_equal(err, "tests/bad_jobs/no_such_file.yaml: cannot open: No such file or directory");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lists),
+        cmocka_unit_test(test_defaults_and_name),
+        cmocka_unit_test(test_ranges),
+        cmocka_unit_test(test_zip),
+        cmocka_unit_test(test_settings),
+        cmocka_unit_test(test_canonical_hash_stable),
+        cmocka_unit_test(test_hash_functions_pinned),
+        cmocka_unit_test(test_seeds_common_random_numbers),
+        cmocka_unit_test(test_force),
+        cmocka_unit_test(test_bad_jobs),
+        cmocka_unit_test(test_shipped_jobs_load),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
