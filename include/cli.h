@@ -5,5 +5,8 @@
 #define MOTORNET_CLI_H
 
 int cmd_realize(int argc, char **argv);
+int cmd_run(int argc, char **argv);      /* campaign.c: run a job grid into the store */
+int cmd_validate(int argc, char **argv); /* campaign.c: check a job, print size and cost */
+int cmd_status(int argc, char **argv);   /* campaign.c: progress of the store's campaigns */
 
 #endif

@@ -88,7 +88,8 @@ void net_free(net *n);
 net *net_build(const net_params *p, char *err, size_t errlen);
 
 /* Maxwell count: degrees of freedom (2 n_nodes - 2 translations) minus constraints
- * (bonds, plus bending triples when kappa > 0). Negative means floppy at kappa = 0. */
+ * (bonds, plus bending triples if with_bending). Positive: more freedom than constraints,
+ * so the network is floppy (at kappa = 0 when with_bending is 0). */
 int net_maxwell_count(const net *n, int with_bending);
 
 /* Area Lx * Ly. */

@@ -49,6 +49,8 @@ typedef struct {
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
     int n_curve;
     curve_point *curve;
+    /* the final state at gamma (2 n_nodes), e.g. to export or draw it */
+    double *pos;
     /* non-affine field per crosslink (x, y, dx, dy), n_na entries, with MEASURE_NONAFFINE */
     int n_na;
     double *na_field;

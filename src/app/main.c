@@ -10,6 +10,9 @@ static const struct {
     const char *summary;
 } commands[] = {
     {"realize", cmd_realize, "build, relax and measure one network realization (JSON out)"},
+    {"run", cmd_run, "run a campaign (a YAML job grid) into the SQLite store; resumable"},
+    {"validate", cmd_validate, "check a job file, print its grid size and estimated cost"},
+    {"status", cmd_status, "progress of the campaigns in a store"},
 };
 
 static void usage(FILE *f)

@@ -48,32 +48,12 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
         double t1x = dxy[2 * b1] * i1, t1y = dxy[2 * b1 + 1] * i1;
         double t2x = dxy[2 * b2] * i2, t2y = dxy[2 * b2 + 1] * i2;
         double c = t1x * t2x + t1y * t2y;
-        eb += cb * (1.0 - c);
+        /* 1 - t1.t2 = |t1 - t2|^2 / 2, without the cancellation of 1 - c near straight. */
+        eb += 0.5 * cb * ((t1x - t2x) * (t1x - t2x) + (t1y - t2y) * (t1y - t2y));
         gd[2 * b1] -= cb * (t2x - c * t1x) * i1;
         gd[2 * b1 + 1] -= cb * (t2y - c * t1y) * i1;
         gd[2 * b2] -= cb * (t1x - c * t2x) * i2;
         gd[2 * b2 + 1] -= cb * (t1y - c * t2y) * i2;
-    }
-
-    /* Dipole motors: E = f0 sqrt(r^2 + eps^2), r the sum of the segment's bond vectors, so
-     * dE/dr is added to each of its bonds. (Restlength motors live in the rest lengths.) */
-    if (n->motor == MOTOR_DIPOLE) {
-        const double eps2 = n->motor_eps * n->motor_eps;
-        for (int m = 0; m < n->n_motors; m++) {
-            double rx = 0, ry = 0;
-            int b0 = n->motor_bond0[m];
-            for (int q = 0; q < n->n_sub; q++) {
-                rx += dxy[2 * (b0 + q)];
-                ry += dxy[2 * (b0 + q) + 1];
-            }
-            double rho = sqrt(rx * rx + ry * ry + eps2);
-            em += n->f0 * rho;
-            double gx = n->f0 * rx / rho, gy = n->f0 * ry / rho;
-            for (int q = 0; q < n->n_sub; q++) {
-                gd[2 * (b0 + q)] += gx;
-                gd[2 * (b0 + q) + 1] += gy;
-            }
-        }
     }
 
     double virial = 0;
@@ -87,6 +67,28 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
             grad[2 * a + 1] -= gd[2 * b + 1];
             grad[2 * c] += gd[2 * b];
             grad[2 * c + 1] += gd[2 * b + 1];
+        }
+    }
+    /* Dipole motors: E = f0 sqrt(r^2 + eps^2), r between the segment's two crosslinks with
+     * the segment's summed image shift (the same vector as the sum of its bond vectors, but
+     * without the rounding of that sum, which matters at a fold, r -> 0). Restlength motors
+     * live in the rest lengths. */
+    if (n->motor == MOTOR_DIPOLE) {
+        const double eps2 = n->motor_eps * n->motor_eps;
+        for (int m = 0; m < n->n_motors; m++) {
+            int i = n->motor_i[m], j = n->motor_j[m];
+            double rx, ry;
+            bond_vector(n, pos, gamma, i, j, n->motor_nx[m], n->motor_ny[m], &rx, &ry);
+            double rho = sqrt(rx * rx + ry * ry + eps2);
+            em += n->f0 * rho;
+            double gx = n->f0 * rx / rho, gy = n->f0 * ry / rho;
+            virial += gx * ry;
+            if (grad) {
+                grad[2 * i] -= gx;
+                grad[2 * i + 1] -= gy;
+                grad[2 * j] += gx;
+                grad[2 * j + 1] += gy;
+            }
         }
     }
     free(w);

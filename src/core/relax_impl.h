@@ -14,6 +14,8 @@ relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, dou
                             relax_report *r);
 relax_status relax_gsl_cg_run(const relax_problem *p, const relax_settings *s, double *x,
                               relax_report *r);
+relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, double *x,
+                              relax_report *r);
 relax_status relax_gsl_bfgs2_run(const relax_problem *p, const relax_settings *s, double *x,
                                  relax_report *r);
 

@@ -1,0 +1,295 @@
+/* realize.c - one realization, from parameters to measurements (MODEL.md protocol):
+ * build the network, perturb, relax at the working strain (the prestressed state when there
+ * are motors), then measure linear response, non-affinity and the strain ramp from there.
+ * G0 comes from the very same network (same seed) without motors. */
+#include "realize.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "measure.h"
+#include "relax.h"
+
+void realize_params_default(realize_params *p)
+{
+    memset(p, 0, sizeof *p);
+    net_params_default(&p->net);
+    p->perturb = 1e-3;
+    p->relax = 1;
+    snprintf(p->method, sizeof p->method, "%s", "newton");
+    p->ftol = 1e-10;
+    p->max_iter = 0; /* the method's own default */
+    p->measure = MEASURE_LINEAR;
+    p->ramp_min = 1e-3;
+    p->ramp_max = 1.0;
+    p->ramp_steps = 20;
+    p->ramp_log = 1;
+    p->sigma_c_factor = 2.0;
+    p->fd_dgamma = 1e-4;
+}
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The objective a relaxer sees: the network's energy at a fixed strain. */
+typedef struct {
+    const net *n;
+    double gamma;
+    energy_hessian *h; /* allocated on the first Hessian request */
+    int failed;        /* scratch allocation failed inside fdf */
+} objective;
+
+static double objective_fdf(void *ctx, const double *x, double *grad)
+{
+    objective *o = ctx;
+    energy_parts e;
+    if (energy_eval(o->n, x, o->gamma, &e, grad) != 0) {
+        o->failed = 1;
+        return NAN;
+    }
+    return e.total;
+}
+
+static int objective_hess(void *ctx, const double *x, relax_sparse *out)
+{
+    objective *o = ctx;
+    if (!o->h && !(o->h = energy_hessian_alloc(o->n)))
+        return -1;
+    energy_hessian_eval(o->n, x, o->gamma, o->h);
+    out->n = o->h->n;
+    out->nnz = o->h->nnz;
+    out->row_ptr = o->h->row_ptr;
+    out->col = o->h->col;
+    out->val = o->h->val;
+    return 0;
+}
+
+/* State of one realize_run: its settings, clock and accumulated relaxation report. */
+typedef struct {
+    const realize_params *p;
+    realize_result *r;
+    double t0;
+    int first_failure_recorded;
+} run_state;
+
+/* Relaxes pos at gamma and folds the report into the realization's totals. */
+static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    objective o = {n, gamma, NULL, 0};
+    relax_problem prob = {2 * n->n_nodes, objective_fdf, objective_hess, &o};
+    int is_newton = !strcmp(p->method, "newton");
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 2000 : 500000),
+                        0};
+    if (p->max_seconds > 0) {
+        s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
+        if (s.max_seconds <= 0)
+            s.max_seconds = 1e-9;
+    }
+    relax_report rep;
+    relax_status st = relax_run(p->method, &prob, &s, pos, &rep);
+    energy_hessian_free(o.h);
+    r->iterations += rep.iterations;
+    r->evaluations += rep.evaluations;
+    r->max_force = fmax(r->max_force, rep.max_force);
+    if (st != RELAX_CONVERGED && !rs->first_failure_recorded) {
+        r->converged = 0;
+        snprintf(r->stop_reason, sizeof r->stop_reason, "%s", relax_status_name(st));
+        rs->first_failure_recorded = 1;
+    }
+}
+
+static void shear_affinely(const net *n, double *pos, double dgamma)
+{
+    for (int i = 0; i < n->n_nodes; i++)
+        pos[2 * i] += dgamma * pos[2 * i + 1];
+}
+
+static double stress_at(const net *n, const double *pos, double gamma)
+{
+    energy_parts e;
+    energy_eval(n, pos, gamma, &e, NULL);
+    return e.sigma;
+}
+
+/* The differential modulus K at a relaxed state (and du/dgamma if du is not NULL). */
+static int linear_modulus(const net *n, const double *pos, double gamma, double *K,
+                          double *du, char *err, size_t errlen)
+{
+    measure_linear_info li;
+    if (measure_linear(n, pos, gamma, &li, du, err, errlen) != 0)
+        return -1;
+    *K = li.K;
+    return 0;
+}
+
+static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0,
+                    char *err, size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    int ns = p->ramp_steps;
+    r->curve = calloc((size_t)ns, sizeof *r->curve);
+    double *sig = malloc(sizeof(double) * ns), *K = malloc(sizeof(double) * ns);
+    if (!r->curve || !sig || !K) {
+        free(sig);
+        free(K);
+        snprintf(err, errlen, "ramp: out of memory");
+        return -1;
+    }
+    double g_prev = gamma0;
+    for (int k = 0; k < ns; k++) {
+        double f = ns > 1 ? (double)k / (ns - 1) : 1.0;
+        double g = p->ramp_log ? p->ramp_min * pow(p->ramp_max / p->ramp_min, f)
+                               : p->ramp_min + f * (p->ramp_max - p->ramp_min);
+        shear_affinely(n, pos, g - g_prev);
+        g_prev = g;
+        relax_at(rs, n, pos, g);
+        energy_parts e;
+        energy_eval(n, pos, g, &e, NULL);
+        curve_point *c = &r->curve[k];
+        c->gamma = g;
+        c->sigma = e.sigma;
+        c->energy = e.total;
+        c->bend_fraction = e.total > 0 ? e.bend / e.total : 0;
+        if (linear_modulus(n, pos, g, &c->K, NULL, err, errlen) != 0) {
+            free(sig);
+            free(K);
+            return -1;
+        }
+        sig[k] = c->sigma;
+        K[k] = c->K;
+        r->n_curve = k + 1;
+    }
+    r->sigma_c = measure_sigma_c(ns, sig, K, p->sigma_c_factor, G0);
+    free(sig);
+    free(K);
+    return 0;
+}
+
+int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
+    r->converged = 1;
+    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", p->relax ? "converged" : "not_relaxed");
+    if (p->relax && !relax_method_find(p->method)) {
+        snprintf(err, errlen, "method must be one of %s (got '%s')", relax_method_names(),
+                 p->method);
+        return -1;
+    }
+    if (!(p->ftol > 0) || !isfinite(p->perturb) || p->perturb < 0) {
+        snprintf(err, errlen, "%s", !(p->ftol > 0) ? "ftol must be > 0" : "perturb must be >= 0");
+        return -1;
+    }
+    if ((p->measure & MEASURE_RAMP) &&
+        (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) || !(p->ramp_min > 0 || !p->ramp_log))) {
+        snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
+        return -1;
+    }
+    run_state rs = {p, r, now_seconds(), 0};
+    net *n = net_build(&p->net, err, errlen);
+    if (!n)
+        return -1;
+    const int N = n->n_nodes;
+    double *pos = malloc(sizeof(double) * 2 * N), *tmp = malloc(sizeof(double) * 2 * N);
+    double *du = malloc(sizeof(double) * 2 * N);
+    net *passive = NULL;
+    int rc = -1;
+    if (!pos || !tmp || !du) {
+        snprintf(err, errlen, "out of memory for %d nodes", N);
+        goto done;
+    }
+    r->n_nodes = N;
+    r->n_bonds = n->n_bonds;
+    r->n_bend = n->n_tri;
+    r->n_crosslinks = n->n_crosslinks;
+    r->n_motors = n->n_motors;
+    r->n_filaments = n->n_filaments;
+    r->maxwell = net_maxwell_count(n, 0);
+    r->area = net_area(n);
+
+    net_initial_state(n, p->gamma, p->perturb, pos);
+    if (p->relax)
+        relax_at(&rs, n, pos, p->gamma);
+    energy_eval(n, pos, p->gamma, &r->e, NULL);
+    r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
+
+    if (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)) {
+        if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
+            goto done;
+        measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
+        if (p->measure & MEASURE_NONAFFINE) {
+            r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
+            if (!r->na_field) {
+                snprintf(err, errlen, "out of memory for the non-affine field");
+                goto done;
+            }
+            r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
+            r->n_na = n->n_crosslinks;
+        }
+        if ((p->measure & MEASURE_LINEAR) && p->fd_dgamma > 0 && p->relax) {
+            double sp, sm, h = p->fd_dgamma;
+            memcpy(tmp, pos, sizeof(double) * 2 * N);
+            shear_affinely(n, tmp, h);
+            relax_at(&rs, n, tmp, p->gamma + h);
+            sp = stress_at(n, tmp, p->gamma + h);
+            memcpy(tmp, pos, sizeof(double) * 2 * N);
+            shear_affinely(n, tmp, -h);
+            relax_at(&rs, n, tmp, p->gamma - h);
+            sm = stress_at(n, tmp, p->gamma - h);
+            r->G_fd = (sp - sm) / (2 * h);
+        }
+        /* G0: the same network and noise without motors, relaxed the same way. */
+        r->G0 = r->G;
+        if (n->n_motors > 0) {
+            net_params pp = p->net;
+            pp.rho_m = 0;
+            if (!(passive = net_build(&pp, err, errlen)))
+                goto done;
+            net_initial_state(passive, p->gamma, p->perturb, tmp);
+            if (p->relax)
+                relax_at(&rs, passive, tmp, p->gamma);
+            if (linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen) != 0)
+                goto done;
+        }
+    }
+    if (p->measure & MEASURE_RAMP) {
+        /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
+        memcpy(tmp, pos, sizeof(double) * 2 * N);
+        if (run_ramp(&rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
+            goto done;
+    }
+    r->pos = pos;
+    pos = NULL;
+    rc = 0;
+done:
+    r->wall_s = now_seconds() - rs.t0;
+    net_free(passive);
+    net_free(n);
+    free(pos);
+    free(tmp);
+    free(du);
+    if (rc != 0)
+        realize_result_free(r);
+    return rc;
+}
+
+void realize_result_free(realize_result *r)
+{
+    free(r->curve);
+    free(r->na_field);
+    free(r->pos);
+    r->pos = NULL;
+    r->curve = NULL;
+    r->na_field = NULL;
+    r->n_curve = r->n_na = 0;
+}
