@@ -385,8 +385,8 @@ int cmd_run(int argc, char **argv)
                 "%d new realizations)\n", j->name, db, j->n_points, j->realizations, c.total,
                 add.new_points, add.new_realizations);
         if (reclaimed)
-            fprintf(stderr, "took back %d realizations left running by a runner that died\n",
-                    reclaimed);
+            fprintf(stderr, "took back %d realizations left running by an earlier run that did "
+                    "not finish them\n", reclaimed);
         fprintf(stderr, "%lld done, %lld to run on %d threads\n", c.done, todo, threads);
     }
 
