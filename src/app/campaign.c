@@ -185,6 +185,8 @@ typedef struct {
     int error; /* a store error stopped the run: STORE_* code */
     char err[1024];
     progress pg;
+    double store_s, compute_s; /* time in the store's transactions, in realize_run */
+    long long n_ops;           /* realizations recorded */
 } run_state;
 
 /* Under the critical section: records the outcome of one realization. */
@@ -193,10 +195,14 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
 {
     char err[1024];
     int rc;
+    double t0 = now_s();
     if (ok)
         rc = store_write_result(st->s, t, r, err, sizeof err);
     else
         rc = store_fail(st->s, t, rerr, wall, err, sizeof err);
+    st->store_s += now_s() - t0;
+    st->compute_s += wall;
+    st->n_ops++;
     if (rc < 0) {
         if (!st->error) {
             st->error = rc;
@@ -229,7 +235,9 @@ static void run_loop(run_state *st, int threads)
             {
                 if (!stop_signal && !st->error) {
                     char err[1024];
+                    double t0 = now_s();
                     int rc = store_claim(st->s, st->max_attempts, st->runner, &t, err, sizeof err);
+                    st->store_s += now_s() - t0;
                     if (rc < 0) {
                         st->error = rc;
                         snprintf(st->err, sizeof st->err, "%s", err);
@@ -424,6 +432,14 @@ int cmd_run(int argc, char **argv)
         if (!quiet)
             fprintf(stderr, "campaign '%s': all %lld realizations done\n", j->name, c.total);
         status = 0;
+    }
+    if (!quiet && st.n_ops > 0) {
+        char el[32];
+        fmt_duration(now_s() - st.pg.t0, el, sizeof el);
+        fprintf(stderr, "this run: %lld realizations in %s on %d threads; the store took %.2f ms "
+                "per realization (%.3f %% of the compute)\n", st.n_ops, el, threads,
+                1e3 * st.store_s / (double)st.n_ops,
+                st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
     }
 out:
     free(ids);
