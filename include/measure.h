@@ -19,6 +19,14 @@ typedef struct {
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
                    double *du_dgamma, char *err, size_t errlen);
 
+/* Whether (pos, gamma) is a minimum up to zero modes: H with one crosslink held fixed (which
+ * removes the two translations without changing the signs of the other eigenvalues) plus
+ * tol * max|H_ii| I is positive definite, i.e. no eigenvalue lies below about
+ * -tol max|H_ii| (floppy zero modes pass). A straight compressed segment beyond its buckling
+ * load, where every gradient method stops, fails this. Returns 1 (minimum), 0 (saddle),
+ * -1 on allocation failure. */
+int measure_is_minimum(const net *n, const double *pos, double gamma, double tol);
+
 /* Non-affinity Gamma = <|v_i - y_i x|^2> over crosslinks, with the mean non-affine
  * displacement removed (MODEL.md), from v = du/dgamma. If field is not NULL it receives
  * (x, y, dx, dy) per crosslink (4 n_crosslinks entries), dx, dy the non-affine part per unit

@@ -44,7 +44,8 @@ typedef struct {
     /* relaxation (summed over every relaxation of the realization) */
     int iterations, evaluations, converged;
     double max_force, wall_s;
-    char stop_reason[24];
+    char stop_reason[24]; /* a relax_status_name, or "saddle" (no minimum found) */
+    int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
     int n_curve;

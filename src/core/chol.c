@@ -41,6 +41,11 @@ chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, i
     c->cc.print = 0;
     c->cc.error_handler = NULL;
     c->cc.supernodal = CHOLMOD_SIMPLICIAL;
+    /* LL', not CHOLMOD's default LDL': an LDL' factorization goes through an indefinite
+     * matrix without complaint (negative D entries), so "not positive definite" would never
+     * be reported; the LL' one stops at the first non-positive pivot. */
+    c->cc.final_asis = 0;
+    c->cc.final_ll = 1;
     c->n = n;
     c->map = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
     if (!c->map)

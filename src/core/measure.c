@@ -74,18 +74,49 @@ static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b
     return it;
 }
 
+/* The crosslink held fixed to remove the translations (any node of a connected network
+ * would do). */
+static int pinned_node(const net *n)
+{
+    for (int i = 0; i < n->n_nodes; i++)
+        if (n->is_crosslink[i])
+            return i;
+    return 0;
+}
+
+static double max_diagonal(const energy_hessian *h)
+{
+    double dmax = 0;
+    for (int r = 0; r < h->n; r++)
+        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++)
+            if (h->col[q] == r)
+                dmax = fmax(dmax, fabs(h->val[q]));
+    return dmax;
+}
+
+int measure_is_minimum(const net *n, const double *pos, double gamma, double tol)
+{
+    const int p0 = pinned_node(n);
+    int pin[2] = {2 * p0, 2 * p0 + 1};
+    energy_hessian *h = energy_hessian_alloc(n);
+    chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
+    int rc = -1;
+    if (h && c) {
+        energy_hessian_eval(n, pos, gamma, h);
+        int st = chol_factor(c, h->val, tol * max_diagonal(h));
+        rc = st == 0 ? 1 : st == 1 ? 0 : -1;
+    }
+    chol_free(c);
+    energy_hessian_free(h);
+    return rc;
+}
+
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
                    double *du_dgamma, char *err, size_t errlen)
 {
     const int N = n->n_nodes, n2 = 2 * N;
     memset(info, 0, sizeof *info);
-    /* Hold the first crosslink (any node of a connected network would do). */
-    int p0 = 0;
-    for (int i = 0; i < N; i++)
-        if (n->is_crosslink[i]) {
-            p0 = i;
-            break;
-        }
+    const int p0 = pinned_node(n);
     int pin[2] = {2 * p0, 2 * p0 + 1};
     energy_hessian *h = energy_hessian_alloc(n);
     double *b = malloc(sizeof(double) * 2 * (size_t)n2);
@@ -96,11 +127,7 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
     }
     double *v = b + n2;
     energy_hessian_eval(n, pos, gamma, h);
-    double dmax = 0;
-    for (int r = 0; r < h->n; r++)
-        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++)
-            if (h->col[q] == r)
-                dmax = fmax(dmax, fabs(h->val[q]));
+    const double dmax = max_diagonal(h);
     int st = chol_factor(c, h->val, 0.0);
     for (double shift = 1e-13 * dmax; st == 1 && shift < dmax; shift *= 10) {
         st = chol_factor(c, h->val, shift);

@@ -79,8 +79,8 @@ typedef struct {
     int first_failure_recorded;
 } run_state;
 
-/* Relaxes pos at gamma and folds the report into the realization's totals. */
-static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
+/* One relaxation of pos at gamma, folded into the realization's totals. */
+static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
@@ -100,11 +100,50 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);
-    if (st != RELAX_CONVERGED && !rs->first_failure_recorded) {
-        r->converged = 0;
-        snprintf(r->stop_reason, sizeof r->stop_reason, "%s", relax_status_name(st));
-        rs->first_failure_recorded = 1;
+    return st;
+}
+
+static void record_failure(run_state *rs, const char *reason)
+{
+    if (rs->first_failure_recorded)
+        return;
+    rs->r->converged = 0;
+    snprintf(rs->r->stop_reason, sizeof rs->r->stop_reason, "%s", reason);
+    rs->first_failure_recorded = 1;
+}
+
+/* Saddle test tolerance, relative to the largest diagonal entry of H (mu/s scale): far
+ * below any buckling mode's curvature, far above the rounding of a zero mode. */
+#define MINIMUM_TOL 1e-12
+#define MAX_ESCAPES 4
+
+/* Relaxes pos at gamma and makes sure the result is a minimum. A state with zero force can
+ * be a saddle (a compressed straight segment beyond its buckling load: exactly so when
+ * symmetry keeps it straight, e.g. along a ramp at Q = 0, where each step starts from an
+ * equilibrium plus an affine increment). Every relaxer stops there, so the realization's
+ * seeded perturbation is applied once more and the state relaxed again. */
+static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
+{
+    const realize_params *p = rs->p;
+    relax_status st = relax_once(rs, n, pos, gamma);
+    for (int k = 0; st == RELAX_CONVERGED; k++) {
+        int m = measure_is_minimum(n, pos, gamma, MINIMUM_TOL);
+        if (m == 1)
+            return;
+        if (m < 0) {
+            record_failure(rs, "no_memory");
+            return;
+        }
+        if (k == MAX_ESCAPES || !(p->perturb > 0)) {
+            record_failure(rs, "saddle");
+            return;
+        }
+        rs->r->saddle_escapes++;
+        for (int i = 0; i < 2 * n->n_nodes; i++)
+            pos[i] += p->perturb * n->noise[i];
+        st = relax_once(rs, n, pos, gamma);
     }
+    record_failure(rs, relax_status_name(st));
 }
 
 static void shear_affinely(const net *n, double *pos, double dgamma)
