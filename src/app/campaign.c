@@ -450,16 +450,20 @@ out:
 
 /* ---------------------------------------------------------------- validate */
 
-/* A rough cost model of one realization in CPU seconds, calibrated on this project's
- * relaxers (W = 16, Q = 0.25, kappa = 1e-3); it scales with the number of nodes (about
- * W^2 n_sub) to the power 1.5, with the relaxations of a ramp, and with motors. */
+/* A rough cost model of one realization in CPU seconds, measured with this project's default
+ * relaxer: 0.15 s for a passive W = 16, n_sub = 2 network, growing as (nodes)^1.5 with
+ * nodes ~ W^2 n_sub, about 15 times that with motors above the buckling load of a segment
+ * (folding motors are the relaxer's hard case), and once more per ramp step. */
 static double cost_estimate(const realize_params *p)
 {
+    const double pi = 3.14159265358979323846;
     double nodes = (double)p->net.W * p->net.W * (0.5 + 0.75 * p->net.n_sub);
     double ref = 16.0 * 16 * (0.5 + 0.75 * 2);
-    double t = 0.05 * pow(nodes / ref, 1.5);
-    if (p->net.rho_m > 0 && p->net.f0 > 0)
-        t *= 4; /* folding motors need many iterations */
+    double t = 0.15 * pow(nodes / ref, 1.5);
+    double ns = p->net.n_sub, sn = sin(pi / (2 * ns));
+    double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
+    if (p->net.rho_m > 0 && p->net.f0 > f_buckle)
+        t *= 15;
     if (p->measure & MEASURE_RAMP)
         t *= 1 + p->ramp_steps;
     if (p->measure & MEASURE_NONAFFINE)
