@@ -21,10 +21,10 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
 
 /* Whether (pos, gamma) is a minimum up to zero modes: H with one crosslink held fixed (which
  * removes the two translations without changing the signs of the other eigenvalues) plus
- * tol * max|H_ii| I is positive definite, i.e. no eigenvalue lies below about
- * -tol max|H_ii| (floppy zero modes pass). A straight compressed segment beyond its buckling
- * load, where every gradient method stops, fails this. Returns 1 (minimum), 0 (saddle),
- * -1 on allocation failure. */
+ * tol I is positive definite, i.e. no eigenvalue lies below about -tol (absolute, mu/l0^2;
+ * floppy zero modes pass). A straight compressed segment beyond its buckling load, where
+ * every gradient method stops, fails this. Returns 1 (minimum), 0 (saddle), -1 on
+ * allocation failure. */
 int measure_is_minimum(const net *n, const double *pos, double gamma, double tol);
 
 /* Non-affinity Gamma = <|v_i - y_i x|^2> over crosslinks, with the mean non-affine

@@ -103,7 +103,7 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     int rc = -1;
     if (h && c) {
         energy_hessian_eval(n, pos, gamma, h);
-        int st = chol_factor(c, h->val, tol * max_diagonal(h));
+        int st = chol_factor(c, h->val, tol);
         rc = st == 0 ? 1 : st == 1 ? 0 : -1;
     }
     chol_free(c);

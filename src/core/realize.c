@@ -112,10 +112,17 @@ static void record_failure(run_state *rs, const char *reason)
     rs->first_failure_recorded = 1;
 }
 
-/* Saddle test tolerance, relative to the largest diagonal entry of H (mu/s scale): far
- * below any buckling mode's curvature, far above the rounding of a zero mode. */
-#define MINIMUM_TOL 1e-12
 #define MAX_ESCAPES 4
+
+/* Saddle test tolerance: a state relaxed to max force ftol carries residual forces of that
+ * size, which shift the curvature of (near-)floppy modes by about ftol/l0 either way, so only
+ * eigenvalues below -ftol/l0 are taken as real negative curvature (and never less than a
+ * rounding floor relative to the stretch stiffness mu/s). Buckling modes past threshold are
+ * far below that. */
+static double minimum_tol(const realize_params *p, const net *n)
+{
+    return fmax(p->ftol, 1e-12 * n->mu / n->s);
+}
 
 /* Relaxes pos at gamma and makes sure the result is a minimum. A state with zero force can
  * be a saddle (a compressed straight segment beyond its buckling load: exactly so when
@@ -127,7 +134,7 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
     const realize_params *p = rs->p;
     relax_status st = relax_once(rs, n, pos, gamma);
     for (int k = 0; st == RELAX_CONVERGED; k++) {
-        int m = measure_is_minimum(n, pos, gamma, MINIMUM_TOL);
+        int m = measure_is_minimum(n, pos, gamma, minimum_tol(p, n));
         if (m == 1)
             return;
         if (m < 0) {

@@ -91,9 +91,15 @@ relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, d
             step[i] = -step[i];
             slope += step[i] * g[i];
         }
-        /* Backtracking: Armijo on the energy, or, once the predicted decrease is below the
-         * energy's rounding (|slope| ~ 1e-14 |f|), a smaller max force. */
-        const double mf = r->max_force, fround = 1e-14 * fmax(fabs(f), 1e-300);
+        /* Backtracking: Armijo on the energy while the predicted decrease -slope is well
+         * above the energy's rounding; below that (|slope| < 1e-12 |f|, a few hundred ulps
+         * of a sum of many terms) energy differences are noise, and a step is taken only if
+         * it lowers the max force. Armijo alone is fooled there: with folded dipoles (stiff
+         * modes, curvature f0/eps) next to near-floppy ones, a step that moves far along a
+         * floppy mode "passes" on noise, raises the force a hundredfold and keeps lambda
+         * from growing, and the method cycles instead of converging. */
+        const double mf = r->max_force, fround = 1e-12 * fmax(fabs(f), 1e-300);
+        const int in_rounding = -slope < fround;
         double t = 1, ft = f;
         int accepted = 0;
         for (int k = 0; k < 40 && !accepted; k++, t *= 0.5) {
@@ -103,8 +109,7 @@ relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, d
             r->evaluations++;
             if (!isfinite(ft) || !all_finite(n, gt))
                 continue;
-            if (ft <= f + 1e-4 * t * slope ||
-                (-slope < fround && relax_max_force(n, gt) < mf))
+            if (in_rounding ? relax_max_force(n, gt) < mf : ft <= f + 1e-4 * t * slope)
                 accepted = 1;
         }
         r->iterations++;

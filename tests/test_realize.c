@@ -1,0 +1,646 @@
+/* test_realize.c - the realization pipeline (realize.c) and the measurements (measure.c) on
+ * problems with known answers: the affine Q = 0 network, linear response against finite
+ * differences, the bending and stretching regimes, stress against energy differences,
+ * relaxed states that are minima (dense Hessian spectra, also with folded dipoles), the
+ * extremes of the parameter space, and the relaxers agreeing with each other. Every test
+ * prints what it measured (cmocka's print_message) so that the numbers can be quoted. */
+#include "testutil.h"
+
+#include <gsl/gsl_eigen.h>
+#include <string.h>
+
+#include "energy.h"
+#include "measure.h"
+#include "net.h"
+#include "realize.h"
+#include "relax.h"
+
+#define G_AFF0 0.43301270189221932338 /* sqrt(3)/4: G_aff at Q = 0 */
+
+/* The sanitizer pass (tests/run_all.sh sets MOTORNET_ASAN=1) runs 3-5x slower. */
+static int under_asan(void)
+{
+    const char *s = getenv("MOTORNET_ASAN");
+    return s && *s && strcmp(s, "0") != 0;
+}
+
+static realize_params params(int W, double Q, double kappa, uint64_t seed)
+{
+    realize_params p;
+    realize_params_default(&p);
+    p.net.W = W;
+    p.net.Q = Q;
+    p.net.kappa = kappa;
+    p.net.seed = seed;
+    return p;
+}
+
+static void with_motors(realize_params *p, motor_model m, double rho_m, double f0)
+{
+    p->net.motor = m;
+    p->net.rho_m = rho_m;
+    p->net.f0 = f0;
+}
+
+static void run(const realize_params *p, realize_result *r)
+{
+    char err[256] = "";
+    int rc = realize_run(p, r, err, sizeof err);
+    if (rc != 0)
+        print_error("realize_run failed: %s\n", err);
+    assert_int_equal(rc, 0);
+}
+
+static net *build(const net_params *p)
+{
+    char err[256] = "";
+    net *n = net_build(p, err, sizeof err);
+    if (!n)
+        print_error("net_build failed: %s\n", err);
+    assert_non_null(n);
+    return n;
+}
+
+/* Every number of a result is finite or NAN-where-not-measured, never NaN where measured. */
+static void assert_sane(const realize_params *p, const realize_result *r)
+{
+    assert_true(isfinite(r->e.total) && isfinite(r->e.sigma) && isfinite(r->max_force));
+    assert_true(isfinite(r->folded_fraction));
+    assert_true(r->stop_reason[0] != '\0');
+    if (r->converged)
+        assert_string_equal(r->stop_reason, "converged");
+    else
+        assert_true(strcmp(r->stop_reason, "converged") != 0);
+    if (p->measure & MEASURE_LINEAR) {
+        assert_true(isfinite(r->G) && isfinite(r->G0) && isfinite(r->G_aff));
+        if (p->fd_dgamma > 0)
+            assert_true(isfinite(r->G_fd));
+    }
+    for (int k = 0; k < r->n_curve; k++) {
+        const curve_point *c = &r->curve[k];
+        assert_true(isfinite(c->gamma) && isfinite(c->sigma) && isfinite(c->K) &&
+                    isfinite(c->energy) && isfinite(c->bend_fraction));
+    }
+    for (int i = 0; i < 2 * r->n_nodes; i++)
+        assert_true(isfinite(r->pos[i]));
+}
+
+/* ---- a relaxer on a network, outside realize_run ------------------------------------------ */
+
+typedef struct {
+    const net *n;
+    double gamma;
+    energy_hessian *h;
+} objective;
+
+static double obj_fdf(void *ctx, const double *x, double *g)
+{
+    objective *o = ctx;
+    energy_parts e;
+    assert_int_equal(energy_eval(o->n, x, o->gamma, &e, g), 0);
+    return e.total;
+}
+
+static int obj_hess(void *ctx, const double *x, relax_sparse *out)
+{
+    objective *o = ctx;
+    if (!o->h)
+        o->h = energy_hessian_alloc(o->n);
+    assert_non_null(o->h);
+    energy_hessian_eval(o->n, x, o->gamma, o->h);
+    *out = (relax_sparse){o->h->n, o->h->nnz, o->h->row_ptr, o->h->col, o->h->val};
+    return 0;
+}
+
+static relax_report relax_state(const char *method, const net *n, double *pos, double gamma,
+                                double ftol)
+{
+    objective o = {n, gamma, NULL};
+    relax_problem prob = {2 * n->n_nodes, obj_fdf, obj_hess, &o};
+    relax_settings s = {ftol, strcmp(method, "newton") ? 500000 : 2000, 0};
+    relax_report rep;
+    relax_run(method, &prob, &s, pos, &rep);
+    energy_hessian_free(o.h);
+    return rep;
+}
+
+static double max_force_at(const net *n, const double *pos, double gamma)
+{
+    double *g = malloc(sizeof(double) * 2 * n->n_nodes);
+    energy_parts e;
+    energy_eval(n, pos, gamma, &e, g);
+    double f = energy_max_force(n->n_nodes, g);
+    free(g);
+    return f;
+}
+
+/* The lowest eigenvalue of the dense Hessian outside the two translation zero modes, and
+ * (in *top) the largest. The translations t_x, t_y are exact zero modes (H t = 0), so
+ * H + c (t_x t_x' + t_y t_y') moves them to c, above the spectrum, and leaves the rest. */
+static double lowest_eigenvalue(const net *n, const double *pos, double gamma, double *top)
+{
+    energy_hessian *h = energy_hessian_alloc(n);
+    assert_non_null(h);
+    energy_hessian_eval(n, pos, gamma, h);
+    const int N = h->n;
+    gsl_matrix *A = gsl_matrix_calloc(N, N);
+    double c = 0; /* twice the Gershgorin bound: above the largest eigenvalue */
+    for (int r = 0; r < N; r++) {
+        double row = 0;
+        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++) {
+            gsl_matrix_set(A, r, h->col[q], h->val[q]);
+            row += fabs(h->val[q]);
+        }
+        c = fmax(c, 2 * row);
+    }
+    for (int r = 0; r < N; r++)
+        for (int q = r % 2; q < N; q += 2)
+            *gsl_matrix_ptr(A, r, q) += 2.0 * c / N; /* c t t', t = (1, 0, 1, 0, ..)/sqrt(N/2) */
+    gsl_vector *ev = gsl_vector_alloc(N);
+    gsl_eigen_symm_workspace *w = gsl_eigen_symm_alloc(N);
+    assert_int_equal(gsl_eigen_symm(A, ev, w), 0);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < N; i++) {
+        double e = gsl_vector_get(ev, i);
+        lo = fmin(lo, e);
+        if (fabs(e - c) > 1e-6 * c) /* skip the two moved translations */
+            hi = fmax(hi, e);
+    }
+    gsl_eigen_symm_free(w);
+    gsl_vector_free(ev);
+    gsl_matrix_free(A);
+    energy_hessian_free(h);
+    *top = hi;
+    return lo;
+}
+
+/* ---- Q = 0: the affine network ------------------------------------------------------------ */
+
+/* Without dilution the affine state is an equilibrium at every strain: G = sqrt(3)/4. G_fd's
+ * central difference has the truncation error dgamma^2 sigma'''/(6 G) of the affine curve
+ * itself (2.8e-9 at the default 1e-4), so it is taken at dgamma = 1e-5 here (2.8e-11). */
+static void test_q0_modulus(void **state)
+{
+    (void)state;
+    const double kappas[] = {1e-3, 1.0};
+    for (int k = 0; k < 2; k++) {
+        realize_params p = params(8, 0.0, kappas[k], 1);
+        p.fd_dgamma = 1e-5;
+        realize_result r;
+        run(&p, &r);
+        assert_sane(&p, &r);
+        print_message("Q=0 kappa=%g: G/G_aff-1 = %.2e (linear response), %.2e (G_fd), "
+                      "%d iterations\n",
+                      kappas[k], r.G / G_AFF0 - 1, r.G_fd / G_AFF0 - 1, r.iterations);
+        assert_true(r.converged);
+        assert_rel(r.G, G_AFF0, 1e-9);
+        assert_rel(r.G_fd, G_AFF0, 1e-9);
+        assert_rel(r.G_aff, G_AFF0, 1e-15);
+        realize_result_free(&r);
+    }
+}
+
+static realize_params q0_ramp(double kappa)
+{
+    realize_params p = params(8, 0.0, kappa, 1);
+    p.measure = MEASURE_LINEAR | MEASURE_RAMP;
+    p.ramp_min = 0.01;
+    p.ramp_max = 0.1;
+    p.ramp_steps = 10;
+    p.ramp_log = 0;
+    p.fd_dgamma = 0;
+    return p;
+}
+
+/* kappa = 1: no segment buckles (the compressed 120-degree segments carry at most
+ * mu * 0.043 at gamma = 0.1, well below 8 kappa), so the ramp stays affine. */
+static void test_q0_ramp_affine(void **state)
+{
+    (void)state;
+    realize_params p = q0_ramp(1.0);
+    realize_result r;
+    run(&p, &r);
+    assert_sane(&p, &r);
+    assert_true(r.converged);
+    assert_int_equal(r.n_curve, 10);
+    double worst_s = 0, worst_k = 0;
+    for (int k = 0; k < r.n_curve; k++) {
+        const curve_point *c = &r.curve[k];
+        double e, s, K;
+        measure_affine(0.0, c->gamma, &e, &s, &K);
+        assert_rel(c->sigma, s, 1e-8);
+        assert_rel(c->K, K, 1e-8);
+        assert_rel(c->energy, e * r.area, 1e-8);
+        worst_s = fmax(worst_s, fabs(c->sigma / s - 1));
+        worst_k = fmax(worst_k, fabs(c->K / K - 1));
+    }
+    print_message("Q=0 kappa=1 ramp to 0.1: max rel dev sigma %.1e, K %.1e\n", worst_s,
+                  worst_k);
+    realize_result_free(&r);
+}
+
+/* kappa = 1e-3: the compressed 120-degree segments pass their buckling load early on the
+ * ramp. Every ramp step starts from an equilibrium plus an affine increment, so by symmetry
+ * the straight affine state stays an equilibrium with zero force: a relaxer that stops there
+ * is on a saddle. realize_run finds it (measure_is_minimum) and leaves it; K and sigma fall
+ * clearly below the affine curve. */
+static void test_q0_ramp_buckles(void **state)
+{
+    (void)state;
+    realize_params p = q0_ramp(1e-3);
+    realize_result r;
+    run(&p, &r);
+    assert_sane(&p, &r);
+    assert_true(r.converged);
+    assert_true(r.saddle_escapes >= 1);
+    for (int k = 0; k < r.n_curve; k++) {
+        const curve_point *c = &r.curve[k];
+        double s, K;
+        measure_affine(0.0, c->gamma, NULL, &s, &K);
+        if (k == 0 || k == r.n_curve - 1)
+            print_message("Q=0 kappa=1e-3 gamma=%.2f: K/K_aff = %.3f, sigma/sigma_aff = %.3f, "
+                          "E_bend/E = %.3f\n",
+                          c->gamma, c->K / K, c->sigma / s, c->bend_fraction);
+        assert_true(c->K <= K * (1 + 1e-9) && c->sigma <= s * (1 + 1e-9)); /* affine bounds */
+        if (c->gamma >= 0.05) {
+            assert_true(c->K < 0.8 * K);
+            assert_true(c->sigma < 0.8 * s);
+            assert_true(c->bend_fraction > 0.01);
+        }
+    }
+    print_message("Q=0 kappa=1e-3 ramp: %d saddles left, %d iterations\n", r.saddle_escapes,
+                  r.iterations);
+    realize_result_free(&r);
+
+    /* Without the perturbation there is nothing to leave the saddle with: reported. */
+    p.perturb = 0;
+    run(&p, &r);
+    assert_sane(&p, &r);
+    assert_false(r.converged);
+    assert_string_equal(r.stop_reason, "saddle");
+    realize_result_free(&r);
+
+    /* The check itself, on the exact affine state at gamma = 0.05. */
+    net_params np = p.net;
+    for (int k = 0; k < 2; k++) {
+        np.kappa = k ? 1.0 : 1e-3;
+        net *n = build(&np);
+        double *pos = malloc(sizeof(double) * 2 * n->n_nodes);
+        net_initial_state(n, 0.05, 0, pos);
+        assert_true(max_force_at(n, pos, 0.05) < 1e-12);
+        assert_int_equal(measure_is_minimum(n, pos, 0.05, 1e-10), k ? 1 : 0);
+        free(pos);
+        net_free(n);
+    }
+}
+
+/* ---- linear response against finite differences -------------------------------------------- */
+
+static void test_linear_vs_fd(void **state)
+{
+    (void)state;
+    const double kappas[] = {1e-5, 1e-3, 1e-1};
+    const char *names[] = {"passive", "dipole", "restlength"};
+    double worst = 0;
+    for (int m = 0; m < 3; m++)
+        for (int k = 0; k < 3; k++) {
+            realize_params p = params(12, 0.25, kappas[k], 5);
+            if (m)
+                with_motors(&p, m == 1 ? MOTOR_DIPOLE : MOTOR_RESTLENGTH, 0.061, 0.01);
+            p.ftol = 1e-12;
+            p.fd_dgamma = 1e-5;
+            realize_result r;
+            run(&p, &r);
+            assert_sane(&p, &r);
+            assert_true(r.converged);
+            double d = r.G_fd / r.G - 1;
+            print_message("%-10s kappa=%g: G = %.6e, G_fd/G - 1 = %+.2e, G0 = %.3e, folded %.2f, "
+                          "%d iterations\n",
+                          names[m], kappas[k], r.G, d, r.G0, r.folded_fraction, r.iterations);
+            assert_true(r.G > 0);
+            assert_rel(r.G_fd, r.G, 1e-5);
+            worst = fmax(worst, fabs(d));
+            if (m)
+                assert_true(r.n_motors > 0);
+            realize_result_free(&r);
+        }
+    print_message("linear response vs G_fd: worst %.2e\n", worst);
+}
+
+/* ---- the two regimes ----------------------------------------------------------------------- */
+
+static double modulus(int W, double Q, double kappa, uint64_t seed)
+{
+    realize_params p = params(W, Q, kappa, seed);
+    p.fd_dgamma = 0;
+    realize_result r;
+    run(&p, &r);
+    assert_sane(&p, &r);
+    assert_true(r.converged);
+    double G = r.G;
+    realize_result_free(&r);
+    return G;
+}
+
+static void test_bending_dominated(void **state)
+{
+    (void)state;
+    double g5 = modulus(24, 0.25, 1e-5, 1), g6 = modulus(24, 0.25, 1e-6, 1);
+    print_message("W=24 Q=0.25: G(1e-5) = %.4e, G(1e-6) = %.4e, ratio %.4f\n", g5, g6, g5 / g6);
+    assert_rel(g5 / g6, 10.0, 0.1);
+}
+
+static void test_stretching_dominated(void **state)
+{
+    (void)state;
+    double g1 = modulus(24, 0.25, 1.0, 1), g10 = modulus(24, 0.25, 10.0, 1), G_aff;
+    measure_affine(0.25, 0, NULL, NULL, &G_aff);
+    print_message("W=24 Q=0.25: G(1) = %.4e, G(10) = %.4e, G_aff = %.4e, G(10)/G(1) = %.3f\n",
+                  g1, g10, G_aff, g10 / g1);
+    assert_true(g1 < G_aff);
+    assert_true(g10 < G_aff);
+    assert_true(g10 >= g1);
+    assert_true(g10 / g1 < 1.5);
+}
+
+/* ---- sigma is the derivative of the relaxed energy ---------------------------------------- */
+
+static void test_sigma_is_dE(void **state)
+{
+    (void)state;
+    const double gamma = 0.05, h = 1e-5;
+    for (int m = 0; m < 2; m++) {
+        realize_params p = params(12, 0.25, 1e-3, 2);
+        if (m)
+            with_motors(&p, MOTOR_DIPOLE, 0.061, 0.02);
+        p.gamma = gamma;
+        p.measure = 0;
+        realize_result r;
+        run(&p, &r);
+        assert_sane(&p, &r);
+        assert_true(r.converged);
+        net *n = build(&p.net);
+        const int N2 = 2 * n->n_nodes;
+        double *x = malloc(sizeof(double) * N2), E[2];
+        for (int s = 0; s < 2; s++) {
+            double dg = s ? -h : h;
+            memcpy(x, r.pos, sizeof(double) * N2);
+            for (int i = 0; i < n->n_nodes; i++)
+                x[2 * i] += dg * x[2 * i + 1];
+            relax_report rep = relax_state("newton", n, x, gamma + dg, p.ftol);
+            assert_int_equal(rep.status, RELAX_CONVERGED);
+            energy_parts e;
+            energy_eval(n, x, gamma + dg, &e, NULL);
+            E[s] = e.total;
+        }
+        double fd = (E[0] - E[1]) / (2 * h * net_area(n));
+        print_message("%s gamma=%g: sigma = %.10e, dE/dgamma/A = %.10e (rel %.1e)\n",
+                      m ? "dipole f0=0.02" : "passive", gamma, r.e.sigma, fd,
+                      fd / r.e.sigma - 1);
+        assert_rel(fd, r.e.sigma, 1e-6);
+        free(x);
+        net_free(n);
+        realize_result_free(&r);
+    }
+}
+
+/* ---- relaxed states are minima -------------------------------------------------------------- */
+
+static void check_minimum(const realize_params *p, const char *what)
+{
+    realize_result r;
+    run(p, &r);
+    assert_sane(p, &r);
+    if (!r.converged)
+        print_error("%s W=%d: %s after %d iterations, max force %.2e\n", what, p->net.W,
+                    r.stop_reason, r.iterations, r.max_force);
+    assert_true(r.converged);
+    net *n = build(&p->net);
+    double f = max_force_at(n, r.pos, p->gamma), top;
+    double lo = lowest_eigenvalue(n, r.pos, p->gamma, &top);
+    print_message("%-28s W=%d: max force %.1e (ftol %.0e), lowest eigenvalue %+.2e "
+                  "(largest %.2e), folded %.2f, %d saddles left\n",
+                  what, p->net.W, f, p->ftol, lo, top, r.folded_fraction, r.saddle_escapes);
+    assert_true(f <= p->ftol);
+    assert_true(lo >= -1e-10);
+    assert_int_equal(measure_is_minimum(n, r.pos, p->gamma, 1e-10), 1);
+    net_free(n);
+    realize_result_free(&r);
+}
+
+static void test_minima_passive(void **state)
+{
+    (void)state;
+    const int Ws[] = {8, 10, 12};
+    for (int k = 0; k < 3; k++) {
+        realize_params p = params(Ws[k], 0.25, 1e-3, 7);
+        p.gamma = 0.05;
+        p.measure = 0;
+        check_minimum(&p, "passive kappa=1e-3 g=0.05");
+    }
+    realize_params p = params(10, 0.25, 1e-5, 3);
+    p.gamma = 0.2;
+    p.measure = 0;
+    check_minimum(&p, "passive kappa=1e-5 g=0.2");
+}
+
+/* Active states with motors far above their buckling load (about 8 kappa = 8e-3): dipole
+ * segments fold (r_ij -> 0, where eps = 1e-4 makes the motor term's curvature f0/eps), and
+ * the state is still a minimum. */
+static void test_minima_active(void **state)
+{
+    (void)state;
+    const int Ws[] = {8, 10};
+    for (int k = 0; k < 2; k++) {
+        realize_params p = params(Ws[k], 0.25, 1e-3, 4);
+        with_motors(&p, MOTOR_DIPOLE, 0.1, 0.1);
+        p.measure = 0;
+        check_minimum(&p, "dipole f0=0.1");
+        realize_result r;
+        run(&p, &r);
+        assert_true(r.folded_fraction > 0);
+        realize_result_free(&r);
+    }
+    realize_params p = params(10, 0.25, 1e-3, 4);
+    with_motors(&p, MOTOR_DIPOLE, 0.1, 1.0);
+    p.measure = 0;
+    check_minimum(&p, "dipole f0=1");
+    with_motors(&p, MOTOR_RESTLENGTH, 0.1, 0.1);
+    check_minimum(&p, "restlength f0=0.1");
+}
+
+/* ---- the extremes ------------------------------------------------------------------------- */
+
+/* Runs p and checks that it either converged or says why not, without NaN. */
+static void extreme(realize_params *p, const char *what, realize_result *r)
+{
+    run(p, r);
+    assert_sane(p, r);
+    print_message("%-26s W=%-3d: converged %d (%s), %d iterations, max force %.1e, G = %.4e, "
+                  "G_fd = %.4e, folded %.2f, %.2f s\n",
+                  what, p->net.W, r->converged, r->stop_reason, r->iterations, r->max_force,
+                  r->G, r->G_fd, r->folded_fraction, r->wall_s);
+}
+
+static void test_extreme_kappa(void **state)
+{
+    (void)state;
+    const double kappas[] = {1e-7, 10};
+    for (int k = 0; k < 2; k++) {
+        realize_params p = params(16, 0.25, kappas[k], 1);
+        realize_result r;
+        extreme(&p, kappas[k] < 1 ? "kappa=1e-7" : "kappa=10", &r);
+        assert_true(r.converged);
+        assert_true(r.G > 0 && r.G < r.G_aff);
+        /* G ~ kappa (bending) at 1e-7; G_fd at dgamma = 1e-4 is then already beyond the
+         * linear regime (which shrinks with kappa), hence the looser tolerance. */
+        assert_rel(r.G_fd, r.G, kappas[k] < 1 ? 1e-2 : 1e-5);
+        realize_result_free(&r);
+    }
+}
+
+/* Q = 0.5 is below the rigidity threshold of the stretching network: the largest cluster
+ * is small and floppy, G tiny and >= 0 (up to rounding of a zero). */
+static void test_extreme_sparse(void **state)
+{
+    (void)state;
+    const uint64_t seeds[] = {1, 2, 3};
+    for (int k = 0; k < 3; k++) {
+        realize_params p = params(24, 0.5, 1e-3, seeds[k]);
+        realize_result r;
+        extreme(&p, "Q=0.5", &r);
+        assert_true(r.converged);
+        assert_true(r.G >= -1e-14 * r.G_aff);
+        assert_true(r.G < 0.05 * r.G_aff);
+        realize_result_free(&r);
+    }
+}
+
+static void test_extreme_motor_force(void **state)
+{
+    (void)state;
+    realize_params p = params(12, 0.25, 1e-3, 2);
+    with_motors(&p, MOTOR_DIPOLE, 0.061, 1.0);
+    realize_result r;
+    extreme(&p, "f0=1 dipole", &r);
+    assert_true(r.converged);
+    assert_true(r.folded_fraction > 0.5);
+    assert_true(r.G > r.G0);
+    assert_rel(r.G_fd, r.G, 1e-5);
+    realize_result_free(&r);
+
+    /* restlength at f0 = mu: rest length s - delta/n_sub = 0, the motor segments collapse. */
+    with_motors(&p, MOTOR_RESTLENGTH, 0.061, 1.0);
+    p.max_iter = 300;
+    extreme(&p, "f0=1 restlength", &r);
+    realize_result_free(&r);
+}
+
+static void test_extreme_ramp(void **state)
+{
+    (void)state;
+    for (int m = 0; m < 2; m++) {
+        realize_params p = params(8, 0.25, 1e-3, 3);
+        if (m)
+            with_motors(&p, MOTOR_DIPOLE, 0.1, 0.05);
+        p.measure = MEASURE_LINEAR | MEASURE_RAMP;
+        p.ramp_min = 1e-3;
+        p.ramp_max = 1.0;
+        p.ramp_steps = 12;
+        realize_result r;
+        extreme(&p, m ? "ramp to 1, dipole" : "ramp to 1", &r);
+        assert_true(r.converged);
+        assert_int_equal(r.n_curve, 12);
+        const curve_point *end = &r.curve[r.n_curve - 1];
+        double s, K;
+        measure_affine(0.25, end->gamma, NULL, &s, &K);
+        print_message("gamma=1: sigma = %.4f (affine %.4f), K = %.4f (affine %.4f), "
+                      "sigma_c = %.3e\n",
+                      end->sigma, s, end->K, K, r.sigma_c);
+        assert_rel(end->gamma, 1.0, 1e-12);
+        assert_true(end->K > 0 && end->sigma > 0);
+        /* sigma_c is the passive one (MODEL.md): along an active ramp K starts above c G0. */
+        if (!m)
+            assert_true(isfinite(r.sigma_c) && r.sigma_c > 0);
+        realize_result_free(&r);
+    }
+}
+
+static void test_extreme_size(void **state)
+{
+    (void)state;
+    realize_params p = params(8, 0.25, 1e-3, 1);
+    realize_result r;
+    extreme(&p, "W=8", &r);
+    assert_true(r.converged);
+    assert_rel(r.G_fd, r.G, 1e-5);
+    realize_result_free(&r);
+    /* W = 128 (about 50,000 nodes) only in the plain build: under the sanitizers it alone
+     * would take a large part of make check's budget. */
+    if (under_asan()) {
+        print_message("W=128 skipped under the sanitizers (MOTORNET_ASAN)\n");
+        return;
+    }
+    p = params(128, 0.25, 1e-3, 1);
+    p.fd_dgamma = 0;
+    extreme(&p, "W=128", &r);
+    assert_true(r.converged);
+    assert_true(r.G > 0 && r.G < r.G_aff);
+    realize_result_free(&r);
+}
+
+/* ---- the relaxers agree -------------------------------------------------------------------- */
+
+static void test_methods_agree(void **state)
+{
+    (void)state;
+    const char *methods[] = {"newton", "cg", "fire"};
+    const double gamma = 0.01;
+    for (int m = 0; m < 2; m++) {
+        double E[3], G[3];
+        for (int k = 0; k < 3; k++) {
+            realize_params p = params(10, 0.25, 1e-3, 6);
+            if (m)
+                with_motors(&p, MOTOR_RESTLENGTH, 0.061, 0.01);
+            snprintf(p.method, sizeof p.method, "%s", methods[k]);
+            p.gamma = gamma;
+            p.fd_dgamma = 0;
+            realize_result r;
+            run(&p, &r);
+            assert_sane(&p, &r);
+            assert_true(r.converged);
+            E[k] = r.e.total;
+            G[k] = r.G;
+            print_message("%s %-6s: E = %.12e, K = %.10e, %d iterations, %d evaluations\n",
+                          m ? "restlength" : "passive", methods[k], E[k], G[k], r.iterations,
+                          r.evaluations);
+            realize_result_free(&r);
+        }
+        for (int k = 1; k < 3; k++) {
+            assert_rel(E[k], E[0], 1e-8);
+            assert_rel(G[k], G[0], 1e-6);
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_q0_modulus),
+        cmocka_unit_test(test_q0_ramp_affine),
+        cmocka_unit_test(test_q0_ramp_buckles),
+        cmocka_unit_test(test_linear_vs_fd),
+        cmocka_unit_test(test_bending_dominated),
+        cmocka_unit_test(test_stretching_dominated),
+        cmocka_unit_test(test_sigma_is_dE),
+        cmocka_unit_test(test_minima_passive),
+        cmocka_unit_test(test_minima_active),
+        cmocka_unit_test(test_extreme_kappa),
+        cmocka_unit_test(test_extreme_sparse),
+        cmocka_unit_test(test_extreme_motor_force),
+        cmocka_unit_test(test_extreme_ramp),
+        cmocka_unit_test(test_extreme_size),
+        cmocka_unit_test(test_methods_agree),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
