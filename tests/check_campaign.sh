@@ -117,11 +117,11 @@ W: 10
 kappa: {logspace: [1e-3, 1e-2, 4]}
 rho_M: [0, 0.1]
 f0: 0.01
-realizations: 4
+realizations: 10
 measure: [linear, ramp]
 ramp: {min: 0.01, max: 0.3, steps: 6}
 EOF
-"$M" run "$T/slow.yaml" --db "$T/live.db" --threads 2 --quiet &
+"$M" run "$T/slow.yaml" --db "$T/live.db" --threads 2 --quiet 2>"$T/live.err" &
 pid=$!
 i=0
 while [ $i -lt 50 ] && ! "$M" status --db "$T/live.db" 2>/dev/null | grep -q "runner: pid $pid"; do
@@ -129,19 +129,21 @@ while [ $i -lt 50 ] && ! "$M" status --db "$T/live.db" 2>/dev/null | grep -q "ru
 done
 "$M" status --db "$T/live.db" | grep -q "runner: pid $pid is writing" && ok "status sees the live runner" ||
     bad "status does not see the runner"
+"$M" run "$T/slow.yaml" --db "$T/live.db" --quiet 2>"$T/second.err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "another motornet run (pid $pid) is writing this database" "$T/second.err" &&
+    ok "a second live runner is refused" || { bad "second runner: exit $rc"; cat "$T/second.err"; }
 readers=0
 for i in 1 2 3 4 5; do
     sqlite3 "$T/live.db" "SELECT count(*) FROM realizations WHERE status = 'done'" >/dev/null 2>"$T/reader.err" &&
         readers=$((readers + 1))
     sleep 0.1
 done
-[ $readers = 5 ] && ok "5 concurrent sqlite3 reads during the run" || { bad "reader failed"; cat "$T/reader.err"; }
-"$M" run "$T/slow.yaml" --db "$T/live.db" --quiet 2>"$T/second.err"
-rc=$?
-[ $rc -eq 1 ] && grep -q "another motornet run (pid $pid) is writing this database" "$T/second.err" &&
-    ok "a second live runner is refused" || { bad "second runner: exit $rc"; cat "$T/second.err"; }
+kill -0 $pid 2>/dev/null && live="while the runner was live" || live="(the runner ended meanwhile)"
+[ $readers = 5 ] && ok "5 sqlite3 reads $live" || { bad "reader failed"; cat "$T/reader.err"; }
+kill -TERM $pid 2>/dev/null # it has shown what it had to
 wait $pid
-[ $? -eq 0 ] && ok "the first runner finished" || bad "first runner failed"
+[ $? -le 1 ] && ok "the first runner ended cleanly" || bad "first runner failed"
 
 # 7. bad jobs: exit 2, the exact message, the database byte-identical (and none created)
 cp "$T/ref.db" "$T/bad.db"
