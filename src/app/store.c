@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "store.h"
@@ -23,7 +24,20 @@ struct store {
     int *run_index;
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
         *set_released;
+    double last_sync; /* monotonic time of the last commit synced to disk */
 };
+
+/* Results commit with synchronous = NORMAL (durable against any crash of the process, no
+ * fsync); every SYNC_INTERVAL seconds one commit is made with FULL, which fsyncs the WAL and
+ * so everything before it: a power cut loses at most that much work, which then reruns. */
+#define SYNC_INTERVAL 5.0
+
+static double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 #define NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
 
@@ -185,8 +199,8 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         store_close(s);
         return STORE_ERROR;
     }
-    /* NORMAL is durable against a crash of the process in WAL mode; a power cut can at worst
-     * lose the last commits, which are then rerun (the file stays consistent). */
+    /* NORMAL is durable against a crash of the process in WAL mode; see SYNC_INTERVAL for
+     * power cuts */
     if ((rc = exec(s, "PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL;", "setup", err,
                    errlen)) ||
         (rc = migrate(s, err, errlen))) {
@@ -592,6 +606,9 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                    "WHERE id = ?1 AND status = 'running'",
                    err, errlen)))
         return rc;
+    int sync = mono_s() - s->last_sync > SYNC_INTERVAL;
+    if (sync && (rc = exec(s, "PRAGMA synchronous = FULL", "write result", err, errlen)))
+        return rc;
     if ((rc = exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
         return rc;
     sqlite3_stmt *st = s->ins_result;
@@ -648,7 +665,13 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                  (long long)t->realization_id);
         return STORE_ERROR;
     }
-    return exec(s, "COMMIT", "write result", err, errlen);
+    if ((rc = exec(s, "COMMIT", "write result", err, errlen)))
+        return rc;
+    if (sync) {
+        s->last_sync = mono_s();
+        return exec(s, "PRAGMA synchronous = NORMAL", "write result", err, errlen);
+    }
+    return 0;
 }
 
 int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
