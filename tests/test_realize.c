@@ -406,7 +406,9 @@ static void test_sigma_is_dE(void **state)
 
 /* ---- relaxed states are minima -------------------------------------------------------------- */
 
-static void check_minimum(const realize_params *p, const char *what)
+/* Relaxes p and checks the state is a minimum; returns how many saddles realize_run had to
+ * leave by re-perturbing (0 when the relaxer found the minimum by itself). */
+static int check_minimum(const realize_params *p, const char *what)
 {
     realize_result r;
     run(p, &r);
@@ -424,8 +426,10 @@ static void check_minimum(const realize_params *p, const char *what)
     assert_true(f <= p->ftol);
     assert_true(lo >= -1e-10);
     assert_int_equal(measure_is_minimum(n, r.pos, p->gamma, 1e-10), 1);
+    int escapes = r.saddle_escapes;
     net_free(n);
     realize_result_free(&r);
+    return escapes;
 }
 
 static void test_minima_passive(void **state)
@@ -446,7 +450,9 @@ static void test_minima_passive(void **state)
 
 /* Active states with motors far above their buckling load (about 8 kappa = 8e-3): dipole
  * segments fold (r_ij -> 0, where eps = 1e-4 makes the motor term's curvature f0/eps), and
- * the state is still a minimum. */
+ * the state is still a minimum. Newton leaves the straight (saddle) state by itself: the
+ * seeded perturbation exposes the negative curvature and the LM shift, raised until the
+ * factorization is positive definite, follows it (no re-perturbation by realize_run). */
 static void test_minima_active(void **state)
 {
     (void)state;
@@ -455,7 +461,7 @@ static void test_minima_active(void **state)
         realize_params p = params(Ws[k], 0.25, 1e-3, 4);
         with_motors(&p, MOTOR_DIPOLE, 0.1, 0.1);
         p.measure = 0;
-        check_minimum(&p, "dipole f0=0.1");
+        assert_int_equal(check_minimum(&p, "dipole f0=0.1"), 0);
         realize_result r;
         run(&p, &r);
         assert_true(r.folded_fraction > 0);
@@ -464,7 +470,7 @@ static void test_minima_active(void **state)
     realize_params p = params(10, 0.25, 1e-3, 4);
     with_motors(&p, MOTOR_DIPOLE, 0.1, 1.0);
     p.measure = 0;
-    check_minimum(&p, "dipole f0=1");
+    assert_int_equal(check_minimum(&p, "dipole f0=1"), 0);
     with_motors(&p, MOTOR_RESTLENGTH, 0.1, 0.1);
     check_minimum(&p, "restlength f0=0.1");
 }
