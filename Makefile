@@ -2,6 +2,7 @@
 # (the physics core: no I/O). `make check` installs what is missing, then runs every test,
 # plainly and under AddressSanitizer + UBSan.
 
+.DEFAULT_GOAL := all
 CC      ?= cc
 CFLAGS  ?= -O2 -g
 WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
