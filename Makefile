@@ -68,6 +68,10 @@ check-fast: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
 bench: deps build/motornet
 	sh tools/bench.sh
 
+# The paper's figures: the figure campaigns into out/figures.db, then the plots (docs/REPRODUCTION.md).
+figures: deps build/motornet
+	sh tools/figures.sh
+
 clean:
 	rm -rf build
 
