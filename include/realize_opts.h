@@ -1,0 +1,50 @@
+/* realize_opts.h - the command-line options of one realization, shared by the subcommands that
+ * build and relax one network (`motornet realize`, `motornet draw`). An option is a table row
+ * (name, kind, target, help) so that parsing, --help and error messages come from one place;
+ * each subcommand appends its own rows to the shared ones. */
+#ifndef MOTORNET_REALIZE_OPTS_H
+#define MOTORNET_REALIZE_OPTS_H
+
+#include <stdio.h>
+
+#include "realize.h"
+
+typedef enum { OPT_INT, OPT_DOUBLE, OPT_FLAG, OPT_TEXT, OPT_U64 } opt_kind;
+
+typedef struct {
+    const char *name;
+    opt_kind kind;
+    void *target;
+    const char *help;
+} opt;
+
+/* The values the shared options write into; realize_opts_finish turns the texts into p. */
+typedef struct {
+    realize_params p;
+    int no_relax;
+    char default_method[sizeof ((realize_params *)0)->method];
+    const char *motor, *measure, *method, *ramp;
+} realize_opts;
+
+/* The most rows a subcommand's table has (shared ones plus its own). */
+#define REALIZE_OPTS_MAX 40
+
+/* Sets the defaults (realize_params_default, dipole, the default relaxer). */
+void realize_opts_init(realize_opts *o);
+
+/* Writes the shared rows (--W ... --fd-dgamma) into tab, pointing into o; returns how many. */
+int realize_opts_table(realize_opts *o, opt *tab);
+
+/* Parses argv[1..argc-1] against tab. Returns 0, or 2 after printing "motornet CMD: ..." on
+ * stderr for an unknown option, a missing or an invalid value. */
+int opts_parse(const char *cmd, const opt *tab, int n, int argc, char **argv);
+
+/* One line per row: name, help and default. */
+void opts_help(FILE *f, const opt *tab, int n);
+
+/* Finishes o->p from the texts (motor, measure, ramp, method, relax) and checks every value.
+ * default_measure is used when --measure was not given and the state is relaxed. Returns 0,
+ * or 2 after printing "motornet CMD: ..." on stderr. */
+int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure);
+
+#endif
