@@ -22,7 +22,7 @@ for b in bench_energy bench_relax bench_linear; do
 done
 skip() { case " $BENCH_SKIP " in *" $1 "*) return 0 ;; esac; return 1; }
 
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc --all) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 
 if ! skip energy; then
