@@ -5,6 +5,7 @@
 #define MOTORNET_CLI_H
 
 int cmd_realize(int argc, char **argv);
+int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */
 int cmd_run(int argc, char **argv);      /* campaign.c: run a job grid into the store */
 int cmd_validate(int argc, char **argv); /* campaign.c: check a job, print size and cost */
 int cmd_status(int argc, char **argv);   /* campaign.c: progress of the store's campaigns */

@@ -10,6 +10,7 @@ static const struct {
     const char *summary;
 } commands[] = {
     {"realize", cmd_realize, "build, relax and measure one network realization (JSON out)"},
+    {"draw", cmd_draw, "draw one realization (SVG like the paper's Fig. 1, --field: Fig. 7; XYZ)"},
     {"run", cmd_run, "run a campaign (a YAML job grid) into the SQLite store; resumable"},
     {"validate", cmd_validate, "check a job file, print its grid size and estimated cost"},
     {"status", cmd_status, "progress of the campaigns in a store"},

@@ -1,0 +1,400 @@
+/* cli_draw.c - `motornet draw`: one realization (the options of `realize`) drawn as an SVG like
+ * the paper's Fig. 1 (filaments, crosslinks as black dots, motors as red dumbbells, the
+ * periodic box) or, with --field, like its Fig. 7 (the non-affine displacement of every
+ * crosslink as an arrow shaded by magnitude); a PNG beside it when rsvg-convert is installed;
+ * optionally an extended-XYZ file that OVITO opens. A one-line JSON summary on stdout. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "realize.h"
+#include "realize_opts.h"
+#include "relax.h"
+
+/* The sheared periodic box: a = (Lx, 0), b = (gamma Ly, Ly). */
+typedef struct {
+    double Lx, Ly, g;
+    double x0, sc, m; /* leftmost x of the box, px per l0, margin (px) */
+    double h;         /* height of the drawing in px (without the caption) */
+} frame;
+
+static void box_wrap(const frame *f, double x, double y, double *wx, double *wy)
+{
+    double v = y / f->Ly;
+    double u = (x - v * f->g * f->Ly) / f->Lx;
+    u -= floor(u);
+    v -= floor(v);
+    *wx = u * f->Lx + v * f->g * f->Ly;
+    *wy = v * f->Ly;
+}
+
+static double px(const frame *f, double x) { return f->m + (x - f->x0) * f->sc; }
+static double py(const frame *f, double y) { return f->m + (f->Ly - y) * f->sc; }
+
+/* A segment from node a to a + d, drawn from a's wrapped position and, where it leaves the box,
+ * once more ending at c's wrapped position; the clip path cuts both at the boundary. */
+static void svg_segment(FILE *out, const frame *f, const double *ra, const double *rc, double dx,
+                        double dy, const char *attrs)
+{
+    double ax, ay, cx, cy;
+    box_wrap(f, ra[0], ra[1], &ax, &ay);
+    box_wrap(f, rc[0], rc[1], &cx, &cy);
+    fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>\n", px(f, ax),
+            py(f, ay), px(f, ax + dx), py(f, ay + dy), attrs);
+    if (fabs(ax + dx - cx) > 1e-6 || fabs(ay + dy - cy) > 1e-6)
+        fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>\n",
+                px(f, cx - dx), py(f, cy - dy), px(f, cx), py(f, cy), attrs);
+}
+
+/* Bond or motor vector with its image shifts at strain g. */
+static void image_vector(const frame *f, const double *ra, const double *rc, int nx, int ny,
+                         double *dx, double *dy)
+{
+    *dx = rc[0] - ra[0] + nx * f->Lx + ny * f->g * f->Ly;
+    *dy = rc[1] - ra[1] + ny * f->Ly;
+}
+
+/* Greyscale of a non-affine magnitude: black at >= ref, light grey (0.8) at <= ref/10,
+ * interpolated in log. */
+static int grey_level(double mag, double ref)
+{
+    double t = mag > 0 && ref > 0 ? log10(mag / ref) + 1 : 0; /* 0 at ref/10, 1 at ref */
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return (int)lround(255 * 0.8 * (1 - t));
+}
+
+static const char *const palette[] = {"#4a6fa5", "#6b8e6b", "#8c6d9e",
+                                      "#a5804a", "#5f9ea0", "#7d7d7d"};
+
+typedef struct {
+    const net *n;
+    const realize_result *r;
+    const realize_params *p;
+    int field;
+    double arrow_scale; /* l0 of arrow per (l0 per unit strain) of non-affine displacement */
+} drawing;
+
+static int write_svg(const char *path, const drawing *dw, char *err, size_t errlen)
+{
+    const net *n = dw->n;
+    const double *pos = dw->r->pos;
+    frame f = {.Lx = n->Lx, .Ly = n->Ly, .g = dw->p->gamma, .m = 16};
+    double shear = f.g * f.Ly;
+    f.x0 = shear < 0 ? shear : 0;
+    double width_l0 = f.Lx + fabs(shear);
+    f.sc = 760.0 / width_l0;
+    f.h = f.Ly * f.sc + 2 * f.m;
+    double W_px = width_l0 * f.sc + 2 * f.m, H_px = f.h + (dw->field ? 52 : 36);
+    FILE *out = fopen(path, "w");
+    if (!out) {
+        snprintf(err, errlen, "cannot write '%s'", path);
+        return -1;
+    }
+    fprintf(out,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+            "viewBox=\"0 0 %.0f %.0f\">\n"
+            "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+            W_px, H_px, W_px, H_px);
+    /* the box: clip path and outline */
+    double bx[4] = {0, f.Lx, f.Lx + shear, shear}, by[4] = {0, 0, f.Ly, f.Ly};
+    fputs("<defs><clipPath id=\"box\"><polygon points=\"", out);
+    for (int k = 0; k < 4; k++)
+        fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(&f, bx[k]), py(&f, by[k]));
+    fputs("\"/></clipPath></defs>\n<g clip-path=\"url(#box)\">\n", out);
+
+    double lw = fmax(0.05 * f.sc, 0.6);
+    char attrs[160];
+    /* filaments, bond by bond in the minimum image */
+    fprintf(out, "<g stroke-linecap=\"round\" stroke-width=\"%.2f\"%s>\n", lw,
+            dw->field ? " opacity=\"0.35\"" : "");
+    for (int b = 0; b < n->n_bonds; b++) {
+        const double *ra = pos + 2 * n->bond_a[b], *rc = pos + 2 * n->bond_c[b];
+        double dx, dy;
+        image_vector(&f, ra, rc, n->bond_nx[b], n->bond_ny[b], &dx, &dy);
+        int fil = n->bond_fil ? n->bond_fil[b] : 0;
+        snprintf(attrs, sizeof attrs, "stroke=\"%s\"",
+                 palette[(fil < 0 ? -fil : fil) % (int)(sizeof palette / sizeof palette[0])]);
+        svg_segment(out, &f, ra, rc, dx, dy, attrs);
+    }
+    fputs("</g>\n", out);
+    /* crosslinks */
+    double rdot = fmax(0.11 * f.sc, 1.0);
+    fputs("<g fill=\"black\">\n", out);
+    for (int i = 0; i < n->n_nodes; i++)
+        if (n->is_crosslink[i]) {
+            double x, y;
+            box_wrap(&f, pos[2 * i], pos[2 * i + 1], &x, &y);
+            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(&f, x), py(&f, y),
+                    dw->field ? 0.6 * rdot : rdot);
+        }
+    fputs("</g>\n", out);
+    /* motors: red dumbbells between their two crosslinks */
+    fprintf(out, "<g stroke=\"#d01010\" fill=\"#d01010\" stroke-width=\"%.2f\">\n", 1.8 * lw);
+    for (int m = 0; m < n->n_motors; m++) {
+        const double *ri = pos + 2 * n->motor_i[m], *rj = pos + 2 * n->motor_j[m];
+        double dx, dy;
+        image_vector(&f, ri, rj, n->motor_nx[m], n->motor_ny[m], &dx, &dy);
+        svg_segment(out, &f, ri, rj, dx, dy, "");
+        for (int e = 0; e < 2; e++) {
+            double x, y;
+            const double *r = e ? rj : ri;
+            box_wrap(&f, r[0], r[1], &x, &y);
+            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" stroke=\"none\"/>\n",
+                    px(&f, x), py(&f, y), 1.5 * rdot);
+        }
+    }
+    fputs("</g>\n", out);
+    /* the non-affine field: one arrow per crosslink */
+    double ref = dw->arrow_scale > 0 ? 2.0 / dw->arrow_scale : 0;
+    if (dw->field && dw->r->na_field) {
+        fputs("<g>\n", out);
+        for (int k = 0; k < dw->r->n_na; k++) {
+            const double *v = dw->r->na_field + 4 * k;
+            double mag = hypot(v[2], v[3]);
+            double len = mag * dw->arrow_scale;
+            if (!(len * f.sc > 0.5))
+                continue;
+            double x, y;
+            box_wrap(&f, v[0], v[1], &x, &y);
+            double ux = v[2] / mag, uy = v[3] / mag, hl = fmin(0.35 * len, 0.6);
+            double tx = x + len * ux, ty = y + len * uy, bxh = tx - hl * ux, byh = ty - hl * uy;
+            int gl = grey_level(mag, ref);
+            fprintf(out,
+                    "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
+                    "stroke=\"rgb(%d,%d,%d)\" stroke-width=\"%.2f\"/>\n",
+                    px(&f, x), py(&f, y), px(&f, bxh), py(&f, byh), gl, gl, gl, 1.2 * lw);
+            fprintf(out,
+                    "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
+                    px(&f, tx), py(&f, ty), px(&f, bxh - 0.45 * hl * uy),
+                    py(&f, byh + 0.45 * hl * ux), px(&f, bxh + 0.45 * hl * uy),
+                    py(&f, byh - 0.45 * hl * ux), gl, gl, gl);
+        }
+        fputs("</g>\n", out);
+    }
+    fputs("</g>\n<polygon fill=\"none\" stroke=\"black\" stroke-width=\"1.5\" points=\"", out);
+    for (int k = 0; k < 4; k++)
+        fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(&f, bx[k]), py(&f, by[k]));
+    fputs("\"/>\n", out);
+    /* caption */
+    const net_params *np = &dw->p->net;
+    fprintf(out,
+            "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"black\">\n"
+            "<text x=\"%.0f\" y=\"%.0f\">W = %d, Q = %g, kappa = %g, rho_M = %g, f0 = %g, "
+            "%s motors, n_sub = %d, seed = %llu, gamma = %g</text>\n"
+            "<text x=\"%.0f\" y=\"%.0f\">%d crosslinks (black), %d motors (red, folded "
+            "fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
+            f.m, f.h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
+            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", np->n_sub,
+            (unsigned long long)np->seed, dw->p->gamma, f.m, f.h + 28, n->n_crosslinks,
+            n->n_motors, dw->r->folded_fraction, f.Lx, f.Ly);
+    if (dw->field)
+        fprintf(out,
+                "<text x=\"%.0f\" y=\"%.0f\">non-affine displacement per unit strain, "
+                "Gamma = %.4g; arrow = %.3g x |dr_NA/dgamma|; black &gt;= %.3g, "
+                "light grey &lt;= %.3g</text>\n",
+                f.m, f.h + 44, dw->r->Gamma, dw->arrow_scale, ref, ref / 10);
+    fputs("</g>\n</svg>\n", out);
+    if (fclose(out) != 0) {
+        snprintf(err, errlen, "error writing '%s'", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* Extended XYZ (OVITO, ASE): the sheared cell as Lattice, nodes wrapped into it. */
+static int write_xyz(const char *path, const drawing *dw, char *err, size_t errlen)
+{
+    const net *n = dw->n;
+    const double *pos = dw->r->pos;
+    frame f = {.Lx = n->Lx, .Ly = n->Ly, .g = dw->p->gamma};
+    FILE *out = fopen(path, "w");
+    if (!out) {
+        snprintf(err, errlen, "cannot write '%s'", path);
+        return -1;
+    }
+    int *motor_end = calloc((size_t)n->n_nodes + 1, sizeof *motor_end);
+    double *na = calloc(2 * (size_t)n->n_nodes + 1, sizeof *na);
+    if (!motor_end || !na) {
+        free(motor_end);
+        free(na);
+        fclose(out);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    for (int m = 0; m < n->n_motors; m++)
+        motor_end[n->motor_i[m]] = motor_end[n->motor_j[m]] = m + 1;
+    int with_field = dw->field && dw->r->na_field;
+    if (with_field)
+        for (int i = 0, k = 0; i < n->n_nodes && k < dw->r->n_na; i++)
+            if (n->is_crosslink[i]) {
+                na[2 * i] = dw->r->na_field[4 * k + 2];
+                na[2 * i + 1] = dw->r->na_field[4 * k + 3];
+                k++;
+            }
+    const net_params *np = &dw->p->net;
+    fprintf(out, "%d\n", n->n_nodes);
+    fprintf(out,
+            "Lattice=\"%.17g 0 0 %.17g %.17g 0 0 0 1\" Origin=\"0 0 -0.5\" "
+            "Properties=species:S:1:pos:R:3:crosslink:I:1:filament:I:1:motor:I:1%s "
+            "pbc=\"T T F\" gamma=%.17g W=%d Q=%.17g kappa=%.17g rho_m=%.17g f0=%.17g "
+            "motor=%s n_sub=%d seed=%llu folded_fraction=%.6g\n",
+            f.Lx, f.g * f.Ly, f.Ly, with_field ? ":nonaffine:R:3" : "", f.g, np->W, np->Q,
+            np->kappa, np->rho_m, np->f0, np->motor == MOTOR_DIPOLE ? "dipole" : "restlength",
+            np->n_sub, (unsigned long long)np->seed, dw->r->folded_fraction);
+    for (int i = 0; i < n->n_nodes; i++) {
+        double x, y;
+        box_wrap(&f, pos[2 * i], pos[2 * i + 1], &x, &y);
+        fprintf(out, "%s %.10g %.10g 0 %d %d %d", n->is_crosslink[i] ? "X" : "B", x, y,
+                n->is_crosslink[i] ? 1 : 0, n->node_fil ? n->node_fil[i] : 0, motor_end[i]);
+        if (with_field)
+            fprintf(out, " %.10g %.10g 0", na[2 * i], na[2 * i + 1]);
+        fputc('\n', out);
+    }
+    free(motor_end);
+    free(na);
+    if (fclose(out) != 0) {
+        snprintf(err, errlen, "error writing '%s'", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* Runs `rsvg-convert -o png svg`; 1 if it made the PNG, 0 if no converter is installed or it
+ * failed. */
+static int svg_to_png(const char *svg, const char *png)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0)
+        return 0;
+    if (pid == 0) {
+        execlp("rsvg-convert", "rsvg-convert", "-b", "white", "-o", png, svg, (char *)NULL);
+        _exit(127);
+    }
+    int status;
+    if (waitpid(pid, &status, 0) != pid)
+        return 0;
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+static void json_str(FILE *f, const char *key, const char *v)
+{
+    if (v)
+        fprintf(f, "\"%s\": \"%s\", ", key, v);
+    else
+        fprintf(f, "\"%s\": null, ", key);
+}
+
+static void json_num(FILE *f, const char *key, double v)
+{
+    if (isfinite(v))
+        fprintf(f, "\"%s\": %.17g, ", key, v);
+    else
+        fprintf(f, "\"%s\": null, ", key);
+}
+
+int cmd_draw(int argc, char **argv)
+{
+    realize_opts o;
+    realize_opts_init(&o);
+    int field = 0, help = 0, no_png = 0;
+    double arrow_scale = 0;
+    const char *out_path = "network.svg", *xyz_path = NULL;
+    opt opts[REALIZE_OPTS_MAX];
+    int n_opts = realize_opts_table(&o, opts);
+    const opt own[] = {
+        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)"},
+        {"--arrow-scale", OPT_DOUBLE, &arrow_scale,
+         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)"},
+        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)"},
+        {"--no-png", OPT_FLAG, &no_png, "do not convert the SVG to PNG"},
+        {"--xyz", OPT_TEXT, &xyz_path, "also write an extended-XYZ file (OVITO)"},
+        {"--help", OPT_FLAG, &help, "this text"},
+    };
+    for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
+        opts[n_opts++] = own[k];
+    if (opts_parse("draw", opts, n_opts, argc, argv) != 0)
+        return 2;
+    if (help) {
+        printf("usage: motornet draw [OPTIONS]\n"
+               "Builds and relaxes one network realization (the options of realize) and draws\n"
+               "it as an SVG: filaments, crosslinks (black), motors (red dumbbells), the box;\n"
+               "with --field the non-affine displacement of a small shear as arrows.\n\n");
+        opts_help(stdout, opts, n_opts);
+        printf("\nrelaxers: %s\n", relax_method_names());
+        return 0;
+    }
+    if (field && !o.measure)
+        o.measure = "linear,nonaffine";
+    if (realize_opts_finish(&o, "draw", "none") != 0)
+        return 2;
+    if (field && !(o.p.measure & MEASURE_NONAFFINE)) {
+        fprintf(stderr, "motornet draw: --field needs --measure to include nonaffine\n");
+        return 2;
+    }
+    if (arrow_scale < 0) {
+        fprintf(stderr, "motornet draw: --arrow-scale must be >= 0\n");
+        return 2;
+    }
+    size_t len = strlen(out_path);
+    if (len < 5 || strcmp(out_path + len - 4, ".svg")) {
+        fprintf(stderr, "motornet draw: --out must name a .svg file (got '%s')\n", out_path);
+        return 2;
+    }
+    char err[256];
+    realize_result r;
+    if (realize_run(&o.p, &r, err, sizeof err) != 0) {
+        fprintf(stderr, "motornet draw: %s\n", err);
+        return 1;
+    }
+    net *n = net_build(&o.p.net, err, sizeof err);
+    if (!n) {
+        fprintf(stderr, "motornet draw: %s\n", err);
+        realize_result_free(&r);
+        return 1;
+    }
+    if (field && r.na_field && !(arrow_scale > 0)) {
+        double vmax = 0;
+        for (int k = 0; k < r.n_na; k++)
+            vmax = fmax(vmax, hypot(r.na_field[4 * k + 2], r.na_field[4 * k + 3]));
+        arrow_scale = vmax > 0 ? 2.0 / vmax : 1.0;
+    }
+    drawing dw = {.n = n, .r = &r, .p = &o.p, .field = field, .arrow_scale = arrow_scale};
+    int rc = 0;
+    char *png = NULL;
+    if (write_svg(out_path, &dw, err, sizeof err) != 0 ||
+        (xyz_path && write_xyz(xyz_path, &dw, err, sizeof err) != 0)) {
+        fprintf(stderr, "motornet draw: %s\n", err);
+        rc = 1;
+    } else if (!no_png && (png = malloc(len + 1))) {
+        memcpy(png, out_path, len - 4);
+        memcpy(png + len - 4, ".png", 5);
+        if (!svg_to_png(out_path, png)) {
+            free(png);
+            png = NULL;
+        }
+    }
+    if (rc == 0) {
+        fputc('{', stdout);
+        json_str(stdout, "svg", out_path);
+        json_str(stdout, "png", png);
+        json_str(stdout, "xyz", xyz_path);
+        printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ",
+               n->n_nodes, n->n_bonds, n->n_crosslinks, n->n_motors);
+        json_num(stdout, "folded_fraction", r.folded_fraction);
+        json_num(stdout, "G", r.G);
+        json_num(stdout, "G0", r.G0);
+        json_num(stdout, "Gamma", r.Gamma);
+        json_num(stdout, "arrow_scale", field ? arrow_scale : NAN);
+        printf("\"converged\": %s}\n", r.converged ? "true" : "false");
+    }
+    free(png);
+    net_free(n);
+    realize_result_free(&r);
+    return rc;
+}
