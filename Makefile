@@ -6,6 +6,9 @@
 CC      ?= cc
 CFLAGS  ?= -O2 -g
 WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
+# The code version stored with every campaign (falls back to the source's own when not in git).
+VERSION := $(shell git describe --always --dirty 2>/dev/null)
+WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
 INCS     = -Iinclude -I/usr/include/suitesparse
 OMP      = -fopenmp
 LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm
