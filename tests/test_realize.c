@@ -629,6 +629,24 @@ static void test_methods_agree(void **state)
     }
 }
 
+/* A time budget that runs out leaves every measurement NAN, says "timeout", and does not
+ * spend more time than the budget (plus one relaxer iteration). */
+static void test_time_budget(void **state)
+{
+    (void)state;
+    realize_params p = params(32, 0.25, 1e-3, 1);
+    with_motors(&p, MOTOR_DIPOLE, 0.061, 0.01);
+    p.measure = MEASURE_LINEAR | MEASURE_RAMP;
+    p.max_seconds = 0.2;
+    realize_result r;
+    run(&p, &r);
+    assert_false(r.converged);
+    assert_string_equal(r.stop_reason, "timeout");
+    assert_true(isnan(r.G) && isnan(r.G0) && isnan(r.G_fd) && isnan(r.sigma_c));
+    assert_true(r.wall_s < 5.0);
+    realize_result_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -647,6 +665,7 @@ int main(void)
         cmocka_unit_test(test_extreme_ramp),
         cmocka_unit_test(test_extreme_size),
         cmocka_unit_test(test_methods_agree),
+        cmocka_unit_test(test_time_budget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -77,6 +77,7 @@ typedef struct {
     realize_result *r;
     double t0;
     int first_failure_recorded;
+    int out_of_time; /* the time budget is used up: measure nothing more */
 } run_state;
 
 /* One relaxation of pos at gamma, folded into the realization's totals. */
@@ -91,11 +92,15 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
                         0};
     if (p->max_seconds > 0) {
         s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
-        if (s.max_seconds <= 0)
-            s.max_seconds = 1e-9;
+        if (s.max_seconds <= 0) {
+            rs->out_of_time = 1;
+            return RELAX_TIMEOUT;
+        }
     }
     relax_report rep;
     relax_status st = relax_run(p->method, &prob, &s, pos, &rep);
+    if (st == RELAX_TIMEOUT)
+        rs->out_of_time = 1;
     energy_hessian_free(o.h);
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
@@ -199,6 +204,8 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         shear_affinely(n, pos, g - g_prev);
         g_prev = g;
         relax_at(rs, n, pos, g);
+        if (rs->out_of_time)
+            break; /* the curve keeps the steps that were finished */
         energy_parts e;
         energy_eval(n, pos, g, &e, NULL);
         curve_point *c = &r->curve[k];
@@ -241,7 +248,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
         return -1;
     }
-    run_state rs = {p, r, now_seconds(), 0};
+    run_state rs = {p, r, now_seconds(), 0, 0};
     net *n = net_build(&p->net, err, errlen);
     if (!n)
         return -1;
@@ -269,7 +276,9 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     energy_eval(n, pos, p->gamma, &r->e, NULL);
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
 
-    if (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)) {
+    /* Past the time budget every further number would come from an unrelaxed state: the
+     * measurements stay NAN and stop_reason says "timeout". */
+    if (!rs.out_of_time && (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE))) {
         if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
             goto done;
         measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
@@ -292,7 +301,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
             shear_affinely(n, tmp, -h);
             relax_at(&rs, n, tmp, p->gamma - h);
             sm = stress_at(n, tmp, p->gamma - h);
-            r->G_fd = (sp - sm) / (2 * h);
+            r->G_fd = rs.out_of_time ? NAN : (sp - sm) / (2 * h);
         }
         /* G0: the same network and noise without motors, relaxed the same way. */
         r->G0 = r->G;
@@ -304,11 +313,13 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
             net_initial_state(passive, p->gamma, p->perturb, tmp);
             if (p->relax)
                 relax_at(&rs, passive, tmp, p->gamma);
-            if (linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen) != 0)
+            if (rs.out_of_time)
+                r->G0 = NAN;
+            else if (linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen) != 0)
                 goto done;
         }
     }
-    if (p->measure & MEASURE_RAMP) {
+    if (!rs.out_of_time && (p->measure & MEASURE_RAMP)) {
         /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
         memcpy(tmp, pos, sizeof(double) * 2 * N);
         if (run_ramp(&rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
