@@ -80,18 +80,8 @@ relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, doubl
     int restart = 1;
 
     for (;;) {
-        if (relax_test_force(relax_max_force(n, g), s->ftol) == RELAX_CONVERGED) {
-            st = RELAX_CONVERGED;
+        if ((st = relax_check_stop(n, g, s, r, t0)) != RELAX_CONTINUE)
             break;
-        }
-        if (r->iterations >= s->max_iter) {
-            st = RELAX_MAX_ITER;
-            break;
-        }
-        if (relax_out_of_time(s, t0)) {
-            st = RELAX_TIMEOUT;
-            break;
-        }
         /* d = -g + beta d; beta was computed when the step was accepted (below) */
         double dg = dot(n, g, d);
         if (restart || !(dg < 0)) {

@@ -106,14 +106,8 @@ relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, dou
             polish = 1;
             break;
         }
-        if (r->iterations >= s->max_iter) {
-            st = RELAX_MAX_ITER;
+        if ((st = relax_check_budget(s, r, t0)) != RELAX_CONTINUE)
             break;
-        }
-        if (relax_out_of_time(s, t0)) {
-            st = RELAX_TIMEOUT;
-            break;
-        }
         r->iterations++;
         double P = -dot(n, g, v); /* power of the force F = -g */
         if (P > 0) {

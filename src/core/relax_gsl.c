@@ -67,18 +67,8 @@ static relax_status gsl_run(const gsl_multimin_fdfminimizer_type *T, const relax
         st = RELAX_NOT_FINITE;
 
     while (st == RELAX_CONTINUE) {
-        if (relax_test_force(relax_max_force(n, g), s->ftol) == RELAX_CONVERGED) {
-            st = RELAX_CONVERGED;
+        if ((st = relax_check_stop(n, g, s, r, t0)) != RELAX_CONTINUE)
             break;
-        }
-        if (r->iterations >= s->max_iter) {
-            st = RELAX_MAX_ITER;
-            break;
-        }
-        if (relax_out_of_time(s, t0)) {
-            st = RELAX_TIMEOUT;
-            break;
-        }
         int gs = gsl_multimin_fdfminimizer_iterate(m);
         r->iterations++;
         if (!relax_all_finite(n, m->f, m->gradient->data)) {

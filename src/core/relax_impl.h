@@ -37,6 +37,26 @@ static inline int relax_out_of_time(const relax_settings *s, double t0)
     return s->max_seconds > 0 && relax_now() - t0 >= s->max_seconds;
 }
 
+/* The budget every method obeys: the iteration cap, then the wall time; else RELAX_CONTINUE. */
+static inline relax_status relax_check_budget(const relax_settings *s, const relax_report *r,
+                                              double t0)
+{
+    if (r->iterations >= s->max_iter)
+        return RELAX_MAX_ITER;
+    if (relax_out_of_time(s, t0))
+        return RELAX_TIMEOUT;
+    return RELAX_CONTINUE;
+}
+
+/* The whole stop rule: converged on the max force at g, else the budget. */
+static inline relax_status relax_check_stop(int n, const double *g, const relax_settings *s,
+                                            const relax_report *r, double t0)
+{
+    if (relax_test_force(relax_max_force(n, g), s->ftol) == RELAX_CONVERGED)
+        return RELAX_CONVERGED;
+    return relax_check_budget(s, r, t0);
+}
+
 /* One counted evaluation of the objective. */
 static inline double relax_eval(const relax_problem *p, const double *x, double *g, relax_report *r)
 {

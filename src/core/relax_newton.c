@@ -14,14 +14,6 @@
 #include "chol.h"
 #include "relax_impl.h"
 
-static int all_finite(int n, const double *v)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
-}
-
 relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, double *x,
                               relax_report *r)
 {
@@ -42,21 +34,13 @@ relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, d
     relax_status st = RELAX_CONTINUE;
 
     while (st == RELAX_CONTINUE) {
-        if (!isfinite(f) || !all_finite(n, g)) {
+        if (!relax_all_finite(n, f, g)) {
             st = RELAX_NOT_FINITE;
             break;
         }
         r->max_force = relax_max_force(n, g);
-        if ((st = relax_test_force(r->max_force, s->ftol)) != RELAX_CONTINUE)
+        if ((st = relax_check_stop(n, g, s, r, t0)) != RELAX_CONTINUE)
             break;
-        if (r->iterations >= s->max_iter) {
-            st = RELAX_MAX_ITER;
-            break;
-        }
-        if (relax_out_of_time(s, t0)) {
-            st = RELAX_TIMEOUT;
-            break;
-        }
         relax_sparse H;
         if (p->hess(p->ctx, x, &H) != 0) {
             st = RELAX_NO_MEMORY;
@@ -107,7 +91,7 @@ relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, d
                 xt[i] = x[i] + t * step[i];
             ft = p->fdf(p->ctx, xt, gt);
             r->evaluations++;
-            if (!isfinite(ft) || !all_finite(n, gt))
+            if (!relax_all_finite(n, ft, gt))
                 continue;
             if (in_rounding ? relax_max_force(n, gt) < mf : ft <= f + 1e-4 * t * slope)
                 accepted = 1;
