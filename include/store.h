@@ -78,6 +78,10 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
  * store_add_campaign) and to realization indices below j->realizations. */
 int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen);
 
+/* After store_run_begin: restricts the run further to shard (0-based) of nshards, the
+ * realizations with shard_of(point hash, idx, nshards) == shard (shard.h). */
+int store_run_shard(store *s, const job *j, int shard, int nshards, char *err, size_t errlen);
+
 typedef struct {
     int64_t realization_id, point_id;
     int point_index; /* into the job's points */

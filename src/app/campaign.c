@@ -15,6 +15,7 @@
 #include "cli.h"
 #include "job.h"
 #include "realize.h"
+#include "shard.h"
 #include "store.h"
 
 #ifndef MOTORNET_VERSION
@@ -305,12 +306,14 @@ static void print_table(store *s, FILE *f)
 }
 
 static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
-                                "[--force] [--max-attempts N]";
+                                "[--force] [--max-attempts N] [--shard I/N]";
 
 int cmd_run(int argc, char **argv)
 {
     const char *db = DEFAULT_DB;
+    const char *shard_s = NULL;
     int threads = 0, quiet = 0, force = 0, max_attempts = DEFAULT_MAX_ATTEMPTS;
+    int shard = 0, nshards = 1;
     char thr_def[32];
     snprintf(thr_def, sizeof thr_def, "all cores, %d here", omp_get_num_procs());
     const opt o[] = {
@@ -320,6 +323,8 @@ int cmd_run(int argc, char **argv)
         {"--force", NULL, "off", "run a grid larger than 100000 realizations", O_FLAG, &force},
         {"--max-attempts", "N", "3", "attempts of a failing realization before it stays failed",
          O_INT, &max_attempts},
+        {"--shard", "I/N", "all", "run only shard I of N (1 <= I <= N; the store still lists "
+         "the whole grid; docs/CLUSTER.md)", O_TEXT, &shard_s},
     };
     const int n_o = (int)(sizeof o / sizeof o[0]);
     const char *pos[1];
@@ -341,6 +346,10 @@ int cmd_run(int argc, char **argv)
         threads = omp_get_num_procs();
 
     char err[1024];
+    if (shard_s && shard_parse(shard_s, &shard, &nshards, err, sizeof err)) {
+        fprintf(stderr, "motornet run: %s\n", err);
+        return 2;
+    }
     job *j = NULL;
     if (job_load(pos[0], force, &j, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
@@ -362,7 +371,8 @@ int cmd_run(int argc, char **argv)
     }
     if ((rc = store_lock(s, err, sizeof err)) || (rc = reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
         (rc = store_add_campaign(s, j, "motornet " MOTORNET_VERSION, &add, ids, err, sizeof err)) ||
-        (rc = store_run_begin(s, j, ids, err, sizeof err))) {
+        (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
+        (nshards > 1 && (rc = store_run_shard(s, j, shard, nshards, err, sizeof err)))) {
         fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
         status = rc == STORE_CONFLICT ? 2 : 1;
         goto out;
@@ -395,6 +405,9 @@ int cmd_run(int argc, char **argv)
         if (reclaimed)
             fprintf(stderr, "took back %d realizations left running by an earlier run that did "
                     "not finish them\n", reclaimed);
+        if (nshards > 1)
+            fprintf(stderr, "shard %d/%d: %lld of the %lld realizations of the grid\n",
+                    shard + 1, nshards, c.total, job_total(j));
         fprintf(stderr, "%lld done, %lld to run on %d threads\n", c.done, todo, threads);
     }
 
@@ -429,7 +442,11 @@ int cmd_run(int argc, char **argv)
                 "'failed'\"\n", c.total - c.done, max_attempts, db);
         status = 1;
     } else {
-        if (!quiet)
+        if (!quiet && nshards > 1)
+            fprintf(stderr, "shard %d/%d of campaign '%s': all its %lld realizations done "
+                    "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together)\n",
+                    shard + 1, nshards, j->name, c.total);
+        else if (!quiet)
             fprintf(stderr, "campaign '%s': all %lld realizations done\n", j->name, c.total);
         status = 0;
     }
@@ -450,37 +467,19 @@ out:
 
 /* ---------------------------------------------------------------- validate */
 
-/* A rough cost model of one realization in CPU seconds, measured with this project's default
- * relaxer: 0.15 s for a passive W = 16, n_sub = 2 network, growing as (nodes)^1.5 with
- * nodes ~ W^2 n_sub, about 15 times that with motors above the buckling load of a segment
- * (folding motors are the relaxer's hard case), and once more per ramp step. */
-static double cost_estimate(const realize_params *p)
-{
-    const double pi = 3.14159265358979323846;
-    double nodes = (double)p->net.W * p->net.W * (0.5 + 0.75 * p->net.n_sub);
-    double ref = 16.0 * 16 * (0.5 + 0.75 * 2);
-    double t = 0.15 * pow(nodes / ref, 1.5);
-    double ns = p->net.n_sub, sn = sin(pi / (2 * ns));
-    double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
-    if (p->net.rho_m > 0 && p->net.f0 > f_buckle)
-        t *= 15;
-    if (p->measure & MEASURE_RAMP)
-        t *= 1 + p->ramp_steps;
-    if (p->measure & MEASURE_NONAFFINE)
-        t *= 1.2;
-    return t;
-}
-
-static const char VALIDATE_USAGE[] = "motornet validate JOB.yaml [--force] [--threads N]";
+static const char VALIDATE_USAGE[] = "motornet validate JOB.yaml [--force] [--threads N] "
+                                     "[--shards N]";
 
 int cmd_validate(int argc, char **argv)
 {
-    int force = 0, threads = 0;
+    int force = 0, threads = 0, nshards = 0;
     char thr_def[32];
     snprintf(thr_def, sizeof thr_def, "all cores, %d here", omp_get_num_procs());
     const opt o[] = {
         {"--force", NULL, "off", "accept a grid larger than 100000 realizations", O_FLAG, &force},
         {"--threads", "N", thr_def, "threads assumed for the wall-time estimate", O_INT, &threads},
+        {"--shards", "N", "none", "also the estimated cost of each of N shards (run --shard)",
+         O_INT, &nshards},
     };
     const int n_o = (int)(sizeof o / sizeof o[0]);
     const char *pos[1];
@@ -507,7 +506,7 @@ int cmd_validate(int argc, char **argv)
     }
     double cpu = 0;
     for (int i = 0; i < j->n_points; i++)
-        cpu += cost_estimate(&j->points[i].p) * j->realizations;
+        cpu += shard_cost_estimate(&j->points[i].p) * j->realizations;
     char c1[32], c2[32];
     fmt_duration(cpu, c1, sizeof c1);
     fmt_duration(cpu / threads, c2, sizeof c2);
@@ -516,6 +515,25 @@ int cmd_validate(int argc, char **argv)
            "results give the real rate)\n",
            pos[0], j->name, (unsigned long long)j->seed, j->n_points, j->realizations,
            job_total(j), c1, c2, threads);
+    if (nshards > 0) {
+        double *cost = malloc((size_t)nshards * sizeof *cost);
+        if (!cost) {
+            job_free(j);
+            return 1;
+        }
+        double imb = shard_costs(j, nshards, cost), lo = cost[0], hi = cost[0];
+        for (int k = 0; k < nshards; k++) {
+            lo = cost[k] < lo ? cost[k] : lo;
+            hi = cost[k] > hi ? cost[k] : hi;
+        }
+        fmt_duration(lo / threads, c1, sizeof c1);
+        fmt_duration(hi / threads, c2, sizeof c2);
+        printf("%d shards: estimated %s .. %s each on %d threads; imbalance (slowest / mean) "
+               "%.3f\n", nshards, c1, c2, threads, imb);
+        for (int k = 0; k < nshards && nshards <= 64; k++)
+            printf("  shard %d/%d: %.1f CPU s\n", k + 1, nshards, cost[k]);
+        free(cost);
+    }
     job_free(j);
     return 0;
 }

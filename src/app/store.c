@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "shard.h"
 #include "store.h"
 
 struct store {
@@ -492,12 +493,15 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     s->n_run = j->n_points;
     free(pairs);
 
+    /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
+     * shard of a partitioned campaign; 1, 0 for all of them) */
     if ((rc = exec(s, "CREATE TEMP TABLE IF NOT EXISTS run_points (point_id INTEGER PRIMARY "
-                      "KEY, nreal INTEGER NOT NULL); DELETE FROM temp.run_points;",
+                      "KEY, nreal INTEGER NOT NULL, smod INTEGER NOT NULL DEFAULT 1, srem "
+                      "INTEGER NOT NULL DEFAULT 0); DELETE FROM temp.run_points;",
                    "run", err, errlen)))
         return rc;
     sqlite3_stmt *st;
-    if (sqlite3_prepare_v2(s->db, "INSERT INTO temp.run_points VALUES (?1, ?2)", -1, &st,
+    if (sqlite3_prepare_v2(s->db, "INSERT INTO temp.run_points (point_id, nreal) VALUES (?1, ?2)", -1, &st,
                            NULL) != SQLITE_OK)
         return sql_fail(s, SQLITE_ERROR, "run", err, errlen);
     exec(s, "BEGIN", "run", err, errlen);
@@ -512,6 +516,30 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     }
     sqlite3_finalize(st);
     return exec(s, "COMMIT", "run", err, errlen);
+}
+
+int store_run_shard(store *s, const job *j, int shard, int nshards, char *err, size_t errlen)
+{
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(s->db, "UPDATE temp.run_points SET smod = ?2, srem = ?3 WHERE "
+                           "point_id = ?1", -1, &st, NULL) != SQLITE_OK)
+        return sql_fail(s, SQLITE_ERROR, "shard", err, errlen);
+    int rc = exec(s, "BEGIN", "shard", err, errlen);
+    for (int i = 0; !rc && i < s->n_run; i++) {
+        /* shard_of(hash, idx, N) == shard  <=>  idx % N == (shard - offset) mod N */
+        int off = shard_offset(j->points[s->run_index[i]].hash, nshards);
+        sqlite3_reset(st);
+        sqlite3_bind_int64(st, 1, s->run_ids[i]);
+        sqlite3_bind_int(st, 2, nshards);
+        sqlite3_bind_int(st, 3, ((shard - off) % nshards + nshards) % nshards);
+        if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
+            sqlite3_finalize(st);
+            return sql_fail(s, rc, "shard", err, errlen);
+        }
+        rc = 0;
+    }
+    sqlite3_finalize(st);
+    return rc ? rc : exec(s, "COMMIT", "shard", err, errlen);
 }
 
 static int run_index_of(const store *s, int64_t point_id)
@@ -534,7 +562,8 @@ static int run_index_of(const store *s, int64_t point_id)
 #define CLAIM_SQL(cond)                                                                       \
     "UPDATE realizations SET status = 'running', attempts = attempts + 1, runner = ?1, "     \
     "started = " NOW " WHERE id = (SELECT r.id FROM realizations r JOIN temp.run_points t "  \
-    "ON t.point_id = r.point_id WHERE " cond " AND r.idx < t.nreal ORDER BY r.idx, "        \
+    "ON t.point_id = r.point_id WHERE " cond " AND r.idx < t.nreal AND r.idx % t.smod = "  \
+    "t.srem ORDER BY r.idx, "                                                               \
     "r.point_id LIMIT 1) RETURNING id, point_id, idx, seed, attempts"
 
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
@@ -713,7 +742,8 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
                            "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
                            "total(r.status = 'pending'), total(r.status = 'running'), "
                            "total(r.status = 'failed' AND r.attempts >= ?1) FROM temp.run_points "
-                           "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal",
+                           "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
+                           "AND r.idx % t.smod = t.srem",
                            -1, &st, NULL) != SQLITE_OK)
         return sql_fail(s, SQLITE_ERROR, "count", err, errlen);
     sqlite3_bind_int(st, 1, max_attempts);

@@ -1,0 +1,43 @@
+/* shard.h - the partition of a campaign's (point, realization) list into N shards, for running
+ * one campaign as N independent processes (a SLURM job array: docs/CLUSTER.md), and the cost
+ * model of one realization that `validate` uses to estimate a campaign and its shards.
+ *
+ * The partition is a stripe with a hashed offset: realization idx of the point with hash H is
+ * in shard (offset(H, N) + idx) mod N, offset(H, N) = splitmix64(H) mod N (H the point's
+ * 64-bit hash, as parsed from its 16 hex digits). It depends on nothing but the point's
+ * canonical hash, the index and N, so adding an axis value, a point or realizations never
+ * moves a realization already assigned; and the realizations of every point are dealt round
+ * the shards, so each shard gets floor(R/N) or ceil(R/N) realizations of every point: the same
+ * mix of cheap and expensive points whatever the cost model says. Shards are 0-based here;
+ * the command line counts them from 1. No globals, no I/O. */
+#ifndef MOTORNET_SHARD_H
+#define MOTORNET_SHARD_H
+
+#include "job.h"
+#include "realize.h"
+
+#define SHARD_MAX 100000 /* the largest N accepted */
+
+/* The shard offset of a point (0 .. nshards - 1) from its hash (16 hex digits). */
+int shard_offset(const char *hash, int nshards);
+
+/* The shard (0 .. nshards - 1) of realization idx of the point with that hash. */
+static inline int shard_of(const char *hash, int idx, int nshards)
+{
+    return (int)(((long long)shard_offset(hash, nshards) + idx) % nshards);
+}
+
+/* Parses "I/N" (1 <= I <= N <= SHARD_MAX, 1-based) into *shard (0-based) and *nshards.
+ * Returns 0, or -1 with a message in err. */
+int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t errlen);
+
+/* A rough cost model of one realization in CPU seconds (measured with the default relaxer:
+ * 0.15 s for a passive W = 16, n_sub = 2 network, growing as nodes^1.5, x15 with motors above
+ * the buckling load of a segment, x(1 + steps) with a ramp, x1.2 with the non-affinity). */
+double shard_cost_estimate(const realize_params *p);
+
+/* Estimated CPU seconds of each of nshards shards of j into cost[0 .. nshards - 1]; returns
+ * max / mean (1 is perfect balance; 0 for an empty grid). */
+double shard_costs(const job *j, int nshards, double *cost);
+
+#endif
