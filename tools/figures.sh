@@ -1,0 +1,54 @@
+#!/bin/sh
+# figures.sh - `make figures`: the paper's figure campaigns (jobs/fig*.yaml) into one store,
+# the Fig. 7 pictures with `motornet draw --field` on realization 0's network, then the plots
+# (tools/plot_figures.py) into PNG + SVG. Resumable: rerun after an interruption and only the
+# missing realizations run. docs/REPRODUCTION.md reads its numbers from the same store.
+#   sh tools/figures.sh            full size (W = 32; about 0.9 CPU hours here)
+#   SCALE=ci sh tools/figures.sh   the *_ci companions (W = 16, seconds)
+# Environment: MOTORNET (build/motornet), DB (out/figures.db or out/figures_ci.db), OUT
+# (out/figures or out/figures_ci), THREADS (all cores), PYTHON (/usr/bin/python3).
+set -eu
+M=${MOTORNET:-build/motornet}
+PY=${PYTHON:-/usr/bin/python3}
+SCALE=${SCALE:-full}
+case $SCALE in
+full) suffix= ; ci= ; W=32 ;;
+ci) suffix=_ci ; ci=--ci ; W=16 ;;
+*) echo "figures.sh: SCALE must be full or ci (got '$SCALE')" >&2; exit 2 ;;
+esac
+DB=${DB:-out/figures$suffix.db}
+OUT=${OUT:-out/figures$suffix}
+threads=${THREADS:+--threads $THREADS}
+mkdir -p "$(dirname "$DB")" "$OUT"
+
+# The passive ramps first (Figs. 5 and 6 take their passive sigma_c from them), the n_sub and
+# perturbation checks last.
+jobs="fig7_nonaffine fig2_passive_kappa fig3_passive_length fig4_motor_density
+      fig5_motor_kappa fig6_motor_length"
+[ "$SCALE" = full ] && jobs="$jobs fig4_perturb_check fig4_nsub"
+for j in $jobs; do
+    f=jobs/$j$suffix.yaml
+    echo "figures.sh: $f"
+    # shellcheck disable=SC2086
+    "$M" run "$f" --db "$DB" $threads --quiet
+done
+
+# Fig. 7: the field of realization 0's network, passive and with dipole motors above threshold
+seed=$(sqlite3 "$DB" "SELECT r.seed FROM realizations r JOIN points p ON p.id = r.point_id
+    JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig7_nonaffine$suffix' AND r.idx = 0
+    LIMIT 1")
+seed=$("$PY" -c 'import sys; print(int(sys.argv[1]) % 2**64)' "${seed:-1}")
+f0=$(sqlite3 "$DB" "SELECT max(f0) FROM points p JOIN campaigns c ON c.id = p.campaign_id
+    WHERE c.name = 'fig7_nonaffine$suffix'")
+"$M" draw --W $W --seed "$seed" --ftol 1e-6 --field --out "$OUT/fig7a_passive.svg" \
+    --xyz "$OUT/fig7a_passive.xyz" >"$OUT/fig7a_passive.json"
+"$M" draw --W $W --seed "$seed" --rho-m 0.061 --f0 "$f0" --ftol 1e-6 --field \
+    --out "$OUT/fig7b_motors.svg" --xyz "$OUT/fig7b_motors.xyz" >"$OUT/fig7b_motors.json"
+# Fig. 1: the network with its motors
+"$M" draw --W $W --seed "$seed" --rho-m 0.061 --f0 "$f0" --ftol 1e-6 \
+    --out "$OUT/fig1_network.svg" >"$OUT/fig1_network.json"
+
+# shellcheck disable=SC2086
+"$PY" tools/plot_figures.py --db "$DB" --out "$OUT" $ci --dump \
+    --field "$OUT/fig7a_passive.xyz" "$OUT/fig7b_motors.xyz"
+echo "figures.sh: figures in $OUT, data in $DB"
