@@ -14,6 +14,7 @@ static const struct {
     {"run", cmd_run, "run a campaign (a YAML job grid) into the SQLite store; resumable"},
     {"validate", cmd_validate, "check a job file, print its grid size and estimated cost"},
     {"status", cmd_status, "progress of the campaigns in a store"},
+    {"merge", cmd_merge, "merge shard databases (run --shard I/N) into one store"},
 };
 
 static void usage(FILE *f)
