@@ -48,7 +48,7 @@ all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
-       libcmocka-dev lammps python3 python3-matplotlib
+       libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind
 deps:
 	@missing=$$(for p in $(DEPS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
@@ -80,3 +80,32 @@ clean:
 
 format:
 	clang-format -i src/*/*.c include/*.h tests/*.c
+
+# ---- Hardening (issue 7, docs/RELIABILITY.md): libFuzzer targets, valgrind, crash torture.
+# The fuzz targets and the code they reach are built with clang (libFuzzer + ASan + UBSan)
+# into build/fuzz/; campaign.c (OpenMP) is not needed by either target.
+FUZZ_CC      = clang
+FUZZ_SAN     = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FUZZ_SECONDS ?= 60
+FUZZ_SRC     = $(CORE_SRC) $(filter-out src/app/campaign.c,$(APP_SRC))
+FUZZ_TARGETS = build/fuzz/fuzz_job build/fuzz/fuzz_realize_args
+.PHONY: fuzz fuzz-build fuzz-regress check-valgrind torture
+build/fuzz/obj/%.o: src/%.c $(wildcard include/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
+build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC))
+	ar rcs $@ $^
+build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c build/fuzz/libfuzzed.a
+	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer $(INCS) $< build/fuzz/libfuzzed.a $(LIBS) -o $@
+fuzz-build: $(FUZZ_TARGETS)
+# Each target FUZZ_SECONDS seconds from its seed corpus (new inputs go to build/fuzz/corpus_*;
+# a crash leaves build/fuzz/crash-* and fails the target: add it to tests/fuzz/regress/).
+fuzz: deps $(FUZZ_TARGETS)
+	@sh tests/fuzz/run.sh $(FUZZ_SECONDS)
+# The regression inputs once each through both targets (also part of make check).
+fuzz-regress: $(FUZZ_TARGETS)
+	@sh tests/fuzz/run.sh regress
+check-valgrind: deps build/motornet
+	@MOTORNET=build/motornet sh tests/valgrind.sh
+torture: deps build/motornet
+	@MOTORNET=build/motornet sh tests/torture.sh $(or $(KILLS),300)

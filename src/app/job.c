@@ -404,7 +404,7 @@ static const char *const axis_names[] = {"W", "Q", "kappa", "rho_M", "f0", "moto
 static const char *const motor_names[] = {"dipole", "restlength", NULL};
 
 typedef struct {
-    int n;
+    int n, cap;
     double *v;
     yaml_node_t **at; /* the node each value came from (a range's node for generated values) */
     yaml_node_t *node, *keynode; /* NULL when the axis is defaulted */
@@ -449,14 +449,18 @@ static int check_axis_value(ctx *c, int a, double v, yaml_node_t *at)
 
 static int axis_push(axis *ax, double v, yaml_node_t *at)
 {
-    double *nv = realloc(ax->v, (size_t)(ax->n + 1) * sizeof *nv);
-    if (!nv)
-        return -1;
-    ax->v = nv;
-    yaml_node_t **na = realloc(ax->at, (size_t)(ax->n + 1) * sizeof *na);
-    if (!na)
-        return -1;
-    ax->at = na;
+    if (ax->n == ax->cap) { /* doubling: a 10^6-value range is not 10^6 reallocs */
+        int cap = ax->cap ? 2 * ax->cap : 8;
+        double *nv = realloc(ax->v, (size_t)cap * sizeof *nv);
+        if (!nv)
+            return -1;
+        ax->v = nv;
+        yaml_node_t **na = realloc(ax->at, (size_t)cap * sizeof *na);
+        if (!na)
+            return -1;
+        ax->at = na;
+        ax->cap = cap;
+    }
     ax->v[ax->n] = v;
     ax->at[ax->n] = at;
     ax->n++;
@@ -558,6 +562,51 @@ static int axis_range(ctx *c, int a, axis *ax, yaml_node_t *map)
     return 0;
 }
 
+/* The first row (of n rows of w doubles) equal to an earlier one: sets *second to the
+ * smallest such index and *first to the earliest row it repeats. Returns 1 if found, 0 if all
+ * rows differ, -1 on allocation failure. O(n log n): a pairwise check would hang on a long
+ * axis or zip group (two zipped 10^6-value ranges). */
+typedef struct {
+    const double *row;
+    int w, idx;
+} row_ref;
+
+static int row_diff(const row_ref *x, const row_ref *y)
+{
+    for (int k = 0; k < x->w; k++)
+        if (x->row[k] != y->row[k])
+            return x->row[k] < y->row[k] ? -1 : 1;
+    return 0;
+}
+
+static int row_cmp(const void *a, const void *b)
+{
+    const row_ref *x = a, *y = b;
+    int d = row_diff(x, y);
+    return d ? d : (x->idx > y->idx) - (x->idx < y->idx);
+}
+
+static int first_repeat(const double *rows, int n, int w, int *first, int *second)
+{
+    row_ref *r = malloc((size_t)(n > 0 ? n : 1) * sizeof *r);
+    if (!r)
+        return -1;
+    for (int i = 0; i < n; i++)
+        r[i] = (row_ref){rows + (size_t)i * (size_t)w, w, i};
+    qsort(r, (size_t)n, sizeof *r, row_cmp);
+    int found = 0;
+    for (int i = 0; i < n;) {
+        int e = i + 1;
+        while (e < n && row_diff(&r[e], &r[i]) == 0)
+            e++;
+        if (e - i > 1 && (!found || r[i + 1].idx < *second))
+            *first = r[i].idx, *second = r[i + 1].idx, found = 1;
+        i = e;
+    }
+    free(r);
+    return found;
+}
+
 static int axis_parse(ctx *c, int a, axis *ax, yaml_node_t *n)
 {
     const char *key = axis_def[a].key;
@@ -571,20 +620,26 @@ static int axis_parse(ctx *c, int a, axis *ax, yaml_node_t *n)
     }
     if (n->data.sequence.items.start == n->data.sequence.items.top)
         return FAIL(c, n, "%s: empty axis (give at least one value)", key);
-    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+    /* the values in order up to the first bad one; then a repeat before it is reported
+     * instead, as if each value had been checked against the earlier ones */
+    int bad = 0;
+    for (yaml_node_item_t *it = n->data.sequence.items.start;
+         !bad && it < n->data.sequence.items.top; it++) {
         yaml_node_t *e = node(c, *it);
         if (e->type != YAML_SCALAR_NODE)
-            return FAIL(c, e, "%s: a list of values cannot contain %s", key, kind_name(e));
-        if (axis_scalar(c, a, e, &v))
-            return -1;
-        for (int j = 0; j < ax->n; j++)
-            if (ax->v[j] == v)
-                return FAIL(c, e, "%s: the value %s appears twice (first at line %d)", key,
-                            stext(e), (int)ax->at[j]->start_mark.line + 1);
-        if (axis_push(ax, v, e))
+            bad = FAIL(c, e, "%s: a list of values cannot contain %s", key, kind_name(e));
+        else if (axis_scalar(c, a, e, &v))
+            bad = -1;
+        else if (axis_push(ax, v, e))
             return FAIL(c, e, "out of memory");
     }
-    return 0;
+    int j, i, rep = first_repeat(ax->v, ax->n, 1, &j, &i);
+    if (rep < 0)
+        return FAIL(c, n, "out of memory");
+    if (rep)
+        return FAIL(c, ax->at[i], "%s: the value %s appears twice (first at line %d)", key,
+                    stext(ax->at[i]), (int)ax->at[j]->start_mark.line + 1);
+    return bad;
 }
 
 /* ---------------------------------------------------------------- settings */
@@ -757,15 +812,20 @@ static int parse_zip(ctx *c, yaml_node_t *n, axis *ax, int *n_groups)
         if (members < 2)
             return FAIL(c, grp, "zip: a group needs at least two axes");
         /* zipped tuples must be distinct, or the grid would hold a point twice */
-        for (int i = 0; i < ax[first].n; i++)
-            for (int j = 0; j < i; j++) {
-                int same = 1;
-                for (int a = 0; a < N_AX; a++)
-                    if (ax[a].group == g && ax[a].v[i] != ax[a].v[j])
-                        same = 0;
-                if (same)
-                    return FAIL(c, grp, "zip: entries %d and %d of this group are the same point", j + 1, i + 1);
-            }
+        int nv = ax[first].n, i, j;
+        double *rows = malloc((size_t)nv * (size_t)members * sizeof *rows);
+        if (!rows)
+            return FAIL(c, grp, "out of memory");
+        for (int r = 0; r < nv; r++)
+            for (int a = 0, m = 0; a < N_AX; a++)
+                if (ax[a].group == g)
+                    rows[(size_t)r * (size_t)members + (size_t)m++] = ax[a].v[r];
+        int rep = first_repeat(rows, nv, members, &j, &i);
+        free(rows);
+        if (rep < 0)
+            return FAIL(c, grp, "out of memory");
+        if (rep)
+            return FAIL(c, grp, "zip: entries %d and %d of this group are the same point", j + 1, i + 1);
     }
     *n_groups = g;
     return 0;

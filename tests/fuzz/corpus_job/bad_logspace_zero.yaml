@@ -1,0 +1,1 @@
+kappa: {logspace: [0, 1e-1, 5]}

@@ -1,0 +1,2 @@
+kappa: 1e-3
+realizations: -3

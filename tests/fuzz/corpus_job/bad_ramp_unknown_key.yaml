@@ -1,0 +1,3 @@
+ramp:
+  min: 0.01
+  stesp: 10

@@ -1,0 +1,3 @@
+# typo in a key
+W: 16
+kapa: 1e-3

@@ -1,0 +1,2 @@
+W: 16
+temperature: 300

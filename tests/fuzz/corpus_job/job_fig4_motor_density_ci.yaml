@@ -1,0 +1,13 @@
+# fig4_motor_density_ci.yaml - fig4_motor_density.yaml small enough for make check: f0 below
+# (0.003) and above (0.03) the dipole threshold ~8 kappa, two densities, both models.
+name: fig4_motor_density_ci
+W: 16
+Q: 0.25
+kappa: 1e-3
+rho_M: [0.03, 0.061]
+f0: [0.003, 0.03]
+motor: [dipole, restlength]
+realizations: 1
+seed: 1
+measure: [linear]
+preset: fast

@@ -1,0 +1,14 @@
+# quick.yaml - the default campaign of `make run`: motor stiffening of a floppy network.
+# W = 16, Q = 0.25, kappa = 1e-3 (bending dominated), rho_M = 0.061 motors per unit area, and
+# f0 across the dipole threshold near the buckling load of a segment, 8 kappa = 0.008: G/G0
+# stays at 1 below it and rises above it. f0 = 0 is the passive network itself.
+# About a minute on 2 cores. docs/CAMPAIGNS.md explains every key.
+name: quick
+W: 16
+Q: 0.25
+kappa: 1e-3
+rho_M: 0.061
+f0: [0, 0.004, 0.008, 0.012, 0.016, 0.02, 0.03]
+realizations: 8
+seed: 1
+measure: [linear]
