@@ -62,7 +62,8 @@ measure: [linear, nonaffine]
 # sigma_c_factor * G0 (> 1).
 ramp: {min: 0.001, max: 1.0, steps: 20, spacing: log, sigma_c_factor: 2}
 
-# Relaxer settings: a preset (fast: ftol 1e-6; accurate: ftol 1e-10, the default), then any
+# Relaxer settings: a preset (fast: ftol 1e-8, 1000 iterations, no G_fd; accurate: ftol 1e-10,
+# 2000 iterations, G_fd; see docs/ACCURACY.md), then any
 # of the explicit settings below on top of it, whatever the order of the two keys.
 preset: accurate
 relax:

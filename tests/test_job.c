@@ -124,7 +124,8 @@ static void test_settings(void **state)
     job_free(j);
     j = load("relax: {method: cg}\npreset: fast\n");
     p = &j->points[0].p;
-    assert_true(p->ftol == 1e-6); /* the preset, whatever the key order */
+    /* the preset (docs/ACCURACY.md), whatever the key order, then relax on top of it */
+    assert_true(p->ftol == 1e-8 && p->max_iter == 1000 && p->fd_dgamma == 0);
     assert_string_equal(p->method, "cg");
     job_free(j);
 }

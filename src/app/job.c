@@ -729,8 +729,7 @@ static int apply_preset(ctx *c, yaml_node_t *n, realize_params *p)
     int i;
     if (get_choice(c, n, "preset", presets, &i))
         return -1;
-    /* fast: a quick look with looser forces; accurate: the default tolerance */
-    p->ftol = i == 0 ? 1e-6 : 1e-10;
+    realize_params_preset(p, presets[i]); /* the values live with the pipeline */
     return 0;
 }
 

@@ -31,6 +31,18 @@ void realize_params_default(realize_params *p)
     p->fd_dgamma = 1e-4;
 }
 
+int realize_params_preset(realize_params *p, const char *name)
+{
+    int fast = !strcmp(name, "fast");
+    if (!fast && strcmp(name, "accurate"))
+        return -1;
+    snprintf(p->method, sizeof p->method, "%s", "newton");
+    p->ftol = fast ? 1e-8 : 1e-10;
+    p->max_iter = fast ? 1000 : 2000;
+    p->fd_dgamma = fast ? 0 : 1e-4;
+    return 0;
+}
+
 static double now_seconds(void)
 {
     struct timespec ts;
