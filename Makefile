@@ -109,3 +109,17 @@ check-valgrind: deps build/motornet
 	@MOTORNET=build/motornet sh tests/valgrind.sh
 torture: deps build/motornet
 	@MOTORNET=build/motornet sh tests/torture.sh $(or $(KILLS),300)
+
+# ---- A campaign on a real SLURM (issue 6, docs/CLUSTER.md): a one-node cluster on this machine
+# (munged, slurmctld, slurmd as root), 4 shards submitted, cancelled, resubmitted, merged and
+# compared with the single-machine run; stops the daemons it started. About 30 s.
+SLURM_DEPS = slurm-wlm munge
+.PHONY: check-slurm
+check-slurm: deps build/motornet
+	@missing=$$(for p in $(SLURM_DEPS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	@MOTORNET=build/motornet sh tests/slurm/check_slurm.sh

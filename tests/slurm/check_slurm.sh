@@ -1,0 +1,114 @@
+#!/bin/sh
+# check_slurm.sh - a campaign on a real SLURM (`make check-slurm`): a one-node cluster on this
+# machine (tests/slurm/setup.sh), a small campaign submitted with tools/slurm/submit.sh as an
+# array of 4 tasks, cancelled (scancel: SIGTERM, each task copies its shard back) once some
+# shard has been copied back, resubmitted into the same directory (every task resumes from
+# its copied-back shard), waited for, merged, and compared with the single-machine run of the
+# same job: identical results. Stops the daemons it started. Run from the repository root as
+# root, with $MOTORNET the binary under test (default build/motornet).
+set -u
+MOTORNET=${MOTORNET:-build/motornet}
+case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
+export MOTORNET=$M
+T=$(mktemp -d /tmp/motornet_check_slurm.XXXXXX)
+export MOTORNET_SLURM_DIR=$T/slurm SLURM_CONF=$T/slurm/slurm.conf
+t0=$(date +%s)
+fails=0
+ok() { echo "ok   $*"; }
+bad() { echo "FAIL $*"; fails=$((fails + 1)); }
+q() { sqlite3 "$1" "$2"; }
+cleanup() {
+    [ -n "${jobs_all:-}" ] && scancel $jobs_all 2>/dev/null
+    sh tests/slurm/setup.sh stop
+    if [ $fails -eq 0 ]; then rm -rf "$T"; else echo "kept $T for a look"; fi
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+sh tests/slurm/setup.sh start || { bad "the cluster did not start"; exit 1; }
+ok "one-node cluster: $(sinfo -h -o '%P %D node(s) %c CPUs %T')"
+
+cat >"$T/job.yaml" <<'YAML'
+name: slurm_check
+W: 10
+kappa: [1e-3, 1e-2]
+rho_M: [0, 0.1]
+f0: 0.01
+realizations: 8
+seed: 11
+measure: [linear, ramp]
+ramp: {min: 0.01, max: 0.2, steps: 2}
+YAML
+N=32
+
+dump() {
+    sqlite3 "$1" "SELECT p.hash, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
+        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
+        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
+        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors, s.n_filaments,
+        s.maxwell, s.evaluations,
+        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma,
+                c.K, c.energy, c.bend_fraction), ';') FROM curves c WHERE c.realization_id = r.id)
+        FROM realizations r JOIN points p ON p.id = r.point_id
+        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
+}
+done_in() { # the done realizations in the copied-back shards
+    n=0
+    for f in "$T"/camp/shard_*.db; do
+        [ -f "$f" ] && n=$((n + $(q "$f" "SELECT count(*) FROM realizations WHERE status = 'done'")))
+    done
+    echo $n
+}
+wait_queue() { # job id, seconds: until no task of it is left in the queue
+    i=0
+    while [ -n "$(squeue -h -j "$1" -o %i 2>/dev/null)" ]; do
+        i=$((i + 1)); [ $i -lt $(($2 * 2)) ] || return 1; sleep 0.5
+    done
+}
+
+# the single-machine reference, run while the cluster is idle
+"$M" run "$T/job.yaml" --db "$T/ref.db" --threads 2 --quiet || bad "reference run"
+dump "$T/ref.db" >"$T/ref.txt"
+ok "single-machine run: $(q "$T/ref.db" "SELECT count(*) FROM results") results in $(($(date +%s) - t0)) s"
+
+# 1. submit, let some shard be copied back, then cancel
+export MOTORNET_COPY_INTERVAL=1 # the tasks see the submitter's environment
+out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 10) || bad "submit: $out"
+id1=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
+jobs_all=$id1
+[ -n "$id1" ] && ok "submitted array job $id1" || { bad "no job id in: $out"; exit 1; }
+[ "$(squeue -h -r -j "$id1" -o %i | wc -l)" = 4 ] && ok "4 array tasks in the queue" || bad "tasks: $(squeue -h -r -j "$id1" -o %i | tr '\n' ' ')"
+i=0
+while [ "$(done_in)" -lt 2 ] && [ $i -lt 240 ]; do sleep 0.25; i=$((i + 1)); done
+scancel "$id1"
+wait_queue "$id1" 60 || bad "job $id1 still queued 60 s after scancel"
+d1=$(done_in)
+[ "$d1" -ge 2 ] && [ "$d1" -lt $N ] && ok "cancelled with $d1 of $N done in the copied-back shards" ||
+    bad "cancel: $d1 of $N done"
+grep -q "SIGTERM" "$T"/camp/logs/shard_*.out && ok "a task took the SIGTERM and copied its shard back" || bad "no SIGTERM in the logs"
+
+# 2. resubmit into the same directory: every task resumes its shard
+out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 10) || bad "resubmit: $out"
+id2=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
+jobs_all="$id1 $id2"
+wait_queue "$id2" 240 || bad "job $id2 not finished after 240 s"
+resumed=$(grep -l "resuming from" "$T"/camp/logs/shard_*.out | wc -l)
+[ "$resumed" -ge 1 ] && ok "$resumed tasks resumed from their copied-back shard" || bad "no task resumed"
+# what the second run found done (motornet run: "D done, R to run") is what the first copied back
+# (the last such line of each task's log)
+d2=$(awk '/ done, [0-9]+ to run on /{ last[FILENAME] = $1 } END { for (f in last) n += last[f]; print n + 0 }' "$T"/camp/logs/shard_*.out)
+[ "$d2" -ge "$d1" ] && ok "the resubmitted tasks started with $d2 done (>= $d1 copied back): nothing done ran again" ||
+    bad "the resubmitted tasks started with $d2 done, $d1 were copied back"
+[ "$(done_in)" = $N ] && ok "all $N done in the 4 shard files" || bad "$(done_in) of $N done"
+ls "$T"/camp/shard_*.db.part.* >/dev/null 2>&1 && bad "partial copies left" || ok "no partial copies left"
+
+# 3. merge and compare with the single-machine run
+"$M" merge "$T/camp/campaign.db" "$T"/camp/shard_*.db 2>"$T/merge.err" || { bad "merge"; cat "$T/merge.err"; }
+dump "$T/camp/campaign.db" >"$T/merged.txt"
+cmp -s "$T/ref.txt" "$T/merged.txt" && ok "merged results identical to the single-machine run ($N realizations, $(q "$T/camp/campaign.db" "SELECT count(*) FROM curves") curve rows)" ||
+    { bad "merged results differ"; diff "$T/ref.txt" "$T/merged.txt" | head -5; }
+max_att=$(q "$T/camp/campaign.db" "SELECT max(attempts) FROM realizations")
+echo "     most attempts of one realization: $max_att (2 = in progress at the cancel)"
+echo "check_slurm: $(($(date +%s) - t0)) s"
+echo "$fails failed"
+[ $fails -eq 0 ]
