@@ -147,6 +147,43 @@ static void test_cover_store(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A shard's claims start at the previous claim's idx (store.c's claim floor); a row given back
+ * below it is still claimed again, first. */
+static void test_claim_floor(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/motornet_test_shard_XXXXXX", path[128], err[512];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/f.db", dir);
+    job *j = load("W: 8\nkappa: [1e-3, 1e-2, 1e-1]\nrealizations: 12\n");
+    store *s = NULL;
+    assert_int_equal(store_open(path, STORE_READWRITE, &s, err, sizeof err), 0);
+    int64_t ids[3];
+    store_added a;
+    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_shard(s, j, 1, 3, err, sizeof err), 0);
+    store_task t[12], u;
+    for (int k = 0; k < 12; k++) {
+        assert_int_equal(store_claim(s, 3, "test", &t[k], err, sizeof err), 1);
+        if (k)
+            assert_true(t[k].idx >= t[k - 1].idx);
+    }
+    assert_int_equal(store_claim(s, 3, "test", &u, err, sizeof err), 0);
+    assert_int_equal(store_release(s, &t[0], err, sizeof err), 0);
+    assert_int_equal(store_release(s, &t[5], err, sizeof err), 0);
+    assert_int_equal(store_claim(s, 3, "test", &u, err, sizeof err), 1);
+    assert_int_equal(u.realization_id, t[0].realization_id);
+    assert_int_equal(store_claim(s, 3, "test", &u, err, sizeof err), 1);
+    assert_int_equal(u.realization_id, t[5].realization_id);
+    assert_int_equal(store_claim(s, 3, "test", &u, err, sizeof err), 0);
+    store_close(s);
+    job_free(j);
+    char cmd[160];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* Finds the point of b with a's hash (-1 if none). */
 static int find_point(const job *b, const char *hash)
 {
@@ -259,6 +296,7 @@ int main(void)
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_cover_function),
         cmocka_unit_test(test_cover_store),
+        cmocka_unit_test(test_claim_floor),
         cmocka_unit_test(test_stable),
         cmocka_unit_test(test_balance),
     };

@@ -26,6 +26,7 @@ struct store {
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
         *set_released;
     double last_sync; /* monotonic time of the last commit synced to disk */
+    int claim_floor;  /* idx of the last pending claim: no pending row of the run lies below */
 };
 
 /* Results commit with synchronous = NORMAL (durable against any crash of the process, no
@@ -491,6 +492,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     for (int i = 0; i < j->n_points; i++)
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
     s->n_run = j->n_points;
+    s->claim_floor = 0;
     free(pairs);
 
     /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
@@ -558,7 +560,10 @@ static int run_index_of(const store *s, int64_t point_id)
 }
 
 /* Both claims walk the status index in (idx, point) order and stop at the first row of the
- * run, so a claim costs the same at 100 or 100,000 rows. */
+ * run, so a claim costs the same at 100 or 100,000 rows. The pending claim starts at the idx
+ * of the previous one (claims go in that order, so none of the run's pending rows lies below
+ * it): without that floor a shard's claims would walk past every pending row of the other
+ * shards (54 ms per claim late in a 25,000-realization shard of 100,000). */
 #define CLAIM_SQL(cond)                                                                       \
     "UPDATE realizations SET status = 'running', attempts = attempts + 1, runner = ?1, "     \
     "started = " NOW " WHERE id = (SELECT r.id FROM realizations r JOIN temp.run_points t "  \
@@ -573,13 +578,15 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
         sqlite3_stmt **st = pass ? &s->claim_failed : &s->claim_pending;
         int rc = prep(s, st,
                       pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2")
-                           : CLAIM_SQL("r.status = 'pending'"),
+                           : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
                       err, errlen);
         if (rc)
             return rc;
         bind_text(*st, 1, runner);
         if (pass)
             sqlite3_bind_int(*st, 2, max_attempts);
+        else
+            sqlite3_bind_int(*st, 3, s->claim_floor);
         rc = sqlite3_step(*st);
         if (rc == SQLITE_ROW) {
             t->realization_id = sqlite3_column_int64(*st, 0);
@@ -588,6 +595,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
             t->seed = (uint64_t)sqlite3_column_int64(*st, 3);
             t->attempts = sqlite3_column_int(*st, 4);
             t->point_index = run_index_of(s, t->point_id);
+            if (!pass)
+                s->claim_floor = t->idx;
             rc = sqlite3_step(*st);
             sqlite3_reset(*st);
             if (rc != SQLITE_DONE)
@@ -602,6 +611,10 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
         sqlite3_reset(*st);
         if (rc != SQLITE_DONE)
             return sql_fail(s, rc, "claim", err, errlen);
+        if (!pass && s->claim_floor > 0) { /* a row given back below the floor: look again */
+            s->claim_floor = 0;
+            pass--;
+        }
     }
     return 0;
 }
