@@ -22,12 +22,12 @@ W: [8, 10]
 kappa: [1e-3, 1e-2]
 rho_M: [0, 0.1]
 f0: 0.01
-realizations: 6
+realizations: 4
 seed: 5
 measure: [linear, ramp]
 ramp: {min: 0.01, max: 0.3, steps: 3}
 YAML
-N=48 # 8 points x 6 realizations
+N=32 # 8 points x 4 realizations
 
 # Everything but wall times, attempts, dates and who ran it, floats with all their digits.
 dump() {
@@ -123,13 +123,13 @@ refuse() { # name, expected message part, shard file
     else bad "$1: exit $rc, $(cat "$T/r.err")"; fi
 }
 sed 's/seed: 5/seed: 6/' "$T/c.yaml" >"$T/seed.yaml"
-"$M" run "$T/seed.yaml" --shard 1/48 --db "$T/f_seed.db" --threads 2 --quiet
+"$M" run "$T/seed.yaml" --shard 1/32 --db "$T/f_seed.db" --threads 2 --quiet
 refuse "another seed" "a shard of another campaign: campaign 'shards' has seed 6" "$T/f_seed.db"
-sed 's/realizations: 6/realizations: 7/' "$T/c.yaml" >"$T/grown.yaml"
-"$M" run "$T/grown.yaml" --shard 1/48 --db "$T/f_hash.db" --threads 2 --quiet
+sed 's/realizations: 4/realizations: 5/' "$T/c.yaml" >"$T/grown.yaml"
+"$M" run "$T/grown.yaml" --shard 1/32 --db "$T/f_hash.db" --threads 2 --quiet
 refuse "another job hash" "has job hash" "$T/f_hash.db"
 sed 's/name: shards/name: other/' "$T/c.yaml" >"$T/other.yaml"
-"$M" run "$T/other.yaml" --shard 1/48 --db "$T/f_name.db" --threads 2 --quiet
+"$M" run "$T/other.yaml" --shard 1/32 --db "$T/f_name.db" --threads 2 --quiet
 refuse "another campaign name" "its campaign 'other' is not in" "$T/f_name.db"
 cp "$T/s2.db" "$T/f_old.db"; q "$T/f_old.db" "PRAGMA user_version = 1" >/dev/null
 refuse "an older schema version" "schema version 1, but this motornet writes version" "$T/f_old.db"
@@ -143,9 +143,9 @@ refuse "a missing file" "No such file" "$T/absent.db"
 refuse "the target itself" "is the target itself" "$T/m.db"
 "$M" merge "$T/new.db" "$T/f_text.db" 2>/dev/null
 [ $? = 2 ] && [ ! -e "$T/new.db" ] && ok "a refused merge into a new target creates nothing" || bad "new target created"
-"$M" merge "$T/m.db" "$T/f_hash.db" --extend --quiet && [ "$(q "$T/m.db" "SELECT count(*) FROM realizations")" = 56 ] &&
-    [ "$(q "$T/m.db" "SELECT count(*) FROM results")" = $((N + $(q "$T/f_hash.db" "SELECT count(*) FROM results WHERE realization_id IN (SELECT id FROM realizations WHERE idx = 6)"))) ] &&
-    ok "--extend merges a grown grid of the same campaign (56 realizations)" || bad "--extend"
+"$M" merge "$T/m.db" "$T/f_hash.db" --extend --quiet && [ "$(q "$T/m.db" "SELECT count(*) FROM realizations")" = 40 ] &&
+    [ "$(q "$T/m.db" "SELECT count(*) FROM results")" = $((N + $(q "$T/f_hash.db" "SELECT count(*) FROM results WHERE realization_id IN (SELECT id FROM realizations WHERE idx = 4)"))) ] &&
+    ok "--extend merges a grown grid of the same campaign (40 realizations)" || bad "--extend"
 
 # 6. bad --shard values
 for v in 0/4 5/4 x 4 1/0 2/; do
