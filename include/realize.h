@@ -31,8 +31,8 @@ typedef struct {
 void realize_params_default(realize_params *p);
 
 /* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (newton,
- * ftol 1e-8, 1000 iterations, no G_fd) or "accurate" (newton, ftol 1e-10, 2000 iterations,
- * G_fd at dgamma 1e-4: the defaults). Returns 0, or -1 for an unknown name. */
+ * ftol 1e-8, no G_fd) or "accurate" (newton, ftol 1e-10, G_fd at dgamma 1e-4), both with the
+ * method's own iteration cap. Returns 0, or -1 for an unknown name. */
 int realize_params_preset(realize_params *p, const char *name);
 
 typedef struct {

@@ -62,13 +62,13 @@ measure: [linear, nonaffine]
 # sigma_c_factor * G0 (> 1).
 ramp: {min: 0.001, max: 1.0, steps: 20, spacing: log, sigma_c_factor: 2}
 
-# Relaxer settings: a preset (fast: ftol 1e-8, 1000 iterations, no G_fd; accurate: ftol 1e-10,
-# 2000 iterations, G_fd; see docs/ACCURACY.md), then any
+# Relaxer settings: a preset (fast: ftol 1e-8, no G_fd; accurate: ftol 1e-10, G_fd; see
+# docs/ACCURACY.md), then any
 # of the explicit settings below on top of it, whatever the order of the two keys.
 preset: accurate
 relax:
   method: newton     # a relaxer name (default newton; `motornet realize --help` lists them)
-  ftol: 1e-10        # stop when the largest force on a node is below ftol (mu)
+  ftol: 1e-9         # stop when the largest force on a node is below ftol (mu)
   max_iter: 0        # iterations per relaxation, 0 for the method's own default
   max_seconds: 0     # wall-time budget per realization in seconds, 0 for none
 

@@ -125,7 +125,7 @@ static void test_settings(void **state)
     j = load("relax: {method: cg}\npreset: fast\n");
     p = &j->points[0].p;
     /* the preset (docs/ACCURACY.md), whatever the key order, then relax on top of it */
-    assert_true(p->ftol == 1e-8 && p->max_iter == 1000 && p->fd_dgamma == 0);
+    assert_true(p->ftol == 1e-8 && p->max_iter == 0 && p->fd_dgamma == 0);
     assert_string_equal(p->method, "cg");
     job_free(j);
 }

@@ -20,7 +20,7 @@ void realize_params_default(realize_params *p)
     p->perturb = 1e-3;
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
-    p->ftol = 1e-10;
+    p->ftol = 1e-9; /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
     p->ramp_min = 1e-3;
@@ -38,7 +38,7 @@ int realize_params_preset(realize_params *p, const char *name)
         return -1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
     p->ftol = fast ? 1e-8 : 1e-10;
-    p->max_iter = fast ? 1000 : 2000;
+    p->max_iter = 0; /* the method's own cap: folded dipoles at W = 32 take ~900 iterations */
     p->fd_dgamma = fast ? 0 : 1e-4;
     return 0;
 }
@@ -100,7 +100,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     objective o = {n, gamma, NULL, 0};
     relax_problem prob = {2 * n->n_nodes, objective_fdf, objective_hess, &o};
     int is_newton = !strcmp(p->method, "newton");
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 2000 : 500000),
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
                         0};
     if (p->max_seconds > 0) {
         s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
