@@ -12,6 +12,7 @@
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
+#include "objective.h"
 #include "relax.h"
 
 static double cpu_s(void)
@@ -21,37 +22,14 @@ static double cpu_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-typedef struct {
-    const net *n;
-    double gamma;
-    energy_hessian *h;
-} objective;
-
-static double obj_fdf(void *ctx, const double *x, double *grad)
-{
-    objective *o = ctx;
-    energy_parts e;
-    return energy_eval(o->n, x, o->gamma, &e, grad) == 0 ? e.total : NAN;
-}
-
-static int obj_hess(void *ctx, const double *x, relax_sparse *out)
-{
-    objective *o = ctx;
-    if (!o->h && !(o->h = energy_hessian_alloc(o->n)))
-        return -1;
-    energy_hessian_eval(o->n, x, o->gamma, o->h);
-    *out = (relax_sparse){o->h->n, o->h->nnz, o->h->row_ptr, o->h->col, o->h->val};
-    return 0;
-}
-
 static relax_status relax_newton_at(const net *n, double *x, double gamma, double ftol)
 {
-    objective o = {n, gamma, NULL};
-    relax_problem p = {2 * n->n_nodes, obj_fdf, obj_hess, &o};
+    objective o;
+    relax_problem p = objective_init(&o, n, gamma);
     relax_settings s = {ftol, 2000, 0};
     relax_report r;
     relax_status st = relax_run("newton", &p, &s, x, &r);
-    energy_hessian_free(o.h);
+    objective_free(&o);
     return st;
 }
 

@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "measure.h"
+#include "objective.h"
 #include "relax.h"
 
 void realize_params_default(realize_params *p)
@@ -50,39 +51,6 @@ static double now_seconds(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* The objective a relaxer sees: the network's energy at a fixed strain. */
-typedef struct {
-    const net *n;
-    double gamma;
-    energy_hessian *h; /* allocated on the first Hessian request */
-    int failed;        /* scratch allocation failed inside fdf */
-} objective;
-
-static double objective_fdf(void *ctx, const double *x, double *grad)
-{
-    objective *o = ctx;
-    energy_parts e;
-    if (energy_eval(o->n, x, o->gamma, &e, grad) != 0) {
-        o->failed = 1;
-        return NAN;
-    }
-    return e.total;
-}
-
-static int objective_hess(void *ctx, const double *x, relax_sparse *out)
-{
-    objective *o = ctx;
-    if (!o->h && !(o->h = energy_hessian_alloc(o->n)))
-        return -1;
-    energy_hessian_eval(o->n, x, o->gamma, o->h);
-    out->n = o->h->n;
-    out->nnz = o->h->nnz;
-    out->row_ptr = o->h->row_ptr;
-    out->col = o->h->col;
-    out->val = o->h->val;
-    return 0;
-}
-
 /* State of one realize_run: its settings, clock and accumulated relaxation report. */
 typedef struct {
     const realize_params *p;
@@ -97,8 +65,8 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
-    objective o = {n, gamma, NULL, 0};
-    relax_problem prob = {2 * n->n_nodes, objective_fdf, objective_hess, &o};
+    objective o;
+    relax_problem prob = objective_init(&o, n, gamma);
     int is_newton = !strcmp(p->method, "newton");
     relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
                         0};
@@ -113,7 +81,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     relax_status st = relax_run(p->method, &prob, &s, pos, &rep);
     if (st == RELAX_TIMEOUT)
         rs->out_of_time = 1;
-    energy_hessian_free(o.h);
+    objective_free(&o);
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);
