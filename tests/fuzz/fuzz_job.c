@@ -25,7 +25,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!j || j->n_points < 1 || j->realizations < 1 || job_total(j) > JOB_HARD_MAX_REALIZATIONS ||
         j->yaml_len != size || memcmp(j->yaml, data, size) != 0)
         abort();
-    for (int i = 0; i < j->n_points; i++) {
+    /* the first points and the last (re-checking all of a 100000-point grid would double
+     * the time of an input that is legitimately slow: ~10 s under the sanitizers) */
+    for (int i = 0; i < j->n_points; i = i < 63 ? i + 1 : i < j->n_points - 1 ? j->n_points - 1 : i + 1) {
         const job_point *pt = &j->points[i];
         char canon[512], hash[17];
         job_point_canonical(&pt->p, canon, sizeof canon, hash);
