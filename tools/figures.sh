@@ -6,7 +6,9 @@
 #   sh tools/figures.sh            full size (W = 32; about 0.9 CPU hours here)
 #   SCALE=ci sh tools/figures.sh   the *_ci companions (W = 16, seconds)
 # Environment: MOTORNET (build/motornet), DB (out/figures.db or out/figures_ci.db), OUT
-# (out/figures or out/figures_ci), THREADS (all cores), PYTHON (/usr/bin/python3).
+# (out/figures or out/figures_ci), THREADS (all cores), PYTHON (/usr/bin/python3), PLOT_ONLY=1
+# (draw and plot from the existing store; a binary whose relaxer defaults changed would
+# otherwise add new points, with those settings, to every campaign).
 set -eu
 M=${MOTORNET:-build/motornet}
 PY=${PYTHON:-/usr/bin/python3}
@@ -26,6 +28,7 @@ mkdir -p "$(dirname "$DB")" "$OUT"
 jobs="fig7_nonaffine fig2_passive_kappa fig3_passive_length fig4_motor_density
       fig5_motor_kappa fig6_motor_length"
 [ "$SCALE" = full ] && jobs="$jobs fig4_perturb_check fig4_nsub"
+[ "${PLOT_ONLY:-0}" = 1 ] && jobs=
 for j in $jobs; do
     f=jobs/$j$suffix.yaml
     echo "figures.sh: $f"

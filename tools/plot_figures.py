@@ -78,7 +78,17 @@ class Store:
     def points(self, base, where="1", args=()):
         q = ("SELECT * FROM point_summary WHERE campaign = ? AND n > 0 AND (%s) "
              "ORDER BY motor, n_sub, Q, kappa, rho_m, f0" % where)
-        return [dict(r) for r in self.db.execute(q, (self.name(base),) + tuple(args))]
+        rows = [dict(r) for r in self.db.execute(q, (self.name(base),) + tuple(args))]
+        # A job resubmitted with other settings (e.g. a new default ftol) adds new points with
+        # the same parameters; plot one per parameter set: the most realizations, then newest.
+        best = {}
+        for r in rows:
+            key = tuple(r[k] for k in ("W", "Q", "kappa", "rho_m", "f0", "motor", "n_sub"))
+            b = best.get(key)
+            if b is None or (r["n"], r["point_id"]) > (b["n"], b["point_id"]):
+                best[key] = r
+        return [r for r in rows if best[tuple(r[k] for k in ("W", "Q", "kappa", "rho_m", "f0",
+                                                            "motor", "n_sub"))] is r]
 
     def curve(self, point_id):
         """Mean sigma and K per ramp step with the standard error of K over realizations."""
