@@ -853,14 +853,17 @@ static void syntax_error(ctx *c, yaml_parser_t *ps, const char *text, size_t len
         fail_at(c, line, col, "YAML syntax error: %s", ps->problem ? ps->problem : "unknown");
 }
 
+/* A job nests at most 3 deep (zip: [[kappa, f0]]); anything far deeper is not a job file. */
+#define JOB_MAX_DEPTH 64
+
 /* A pass with the event API before loading: refuses aliases outright (simple, and immune to
- * alias bombs: a document API load would share the aliased nodes but our walk would not)
- * and more than one document, and reports syntax errors. */
+ * alias bombs: a document API load would share the aliased nodes but our walk would not),
+ * more than one document and absurd nesting, and reports syntax errors. */
 static int prescan(ctx *c, const char *text, size_t len)
 {
     yaml_parser_t ps;
     yaml_event_t ev;
-    int rc = 0, docs = 0, done = 0;
+    int rc = 0, docs = 0, done = 0, depth = 0;
     if (!yaml_parser_initialize(&ps))
         return fail_at(c, 1, 1, "out of memory");
     yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
@@ -877,6 +880,15 @@ static int prescan(ctx *c, const char *text, size_t len)
         else if (ev.type == YAML_DOCUMENT_START_EVENT && ++docs > 1)
             rc = fail_at(c, (int)ev.start_mark.line + 1, (int)ev.start_mark.column + 1,
                          "a job file holds one YAML document, found a second one");
+        else if ((ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT) &&
+                 ++depth > JOB_MAX_DEPTH)
+            /* libyaml's scanner costs O(depth) per token in flow context: 10^5 nested [ take
+             * minutes; stopping here leaves it at most ~1024 characters of look-ahead */
+            rc = fail_at(c, (int)ev.start_mark.line + 1, (int)ev.start_mark.column + 1,
+                         "lists and mappings nested more than %d deep: not a job file",
+                         JOB_MAX_DEPTH);
+        else if (ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT)
+            depth--;
         done = ev.type == YAML_STREAM_END_EVENT;
         yaml_event_delete(&ev);
     }
@@ -1156,11 +1168,11 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
         buf = nb;
         cap *= 2;
     }
-    int bad = ferror(f);
+    int bad = ferror(f), e = errno; /* e.g. EISDIR: fopen accepts a directory */
     fclose(f);
     if (bad) {
         free(buf);
-        snprintf(err, errlen, "%s: read error", path);
+        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(e));
         return -1;
     }
     if (memchr(buf, 0, len)) {

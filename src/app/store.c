@@ -86,8 +86,12 @@ static int pragma_int(sqlite3 *db, const char *sql, long long *out)
 static int check_magic(const char *path, char *err, size_t errlen)
 {
     struct stat sb;
-    if (stat(path, &sb) != 0)
-        return 0; /* absent: created later */
+    if (stat(path, &sb) != 0) {
+        if (errno == ENOENT)
+            return 0; /* absent: created later */
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); /* e.g. a loop */
+        return STORE_ERROR;
+    }
     if (!S_ISREG(sb.st_mode)) {
         snprintf(err, errlen, "%s: not a regular file", path);
         return STORE_REFUSED;
@@ -107,6 +111,29 @@ static int check_magic(const char *path, char *err, size_t errlen)
         return STORE_REFUSED;
     }
     return 0;
+}
+
+/* The operating system's reason behind a failed open, as three strings to print after the
+ * SQLite message: " (Read-only file system: DIR)", or empty. SQLite's own text ("unable to
+ * open database file") does not say why. */
+#define os_reason(db, path) os_reason_text(db, path, 0), os_reason_text(db, path, 1), \
+                            os_reason_text(db, path, 2)
+static const char *os_reason_text(sqlite3 *db, const char *path, int part)
+{
+    /* first the directory: where SQLite must create the file and its -wal and -shm files */
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash == dir ? (void)(slash[1] = 0) : (void)(*slash = 0);
+    else
+        snprintf(dir, sizeof dir, ".");
+    int e = access(dir, W_OK) == 0 ? 0 : errno;
+    if (!e && db)
+        e = sqlite3_system_errno(db);
+    if (!e)
+        return "";
+    return part == 0 ? " (" : part == 1 ? strerror(e) : ")";
 }
 
 static int migrate(store *s, char *err, size_t errlen)
@@ -152,8 +179,8 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
     snprintf(s->path, sizeof s->path, "%s", path);
     int flags = s->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &s->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot open: %s", path,
-                 s->db ? sqlite3_errmsg(s->db) : "out of memory");
+        snprintf(err, errlen, "%s: cannot open: %s%s%s%s", path,
+                 s->db ? sqlite3_errmsg(s->db) : "out of memory", os_reason(s->db, path));
         store_close(s);
         return STORE_ERROR;
     }
@@ -163,9 +190,11 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
     if (pragma_int(s->db, "PRAGMA application_id", &app) != SQLITE_OK ||
         pragma_int(s->db, "PRAGMA user_version", &ver) != SQLITE_OK ||
         pragma_int(s->db, "SELECT count(*) FROM sqlite_schema", &objects) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot read: %s", path, sqlite3_errmsg(s->db));
+        snprintf(err, errlen, "%s: cannot read: %s%s%s%s", path, sqlite3_errmsg(s->db),
+                 os_reason(s->db, path));
+        int notadb = sqlite3_errcode(s->db) == SQLITE_NOTADB; /* before s is freed */
         store_close(s);
-        return sqlite3_errcode(s->db) == SQLITE_NOTADB ? STORE_REFUSED : STORE_ERROR;
+        return notadb ? STORE_REFUSED : STORE_ERROR;
     }
     if (app != STORE_APPLICATION_ID && (app != 0 || objects > 0 || ver != 0)) {
         snprintf(err, errlen, "%s: a SQLite database of another application (application_id "
