@@ -22,7 +22,7 @@ typedef struct {
 typedef struct {
     realize_params p;
     int no_relax;
-    char default_method[sizeof ((realize_params *)0)->method];
+    char default_method[sizeof((realize_params *)0)->method];
     const char *motor, *measure, *method, *ramp;
 } realize_opts;
 

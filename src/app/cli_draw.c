@@ -32,8 +32,14 @@ static void box_wrap(const frame *f, double x, double y, double *wx, double *wy)
     *wy = v * f->Ly;
 }
 
-static double px(const frame *f, double x) { return f->m + (x - f->x0) * f->sc; }
-static double py(const frame *f, double y) { return f->m + (f->Ly - y) * f->sc; }
+static double px(const frame *f, double x)
+{
+    return f->m + (x - f->x0) * f->sc;
+}
+static double py(const frame *f, double y)
+{
+    return f->m + (f->Ly - y) * f->sc;
+}
 
 /* A segment from node a to a + d, drawn from a's wrapped position and, where it leaves the box,
  * once more ending at c's wrapped position; the clip path cuts both at the boundary. */
@@ -46,8 +52,8 @@ static void svg_segment(FILE *out, const frame *f, const double *ra, const doubl
     fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>\n", px(f, ax),
             py(f, ay), px(f, ax + dx), py(f, ay + dy), attrs);
     if (fabs(ax + dx - cx) > 1e-6 || fabs(ay + dy - cy) > 1e-6)
-        fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>\n",
-                px(f, cx - dx), py(f, cy - dy), px(f, cx), py(f, cy), attrs);
+        fprintf(out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" %s/>\n", px(f, cx - dx),
+                py(f, cy - dy), px(f, cx), py(f, cy), attrs);
 }
 
 /* Bond or motor vector with its image shifts at strain g. */
@@ -168,11 +174,10 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
                     "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
                     "stroke=\"rgb(%d,%d,%d)\" stroke-width=\"%.2f\"/>\n",
                     px(&f, x), py(&f, y), px(&f, bxh), py(&f, byh), gl, gl, gl, 1.2 * lw);
-            fprintf(out,
-                    "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
-                    px(&f, tx), py(&f, ty), px(&f, bxh - 0.45 * hl * uy),
-                    py(&f, byh + 0.45 * hl * ux), px(&f, bxh + 0.45 * hl * uy),
-                    py(&f, byh - 0.45 * hl * ux), gl, gl, gl);
+            fprintf(
+                out, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
+                px(&f, tx), py(&f, ty), px(&f, bxh - 0.45 * hl * uy), py(&f, byh + 0.45 * hl * ux),
+                px(&f, bxh + 0.45 * hl * uy), py(&f, byh - 0.45 * hl * ux), gl, gl, gl);
         }
         fputs("</g>\n", out);
     }
@@ -190,8 +195,8 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
             "fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
             f.m, f.h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
             np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", np->n_sub,
-            (unsigned long long)np->seed, dw->p->gamma, f.m, f.h + 28, n->n_crosslinks,
-            n->n_motors, dw->r->folded_fraction, f.Lx, f.Ly);
+            (unsigned long long)np->seed, dw->p->gamma, f.m, f.h + 28, n->n_crosslinks, n->n_motors,
+            dw->r->folded_fraction, f.Lx, f.Ly);
     if (dw->field)
         fprintf(out,
                 "<text x=\"%.0f\" y=\"%.0f\">non-affine displacement per unit strain, "

@@ -212,8 +212,10 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     }
     if (o->ramp) {
         if (parse_ramp(o->ramp, p) != 0) {
-            fprintf(stderr, "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] with "
-                            "GMAX >= GMIN (> 0 for log), got '%s'\n", cmd, o->ramp);
+            fprintf(stderr,
+                    "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] with "
+                    "GMAX >= GMIN (> 0 for log), got '%s'\n",
+                    cmd, o->ramp);
             return 2;
         }
         p->measure |= MEASURE_RAMP;
@@ -232,9 +234,10 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     }
     if (!(p->ftol > 0) || p->perturb < 0 || p->max_iter < 0 || p->fd_dgamma < 0) {
         fprintf(stderr, "motornet %s: %s\n", cmd,
-                !(p->ftol > 0) ? "--ftol must be > 0"
-                : p->perturb < 0 ? "--perturb must be >= 0"
-                : p->max_iter < 0 ? "--max-iter must be >= 0" : "--fd-dgamma must be >= 0");
+                !(p->ftol > 0)    ? "--ftol must be > 0"
+                : p->perturb < 0  ? "--perturb must be >= 0"
+                : p->max_iter < 0 ? "--max-iter must be >= 0"
+                                  : "--fd-dgamma must be >= 0");
         return 2;
     }
     return 0;
