@@ -35,6 +35,7 @@ typedef struct {
     uint64_t seed;       /* campaign seed (< 2^63) */
     int seed_line, seed_col; /* where `seed` was given (0 when defaulted) */
     int realizations;    /* per point */
+    double max_memory_gb; /* key `max_memory`: memory limit per realization in GB, 0: default */
     int n_points;
     job_point *points;
     char *yaml;          /* the file's text, NUL-terminated */

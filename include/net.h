@@ -30,6 +30,14 @@ void net_params_default(net_params *p);
  * parameter into err. */
 int net_params_check(const net_params *p, char *err, size_t errlen);
 
+/* Estimated peak memory in bytes of one realization of p (network, relaxation, linear
+ * response), before building it: 8 MiB + 1.1 KiB per expected node (W^2 crosslink vertices
+ * plus 3 W^2 (1 - Q) (n_sub - 1) mid-nodes) + the sparse Cholesky factor's fill per lattice
+ * vertex, 2.5 KiB at Q >= 0.25 rising to 15 KiB at Q = 0 (the full lattice), growing as
+ * log2(W) / 6. Calibrated on the peak RSS of `motornet realize` (docs/RELIABILITY.md);
+ * 10-30 % above the measurements. */
+double net_memory_estimate(const net_params *p);
+
 /* A network. Positions are interleaved (x0, y0, x1, y1, ...) in `pos0`, the built
  * (undeformed, unperturbed) state. Bond b joins node bond_a[b] -> bond_c[b] with integer image
  * shifts (bond_nx, bond_ny): d = r_c - r_a + nx (Lx, 0) + ny (gamma Ly, Ly). Bonds of one

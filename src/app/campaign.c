@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "job.h"
+#include "mem_limit.h"
 #include "realize.h"
 #include "shard.h"
 #include "store.h"
@@ -224,6 +225,33 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     progress_show(&st->pg, 0);
 }
 
+/* Whether a realization that did not converge is a failure rather than a result (docs/
+ * RELIABILITY.md): a relaxation stopped by the budget (relax.max_iter, or the method's own
+ * cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input) leaves a state that
+ * is no equilibrium, so nothing of it is stored as 'done'; the message says why. A state that
+ * stalled at the rounding floor (no_progress) or is a saddle stays a result with
+ * converged = 0 and its stop_reason. */
+static int budget_failure(const realize_params *p, const realize_result *r, double wall,
+                          char *msg, size_t len)
+{
+    const char *why = r->stop_reason;
+    if (!strcmp(why, "max_iter"))
+        snprintf(msg, len, "over budget: relax.max_iter = %d%s reached (%d iterations in all, max "
+                 "force %.3g > ftol %.3g, %.3g s): not an equilibrium, nothing stored",
+                 p->max_iter, p->max_iter ? "" : " (the method's default)", r->iterations,
+                 r->max_force, p->ftol, wall);
+    else if (!strcmp(why, "timeout"))
+        snprintf(msg, len, "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations, "
+                 "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
+                 p->max_seconds, wall, r->iterations, r->max_force, p->ftol);
+    else if (!strcmp(why, "not_finite") || !strcmp(why, "no_memory") || !strcmp(why, "bad_input"))
+        snprintf(msg, len, "relaxation failed: %s (%d iterations, %.3g s): nothing stored", why,
+                 r->iterations, wall);
+    else
+        return 0;
+    return 1;
+}
+
 static void run_loop(run_state *st, int threads)
 {
     omp_set_max_active_levels(1); /* each realization single-threaded */
@@ -256,6 +284,8 @@ static void run_loop(run_state *st, int threads)
             double t0 = now_s();
             int ok = realize_run(&p, &r, rerr, sizeof rerr) == 0;
             double wall = now_s() - t0;
+            if (ok && !r.converged)
+                ok = !budget_failure(&p, &r, wall, rerr, sizeof rerr);
             if (ok)
                 r.wall_s = wall;
             else if (!rerr[0])
@@ -305,13 +335,50 @@ static void print_table(store *s, FILE *f)
     sqlite3_finalize(st);
 }
 
+/* The memory limit (docs/RELIABILITY.md): the largest point's estimate against --max-memory,
+ * else the job's max_memory, else half of the machine's memory over the threads. Returns 0,
+ * or -1 after printing the refusal (or a bad --max-memory). */
+static int check_memory(const job *j, const char *opt_gb, int threads, const char *cmd)
+{
+    double gb = 0;
+    char why[128];
+    if (opt_gb) {
+        char *end;
+        gb = strtod(opt_gb, &end);
+        if (end == opt_gb || *end || !(gb > 0) || !isfinite(gb)) {
+            fprintf(stderr, "motornet %s: --max-memory needs a number of GB > 0, got '%s'\n", cmd,
+                    opt_gb);
+            return -1;
+        }
+        snprintf(why, sizeof why, "--max-memory");
+    } else if (j->max_memory_gb > 0) {
+        gb = j->max_memory_gb;
+        snprintf(why, sizeof why, "max_memory in the job");
+    } else
+        snprintf(why, sizeof why, "half of this machine's %.3g GB over %d threads",
+                 mem_available_bytes() / 1e9, threads);
+    double limit = gb > 0 ? gb * 1e9 : mem_default_limit(threads);
+    int worst = 0;
+    for (int i = 1; i < j->n_points; i++)
+        if (net_memory_estimate(&j->points[i].p.net) > net_memory_estimate(&j->points[worst].p.net))
+            worst = i;
+    char err[512];
+    if (mem_check(&j->points[worst].p.net, limit, why,
+                  "use fewer --threads, or raise the limit with --max-memory GB (max_memory: GB "
+                  "in the job)", err, sizeof err)) {
+        fprintf(stderr, "motornet %s: %s: %s\n", cmd, j->file, err);
+        return -1;
+    }
+    return 0;
+}
+
 static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
-                                "[--force] [--max-attempts N] [--shard I/N]";
+                                "[--force] [--max-attempts N] [--shard I/N] [--max-memory GB]";
 
 int cmd_run(int argc, char **argv)
 {
     const char *db = DEFAULT_DB;
-    const char *shard_s = NULL;
+    const char *shard_s = NULL, *max_mem = NULL;
     int threads = 0, quiet = 0, force = 0, max_attempts = DEFAULT_MAX_ATTEMPTS;
     int shard = 0, nshards = 1;
     char thr_def[32];
@@ -325,6 +392,8 @@ int cmd_run(int argc, char **argv)
          O_INT, &max_attempts},
         {"--shard", "I/N", "all", "run only shard I of N (1 <= I <= N; the store still lists "
          "the whole grid; docs/CLUSTER.md)", O_TEXT, &shard_s},
+        {"--max-memory", "GB", "max_memory of the job, else half the memory over the threads",
+         "refuse the job if a realization is estimated above this", O_TEXT, &max_mem},
     };
     const int n_o = (int)(sizeof o / sizeof o[0]);
     const char *pos[1];
@@ -353,6 +422,10 @@ int cmd_run(int argc, char **argv)
     job *j = NULL;
     if (job_load(pos[0], force, &j, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if (check_memory(j, max_mem, threads, "run")) {
+        job_free(j);
         return 2;
     }
     store *s = NULL;
@@ -468,11 +541,12 @@ out:
 /* ---------------------------------------------------------------- validate */
 
 static const char VALIDATE_USAGE[] = "motornet validate JOB.yaml [--force] [--threads N] "
-                                     "[--shards N]";
+                                     "[--shards N] [--max-memory GB]";
 
 int cmd_validate(int argc, char **argv)
 {
     int force = 0, threads = 0, nshards = 0;
+    const char *max_mem = NULL;
     char thr_def[32];
     snprintf(thr_def, sizeof thr_def, "all cores, %d here", omp_get_num_procs());
     const opt o[] = {
@@ -480,6 +554,8 @@ int cmd_validate(int argc, char **argv)
         {"--threads", "N", thr_def, "threads assumed for the wall-time estimate", O_INT, &threads},
         {"--shards", "N", "none", "also the estimated cost of each of N shards (run --shard)",
          O_INT, &nshards},
+        {"--max-memory", "GB", "as run", "the memory limit per realization to check against",
+         O_TEXT, &max_mem},
     };
     const int n_o = (int)(sizeof o / sizeof o[0]);
     const char *pos[1];
@@ -504,6 +580,10 @@ int cmd_validate(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return 2;
     }
+    if (check_memory(j, max_mem, threads, "validate")) {
+        job_free(j);
+        return 2;
+    }
     double cpu = 0;
     for (int i = 0; i < j->n_points; i++)
         cpu += shard_cost_estimate(&j->points[i].p) * j->realizations;
@@ -515,6 +595,11 @@ int cmd_validate(int argc, char **argv)
            "results give the real rate)\n",
            pos[0], j->name, (unsigned long long)j->seed, j->n_points, j->realizations,
            job_total(j), c1, c2, threads);
+    double mem = 0;
+    for (int i = 0; i < j->n_points; i++)
+        mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));
+    printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d threads\n", mem / 1e6,
+           mem * threads / 1e6, threads);
     if (nshards > 0) {
         double *cost = malloc((size_t)nshards * sizeof *cost);
         if (!cost) {

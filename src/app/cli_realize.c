@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "export.h"
+#include "mem_limit.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -88,6 +89,7 @@ int cmd_realize(int argc, char **argv)
     realize_opts o;
     realize_opts_init(&o);
     int json = 0, field = 0, help = 0;
+    double max_memory_gb = 0;
     const char *export_path = NULL;
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
@@ -95,6 +97,8 @@ int cmd_realize(int argc, char **argv)
         {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)"},
         {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON"},
         {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)"},
+        {"--max-memory", OPT_DOUBLE, &max_memory_gb,
+         "refuse a network estimated above GB (0: half of the machine's memory)"},
         {"--help", OPT_FLAG, &help, "this text"},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
@@ -112,7 +116,17 @@ int cmd_realize(int argc, char **argv)
     if (realize_opts_finish(&o, "realize", "linear") != 0)
         return 2;
     const realize_params *pp = &o.p;
-    char err[256];
+    char err[512];
+    if (!(max_memory_gb >= 0)) {
+        fprintf(stderr, "motornet realize: --max-memory must be >= 0 (GB; 0: the default)\n");
+        return 2;
+    }
+    if (mem_check(&pp->net, max_memory_gb > 0 ? max_memory_gb * 1e9 : mem_default_limit(1),
+                  max_memory_gb > 0 ? "--max-memory" : "half of this machine's memory",
+                  "raise it with --max-memory GB", err, sizeof err)) {
+        fprintf(stderr, "motornet realize: %s\n", err);
+        return 2;
+    }
     realize_result r;
     if (realize_run(pp, &r, err, sizeof err) != 0) {
         fprintf(stderr, "motornet realize: %s\n", err);

@@ -647,7 +647,7 @@ static int axis_parse(ctx *c, int a, axis *ax, yaml_node_t *n)
 static const char *const top_names[] = {"W",       "Q",       "kappa", "rho_M",   "f0",
                                         "motor",   "n_sub",   "zip",   "realizations",
                                         "seed",    "name",    "measure", "ramp",  "relax",
-                                        "preset",  "perturb", NULL};
+                                        "preset",  "perturb", "max_memory", NULL};
 
 static int parse_measure(ctx *c, yaml_node_t *n, unsigned *out)
 {
@@ -997,6 +997,14 @@ static int walk(ctx *c, yaml_node_t *root, int force, job *j)
         goto out;
     if ((v = lookup(c, root, "relax", NULL)) && parse_relax(c, v, &base))
         goto out;
+    if ((v = lookup(c, root, "max_memory", NULL))) { /* not part of any point's canonical text */
+        if (get_double(c, v, "max_memory", &j->max_memory_gb))
+            goto out;
+        if (!(j->max_memory_gb > 0)) {
+            FAIL(c, v, "max_memory: %s is out of range (> 0, in GB)", stext(v));
+            goto out;
+        }
+    }
     if ((v = lookup(c, root, "perturb", NULL))) {
         if (get_double(c, v, "perturb", &base.perturb))
             goto out;

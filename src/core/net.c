@@ -41,6 +41,16 @@ void net_params_default(net_params *p)
     p->seed = 1;
 }
 
+double net_memory_estimate(const net_params *p)
+{
+    const double KiB = 1024.0;
+    double w2 = (double)p->W * (double)p->W, q = p->Q > 0 ? p->Q : 0;
+    double nodes = w2 + 3.0 * w2 * (1.0 - q) * (p->n_sub > 1 ? p->n_sub - 1 : 0);
+    double fill = 2.5 * KiB + 12.5 * KiB * fmax(0.0, 1.0 - q / 0.25);
+    double grow = p->W > 8 ? log2((double)p->W) / 6.0 : 0.5;
+    return 8.0 * KiB * KiB + 1.1 * KiB * nodes + fill * w2 * grow;
+}
+
 int net_params_check(const net_params *p, char *err, size_t errlen)
 {
     /* Every message starts with the parameter's name, so the CLI can show it as is. The

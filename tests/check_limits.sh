@@ -1,0 +1,87 @@
+#!/bin/sh
+# check_limits.sh - resource limits, with $MOTORNET (run from the repository root). Memory:
+# a network estimated above the limit is refused before it is built, by realize, validate and
+# run (nothing written), with the estimate, the limit and how to override it; --max-memory and
+# the job's max_memory override it; the estimate is above the measured peak RSS of a real
+# realization (not under ASan, which inflates RSS). Budget: realizations stopped by
+# relax.max_iter or relax.max_seconds are recorded 'failed' with the reason and no results,
+# none is left 'running', the run exits 1; a realization within its budget is 'done'.
+set -u
+: "${MOTORNET:?set MOTORNET to the motornet binary}"
+case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
+T=$(mktemp -d /tmp/motornet_limits.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "ok   $*"; }
+bad() { echo "FAIL $*"; fails=$((fails + 1)); }
+q() { sqlite3 "$1" "$2"; }
+
+# ---- memory
+"$M" realize --W 4096 --json >"$T/out" 2>"$T/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "W=4096 n_sub=2 Q=0.25 needs an estimated [0-9.]* GB per realization, over the limit of [0-9.]* GB (half of this machine's memory): raise it with --max-memory GB" "$T/err" &&
+    ok "realize W=4096 refused: $(cat "$T/err")" || bad "realize W=4096: exit $rc: $(cat "$T/err")"
+"$M" realize --W 64 --max-memory 0.01 --json >"$T/out" 2>"$T/err"
+[ $? -eq 2 ] && grep -q "over the limit of 0.01 GB (--max-memory)" "$T/err" && ! [ -s "$T/out" ] &&
+    ok "realize --max-memory 0.01 refuses W=64" || bad "realize --max-memory: $(cat "$T/err")"
+"$M" realize --W 8 --max-memory 0.5 --json >"$T/out" 2>"$T/err" && grep -q '"n_nodes"' "$T/out" &&
+    ok "realize W=8 within --max-memory 0.5 runs" || bad "realize W=8: $(cat "$T/err")"
+"$M" realize --W 8 --max-memory -1 >"$T/out" 2>"$T/err"
+[ $? -eq 2 ] && grep -q -- "--max-memory must be >= 0" "$T/err" && ok "negative --max-memory refused" ||
+    bad "negative --max-memory"
+printf 'name: big\nW: [16, 256]\nmax_memory: 0.05\n' >"$T/big.yaml"
+"$M" run "$T/big.yaml" --db "$T/big.db" >"$T/out" 2>"$T/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "big.yaml: W=256 n_sub=2 Q=0.25 needs an estimated [0-9.]* GB per realization, over the limit of 0.05 GB (max_memory in the job): use fewer --threads, or raise the limit with --max-memory GB (max_memory: GB in the job)" "$T/err" &&
+    ! [ -e "$T/big.db" ] && ok "run refuses the job's largest point, writes nothing" ||
+    bad "run over max_memory: exit $rc: $(cat "$T/err")"
+"$M" validate "$T/big.yaml" >"$T/out" 2>"$T/err"
+[ $? -eq 2 ] && grep -q "over the limit of 0.05 GB" "$T/err" && ok "validate refuses it too" || bad "validate over max_memory"
+"$M" validate "$T/big.yaml" --max-memory 1 >"$T/out" 2>"$T/err" && grep -q "estimated memory:" "$T/out" &&
+    ok "--max-memory 1 overrides the job's max_memory: $(grep "estimated memory" "$T/out")" || bad "--max-memory override: $(cat "$T/err")"
+printf 'name: bad\nmax_memory: 0\n' >"$T/bad.yaml"
+"$M" validate "$T/bad.yaml" 2>"$T/err"
+[ $? -eq 2 ] && grep -q "bad.yaml:2:13: max_memory: 0 is out of range" "$T/err" && ok "max_memory: 0 refused" ||
+    bad "max_memory 0: $(cat "$T/err")"
+if [ -z "${MOTORNET_ASAN:-}" ] && [ -x /usr/bin/time ]; then
+    /usr/bin/time -f %M "$M" realize --W 48 --Q 0 --kappa 1e-3 --seed 2 --json >/dev/null 2>"$T/rss"
+    rss=$(tail -n 1 "$T/rss")
+    printf 'name: est\nW: 48\nQ: 0\n' >"$T/est.yaml"
+    est=$("$M" validate "$T/est.yaml" --threads 1 | sed -n 's/^estimated memory: \([0-9.e+]*\) MB.*/\1/p')
+    awk -v r="$rss" -v e="$est" 'BEGIN { exit !(e * 1000 >= r * 1.024 && e * 1000 <= 3 * r * 1.024) }' &&
+        ok "estimate $est MB is above the measured peak RSS $((rss / 1000)) MB of W=48 Q=0 (and within 3x)" ||
+        bad "estimate $est MB vs peak RSS $rss KB"
+fi
+
+# ---- iteration and time budgets
+cat >"$T/budget.yaml" <<'YAML'
+name: budget
+W: 16
+kappa: 1e-3
+rho_M: [0, 0.1]
+f0: 0.05
+realizations: 2
+relax: {max_iter: 2}
+YAML
+"$M" run "$T/budget.yaml" --db "$T/b.db" --threads 2 --quiet --max-attempts 1 2>"$T/err"
+rc=$?
+[ $rc -eq 1 ] && ok "a run whose realizations are over budget exits 1" || bad "budget run exit $rc"
+[ "$(q "$T/b.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND error LIKE 'over budget: relax.max_iter = 2 reached%'")" = 4 ] &&
+    ok "max_iter: all 4 'failed': $(q "$T/b.db" "SELECT error FROM realizations LIMIT 1")" ||
+    bad "max_iter: $(q "$T/b.db" "SELECT status, error FROM realizations")"
+[ "$(q "$T/b.db" "SELECT (SELECT count(*) FROM results) || '|' || (SELECT count(*) FROM realizations WHERE status IN ('running', 'done'))")" = "0|0" ] &&
+    ok "no results stored, nothing left running or done" || bad "budget left results or running rows"
+printf 'name: slow\nW: 32\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nrelax: {max_seconds: 0.05}\n' >"$T/slow.yaml"
+start=$(date +%s)
+"$M" run "$T/slow.yaml" --db "$T/b.db" --quiet --max-attempts 1 2>"$T/err"
+rc=$?
+[ $rc -eq 1 ] && [ "$(q "$T/b.db" "SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'slow' AND r.status = 'failed' AND r.error LIKE 'over budget: relax.max_seconds = 0.05 s used up%'")" = 1 ] &&
+    ok "max_seconds: 'failed' after $(( $(date +%s) - start )) s: $(q "$T/b.db" "SELECT error FROM realizations ORDER BY id DESC LIMIT 1")" ||
+    bad "max_seconds: exit $rc: $(q "$T/b.db" "SELECT status, error FROM realizations ORDER BY id DESC LIMIT 1")"
+"$M" status --db "$T/b.db" | grep -q "campaign 'slow'.*1 failed" && ok "status counts it failed" || bad "status"
+printf 'name: fine\nW: 8\nrealizations: 2\nrelax: {max_iter: 2000, max_seconds: 600}\n' >"$T/fine.yaml"
+"$M" run "$T/fine.yaml" --db "$T/b.db" --quiet &&
+    [ "$(q "$T/b.db" "SELECT count(*) FROM results s JOIN realizations r ON r.id = s.realization_id WHERE r.status = 'done' AND s.converged = 1")" = 2 ] &&
+    ok "within budget: done and converged" || bad "within budget"
+echo "limits: $fails failed"
+[ $fails -eq 0 ]
