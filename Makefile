@@ -102,7 +102,8 @@ fuzz-build: $(FUZZ_TARGETS)
 # a crash leaves build/fuzz/crash-* and fails the target: add it to tests/fuzz/regress/).
 fuzz: deps $(FUZZ_TARGETS)
 	@sh tests/fuzz/run.sh $(FUZZ_SECONDS)
-# The regression inputs once each through both targets (also part of make check).
+# The regression inputs once each through both targets (make check replays them through
+# motornet itself: tests/check_fuzz_regress.sh).
 fuzz-regress: $(FUZZ_TARGETS)
 	@sh tests/fuzz/run.sh regress
 check-valgrind: deps build/motornet

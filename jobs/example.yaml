@@ -75,3 +75,8 @@ relax:
 # Amplitude of the seeded symmetry-breaking displacement of every node, 0 <= perturb <= 0.1
 # in l0 (default 1e-3).
 perturb: 1e-3
+
+# Memory limit per realization in GB (default: half of the machine's memory over the threads
+# of the run). A job whose largest network is estimated above it is refused before anything
+# runs; `motornet run --max-memory GB` overrides it. Not part of the points.
+# max_memory: 4

@@ -38,6 +38,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     realize_opts o;
     realize_opts_init(&o);
     int json = 0, field = 0, help = 0;
+    double max_memory_gb = 0;
     const char *export_path = NULL;
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
@@ -45,6 +46,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)"},
         {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON"},
         {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)"},
+        {"--max-memory", OPT_DOUBLE, &max_memory_gb, "memory limit (GB)"},
         {"--help", OPT_FLAG, &help, "this text"},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
