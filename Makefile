@@ -49,13 +49,17 @@ all: build/motornet build/libmotornet.a
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind
-deps:
-	@missing=$$(for p in $(DEPS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+# $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
+define install-missing
+	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \
 	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+endef
+deps:
+	$(call install-missing,$(DEPS))
 
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet
@@ -117,10 +121,5 @@ torture: deps build/motornet
 SLURM_DEPS = slurm-wlm munge
 .PHONY: check-slurm
 check-slurm: deps build/motornet
-	@missing=$$(for p in $(SLURM_DEPS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:" $$missing; \
-	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
-	fi
+	$(call install-missing,$(SLURM_DEPS))
 	@MOTORNET=build/motornet sh tests/slurm/check_slurm.sh
