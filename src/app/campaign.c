@@ -470,7 +470,7 @@ int cmd_run(int argc, char **argv)
     st.pg.failed = c.failed;
     st.pg.exhausted = c.exhausted;
     st.pg.t0 = st.pg.last = now_s();
-    long long todo = c.total - c.done - c.exhausted;
+    long long to_run = c.total - c.done - c.exhausted;
     if (!quiet) {
         fprintf(stderr, "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
                 "%d new realizations)\n", j->name, db, j->n_points, j->realizations, c.total,
@@ -481,7 +481,7 @@ int cmd_run(int argc, char **argv)
         if (nshards > 1)
             fprintf(stderr, "shard %d/%d: %lld of the %lld realizations of the grid\n",
                     shard + 1, nshards, c.total, job_total(j));
-        fprintf(stderr, "%lld done, %lld to run on %d threads\n", c.done, todo, threads);
+        fprintf(stderr, "%lld done, %lld to run on %d threads\n", c.done, to_run, threads);
     }
 
     struct sigaction sa, old_int, old_term;
@@ -492,7 +492,7 @@ int cmd_run(int argc, char **argv)
     stop_signal = 0;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
-    if (todo > 0)
+    if (to_run > 0)
         run_loop(&st, threads);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
