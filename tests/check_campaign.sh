@@ -6,14 +6,8 @@
 # cleanly; a second live runner is refused; readers work during a run; every bad job exits 2
 # with its exact message and leaves the database byte-identical. Run from the repository root.
 set -u
-: "${MOTORNET:?set MOTORNET to the motornet binary}"
-case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
-T=$(mktemp -d /tmp/motornet_check_campaign.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok   $*"; }
-bad() { echo "FAIL $*"; fails=$((fails + 1)); }
-q() { sqlite3 "$1" "$2"; }
+check_name=check_campaign
+. tests/lib.sh
 
 cat >"$T/tiny.yaml" <<'EOF'
 name: tiny

@@ -7,14 +7,8 @@
 # version or a non-motornet file is refused with exit 2 and the target left byte-identical;
 # bad --shard values exit 2. Run from the repository root.
 set -u
-: "${MOTORNET:?set MOTORNET to the motornet binary}"
-case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
-T=$(mktemp -d /tmp/motornet_check_merge.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok   $*"; }
-bad() { echo "FAIL $*"; fails=$((fails + 1)); }
-q() { sqlite3 "$1" "$2"; }
+check_name=check_merge
+. tests/lib.sh
 
 cat >"$T/c.yaml" <<'YAML'
 name: shards
