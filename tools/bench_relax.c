@@ -20,6 +20,7 @@
 #include "energy.h"
 #include "export.h"
 #include "net.h"
+#include "objective.h"
 #include "relax.h"
 
 static double clock_s(clockid_t id)
@@ -29,41 +30,32 @@ static double clock_s(clockid_t id)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* The core's network objective, with CPU time and call counts of its two callbacks. */
 typedef struct {
-    const net *n;
-    double gamma;
-    energy_hessian *h;
+    objective inner;
+    relax_problem base;
     long n_fdf, n_hess;
     double t_fdf, t_hess;
-} objective;
+} timed_objective;
 
 static double obj_fdf(void *ctx, const double *x, double *grad)
 {
-    objective *o = ctx;
+    timed_objective *o = ctx;
     double t = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    energy_parts e;
-    if (energy_eval(o->n, x, o->gamma, &e, grad) != 0)
-        return NAN;
+    double f = o->base.fdf(o->base.ctx, x, grad);
     o->n_fdf++;
     o->t_fdf += clock_s(CLOCK_PROCESS_CPUTIME_ID) - t;
-    return e.total;
+    return f;
 }
 
 static int obj_hess(void *ctx, const double *x, relax_sparse *out)
 {
-    objective *o = ctx;
+    timed_objective *o = ctx;
     double t = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    if (!o->h && !(o->h = energy_hessian_alloc(o->n)))
-        return -1;
-    energy_hessian_eval(o->n, x, o->gamma, o->h);
-    out->n = o->h->n;
-    out->nnz = o->h->nnz;
-    out->row_ptr = o->h->row_ptr;
-    out->col = o->h->col;
-    out->val = o->h->val;
+    int rc = o->base.hess(o->base.ctx, x, out);
     o->n_hess++;
     o->t_hess += clock_s(CLOCK_PROCESS_CPUTIME_ID) - t;
-    return 0;
+    return rc;
 }
 
 static int set_case(net_params *p, const char *c)
@@ -121,7 +113,8 @@ int main(int argc, char **argv)
     for (int k = 5; k < argc; k++) {
         const char *m = argv[k];
         memcpy(x, x0, sizeof(double) * 2 * N);
-        objective o = {n, gamma, NULL, 0, 0, 0, 0};
+        timed_objective o = {0};
+        o.base = objective_init(&o.inner, n, gamma);
         relax_problem prob = {2 * N, obj_fdf, obj_hess, &o};
         /* realize's caps: 2000 Newton iterations, 500000 for the gradient methods. */
         relax_settings s = {ftol, !strcmp(m, "newton") ? 2000 : 500000, max_s};
@@ -135,7 +128,7 @@ int main(int argc, char **argv)
                relax_status_name(st), rep.iterations, rep.evaluations, o.n_hess, wall, cpu,
                o.t_fdf, o.t_hess, e.total, energy_max_force(N, g));
         fflush(stdout);
-        energy_hessian_free(o.h);
+        objective_free(&o.inner);
     }
     free(x0);
     free(x);
