@@ -5,26 +5,21 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "canon.h"
 #include "shard.h"
-
-static uint64_t mix64(uint64_t x)
-{
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
 
 int shard_offset(const char *hash, int nshards)
 {
     uint64_t h = 0;
     for (int i = 0; i < 16 && hash[i]; i++) {
         char c = hash[i];
-        int v = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                                : c >= 'A' && c <= 'F' ? c - 'A' + 10 : 0;
+        int v = c >= '0' && c <= '9'   ? c - '0'
+                : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                       : 0;
         h = h << 4 | (uint64_t)v;
     }
-    return nshards > 1 ? (int)(mix64(h) % (uint64_t)nshards) : 0;
+    return nshards > 1 ? (int)(canon_splitmix64(h) % (uint64_t)nshards) : 0;
 }
 
 int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t errlen)
@@ -40,8 +35,10 @@ int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t er
             i = n = -1;
     }
     if (i < 0 || n < 0) {
-        snprintf(err, errlen, "--shard needs I/N (shard I of N, counted from 1: 1/4 .. 4/4), "
-                 "got '%s'", text);
+        snprintf(err, errlen,
+                 "--shard needs I/N (shard I of N, counted from 1: 1/4 .. 4/4), "
+                 "got '%s'",
+                 text);
         return -1;
     }
     if (n < 1 || n > SHARD_MAX) {

@@ -1,0 +1,32 @@
+/* job_axes.h - the seven grid axes of a job file (W, Q, kappa, rho_M, f0, motor, n_sub):
+ * read and checked from the document, defaulted when absent, grouped by zip, and the
+ * dimensions of their product. Used by the job grammar (job.c). */
+#ifndef MOTORNET_JOB_AXES_H
+#define MOTORNET_JOB_AXES_H
+
+#include "job.h"
+#include "yaml_check.h"
+
+enum { AX_W, AX_Q, AX_KAPPA, AX_RHO, AX_F0, AX_MOTOR, AX_NSUB, N_AX };
+
+typedef struct {
+    int n, cap;
+    double *v;        /* the values in order (a motor as its motor_model) */
+    yaml_node_t **at; /* the node each value came from (a range's node for generated values) */
+    yaml_node_t *node, *keynode; /* NULL when the axis is defaulted */
+    int group;                   /* zip group, -1 if none */
+} axis;
+
+/* Reads the N_AX axes of the job mapping root into ax: those given (each value checked),
+ * base's values for the others, then the zip groups. Returns 0, or -1 with the message in c.
+ * Free with job_axes_free whatever it returns. */
+int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, axis *ax);
+
+/* The dimensions of the product: each free axis, and each zip group as one (its length into
+ * dim_len, its first axis into dim_first, their number into *nd). Returns the number of
+ * points (stops counting past JOB_HARD_MAX_REALIZATIONS). */
+long long job_axes_dims(const axis *ax, int *dim_len, int *dim_first, int *nd);
+
+void job_axes_free(axis *ax);
+
+#endif
