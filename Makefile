@@ -87,11 +87,12 @@ format:
 
 # ---- Hardening (issue 7, docs/RELIABILITY.md): libFuzzer targets, valgrind, crash torture.
 # The fuzz targets and the code they reach are built with clang (libFuzzer + ASan + UBSan)
-# into build/fuzz/; campaign.c (OpenMP) is not needed by either target.
+# into build/fuzz/; the run engine and the commands that use OpenMP (runner.c, cli_run.c,
+# cli_validate.c) are not needed by either target.
 FUZZ_CC      = clang
 FUZZ_SAN     = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_SECONDS ?= 60
-FUZZ_SRC     = $(CORE_SRC) $(filter-out src/app/campaign.c,$(APP_SRC))
+FUZZ_SRC     = $(CORE_SRC) $(filter-out src/app/runner.c src/app/cli_run.c src/app/cli_validate.c,$(APP_SRC))
 FUZZ_TARGETS = build/fuzz/fuzz_job build/fuzz/fuzz_realize_args
 .PHONY: fuzz fuzz-build fuzz-regress check-valgrind torture
 build/fuzz/obj/%.o: src/%.c $(wildcard include/*.h)

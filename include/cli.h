@@ -4,11 +4,14 @@
 #ifndef MOTORNET_CLI_H
 #define MOTORNET_CLI_H
 
-int cmd_realize(int argc, char **argv);
+/* The store of run and status when --db is not given. */
+#define CLI_DEFAULT_DB "results.db"
+
+int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */
-int cmd_run(int argc, char **argv);      /* campaign.c: run a job grid into the store */
-int cmd_validate(int argc, char **argv); /* campaign.c: check a job, print size and cost */
-int cmd_status(int argc, char **argv);   /* campaign.c: progress of the store's campaigns */
+int cmd_run(int argc, char **argv);      /* cli_run.c: run a job grid into the store */
+int cmd_validate(int argc, char **argv); /* cli_validate.c: check a job, print size and cost */
+int cmd_status(int argc, char **argv);   /* cli_status.c: progress of the store's campaigns */
 int cmd_merge(int argc, char **argv);    /* merge.c: shard databases into one store */
 
 #endif

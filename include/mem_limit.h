@@ -7,6 +7,7 @@
 
 #include <stddef.h>
 
+#include "job.h"
 #include "net.h"
 
 /* The memory this process may use in bytes: physical memory, or the cgroup v2 limit
@@ -22,5 +23,11 @@ double mem_default_limit(int threads);
  * (WHY); OVERRIDE". why says where the limit comes from; override how to raise it. */
 int mem_check(const net_params *p, double limit_bytes, const char *why, const char *override,
               char *err, size_t errlen);
+
+/* The limit of a campaign command (run, validate: cmd names it in messages): the largest
+ * point's estimate against opt_gb (--max-memory, NULL if not given), else the job's
+ * max_memory, else mem_default_limit(threads). Returns 0, or -1 after printing the refusal
+ * (or a bad --max-memory) on stderr. */
+int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd);
 
 #endif

@@ -1,22 +1,11 @@
 /* realize_opts.h - the command-line options of one realization, shared by the subcommands that
- * build and relax one network (`motornet realize`, `motornet draw`). An option is a table row
- * (name, kind, target, help) so that parsing, --help and error messages come from one place;
- * each subcommand appends its own rows to the shared ones. */
+ * build and relax one network (`motornet realize`, `motornet draw`): rows of cli_opts.h's
+ * table, to which each subcommand appends its own. */
 #ifndef MOTORNET_REALIZE_OPTS_H
 #define MOTORNET_REALIZE_OPTS_H
 
-#include <stdio.h>
-
+#include "cli_opts.h"
 #include "realize.h"
-
-typedef enum { OPT_INT, OPT_DOUBLE, OPT_FLAG, OPT_TEXT, OPT_U64 } opt_kind;
-
-typedef struct {
-    const char *name;
-    opt_kind kind;
-    void *target;
-    const char *help;
-} opt;
 
 /* The values the shared options write into; realize_opts_finish turns the texts into p. */
 typedef struct {
@@ -34,13 +23,6 @@ void realize_opts_init(realize_opts *o);
 
 /* Writes the shared rows (--W ... --fd-dgamma) into tab, pointing into o; returns how many. */
 int realize_opts_table(realize_opts *o, opt *tab);
-
-/* Parses argv[1..argc-1] against tab. Returns 0, or 2 after printing "motornet CMD: ..." on
- * stderr for an unknown option, a missing or an invalid value. */
-int opts_parse(const char *cmd, const opt *tab, int n, int argc, char **argv);
-
-/* One line per row: name, help and default. */
-void opts_help(FILE *f, const opt *tab, int n);
 
 /* Finishes o->p from the texts (motor, measure, ramp, method, relax) and checks every value.
  * default_measure is used when --measure was not given and the state is relaxed. Returns 0,

@@ -114,4 +114,40 @@ typedef struct {
 /* Counts over the run's realizations (after store_run_begin). */
 int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen);
 
+/* ---- reading summaries (store_status.c): a query's rows one at a time. */
+typedef struct store_rows store_rows;
+
+/* One point of the run (after store_run_begin) from the point_summary view. */
+typedef struct {
+    int W, n_sub, n;
+    double Q, kappa, rho_m, f0;
+    char motor[16];
+    int has_G, has_G_G0; /* 0 where the view has NULL */
+    double G, G_se, G_G0, G_G0_se;
+} store_point_row;
+
+/* The run's points in point order. */
+int store_run_summary(store *s, store_rows **out, char *err, size_t errlen);
+/* 1 with the next row in *r, 0 after the last one, STORE_ERROR with the message in err. */
+int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen);
+
+/* One point of a campaign with its realizations counted by status. */
+typedef struct {
+    long long campaign_id;
+    char name[128], created[40];
+    int W, n_sub;
+    double Q, kappa, rho_m, f0;
+    char motor[16];
+    long long count[5]; /* realizations: total, done, failed, pending, running */
+    int has_wall;       /* a done realization exists: wall is their mean wall time */
+    double wall;
+} store_status_row;
+
+/* Every point of every campaign (only of the one named campaign if not NULL), ordered by
+ * campaign and point. */
+int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
+int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errlen);
+
+void store_rows_close(store_rows *q);
+
 #endif

@@ -94,12 +94,12 @@ int cmd_realize(int argc, char **argv)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)"},
-        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON"},
-        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)"},
+        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)", NULL, NULL},
+        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON", NULL, NULL},
+        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)", NULL, NULL},
         {"--max-memory", OPT_DOUBLE, &max_memory_gb,
-         "refuse a network estimated above GB (0: half of the machine's memory)"},
-        {"--help", OPT_FLAG, &help, "this text"},
+         "refuse a network estimated above GB (0: half of the machine's memory)", NULL, NULL},
+        {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
         opts[n_opts++] = own[k];

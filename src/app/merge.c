@@ -19,6 +19,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_opts.h"
+#include "clock.h"
 #include "store.h"
 
 static const char MERGE_USAGE[] = "motornet merge TARGET.db SHARD.db [SHARD.db ...] [--extend] "
@@ -33,13 +35,6 @@ typedef struct {
     campaign_id *c;
     int n, cap;
 } campaign_set;
-
-static double mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static const campaign_id *set_find(const campaign_set *cs, const char *name)
 {
@@ -332,31 +327,26 @@ int cmd_merge(int argc, char **argv)
     if (!pos)
         return 1;
     int status = 2;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: %s\n\nMerges shard databases (motornet run --shard I/N) into TARGET "
-                   "(created if absent),\none shard at a time, one transaction each. Idempotent: "
-                   "merging again or\noverlapping shards adds nothing; a done result is never "
-                   "replaced. Every shard is\nchecked first (a motornet store of this schema "
-                   "version, of the target's\ncampaign: same name, seed and job hash) and nothing "
-                   "is written if one is refused.\n\noptions:\n"
-                   "  %-22s %s\n  %-22s %s\n  %-22s %s\n", MERGE_USAGE, "--extend",
-                   "accept shards of a grown job of the same campaign (same name and seed)",
-                   "--quiet", "no report per shard", "--help", "this text");
-            free(pos);
-            return 0;
-        }
-        if (!strcmp(a, "--quiet"))
-            quiet = 1;
-        else if (!strcmp(a, "--extend"))
-            extend = 1;
-        else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "motornet merge: unknown option '%s' (see --help)\n", a);
-            goto out;
-        } else
-            pos[n_pos++] = a;
+    const opt o[] = {
+        {"--extend", OPT_FLAG, &extend,
+         "accept shards of a grown job of the same campaign (same name and seed)", NULL, NULL},
+        {"--quiet", OPT_FLAG, &quiet, "no report per shard", NULL, NULL},
+    };
+    int rc = opts_parse_args("merge", o, 2, argc, argv, pos, argc, &n_pos);
+    if (rc == 1) {
+        opts_print_help(stdout, MERGE_USAGE,
+                        "Merges shard databases (motornet run --shard I/N) into TARGET "
+                        "(created if absent),\none shard at a time, one transaction each. "
+                        "Idempotent: merging again or\noverlapping shards adds nothing; a done "
+                        "result is never replaced. Every shard is\nchecked first (a motornet "
+                        "store of this schema version, of the target's\ncampaign: same name, "
+                        "seed and job hash) and nothing is written if one is refused.",
+                        o, 2);
+        free(pos);
+        return 0;
     }
+    if (rc)
+        goto out;
     if (n_pos < 2) {
         fprintf(stderr, "usage: %s\n", MERGE_USAGE);
         goto out;
@@ -366,7 +356,6 @@ int cmd_merge(int argc, char **argv)
     char err[1024];
     campaign_set ref = {0};
     store *s = NULL;
-    int rc;
     /* 1. checks, writing nothing anywhere */
     if (access(target, F_OK) == 0) {
         if ((rc = store_open(target, STORE_READONLY, &s, err, sizeof err)) ||
@@ -393,11 +382,11 @@ int cmd_merge(int argc, char **argv)
         status = rc == STORE_REFUSED ? 2 : 1;
         goto out_store;
     }
-    double t_all = mono_s();
+    double t_all = clock_now_s();
     long long missing = 0;
     for (int i = 1; i < n_pos; i++) {
         merge_counts mc;
-        double t0 = mono_s();
+        double t0 = clock_now_s();
         if ((rc = merge_one(store_db(s), pos[i], &mc, err, sizeof err))) {
             fprintf(stderr, "motornet merge: %s\n%s%s is as it was before this shard\n", err,
                     i > 1 ? "the shards before it are merged; " : "", target);
@@ -408,11 +397,11 @@ int cmd_merge(int argc, char **argv)
         if (!quiet)
             fprintf(stderr, "%s: %lld results merged (%lld new realizations, %lld updated, %lld "
                     "curve rows) in %.3f s\n", pos[i], mc.results, mc.new_real, mc.updated,
-                    mc.curves, mono_s() - t0);
+                    mc.curves, clock_now_s() - t0);
     }
     if (!quiet) {
         fprintf(stderr, "merged %d shards into %s in %.3f s; ", n_pos - 1, target,
-                mono_s() - t_all);
+                clock_now_s() - t_all);
         if (missing)
             fprintf(stderr, "%lld realizations are not done (motornet status --db %s)\n", missing,
                     target);

@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "shard.h"
 #include "store.h"
 
@@ -33,13 +34,6 @@ struct store {
  * fsync); every SYNC_INTERVAL seconds one commit is made with FULL, which fsyncs the WAL and
  * so everything before it: a power cut loses at most that much work, which then reruns. */
 #define SYNC_INTERVAL 5.0
-
-static double mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 #define NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
 
@@ -677,7 +671,7 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                    "WHERE id = ?1 AND status = 'running'",
                    err, errlen)))
         return rc;
-    int sync = mono_s() - s->last_sync > SYNC_INTERVAL;
+    int sync = clock_now_s() - s->last_sync > SYNC_INTERVAL;
     if (sync && (rc = exec(s, "PRAGMA synchronous = FULL", "write result", err, errlen)))
         return rc;
     if ((rc = exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
@@ -739,7 +733,7 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     if ((rc = exec(s, "COMMIT", "write result", err, errlen)))
         return rc;
     if (sync) {
-        s->last_sync = mono_s();
+        s->last_sync = clock_now_s();
         return exec(s, "PRAGMA synchronous = NORMAL", "write result", err, errlen);
     }
     return 0;

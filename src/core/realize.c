@@ -10,6 +10,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "measure.h"
 #include "objective.h"
 #include "relax.h"
@@ -44,13 +45,6 @@ int realize_params_preset(realize_params *p, const char *name)
     return 0;
 }
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* State of one realize_run: its settings, clock and accumulated relaxation report. */
 typedef struct {
     const realize_params *p;
@@ -71,7 +65,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
                         0};
     if (p->max_seconds > 0) {
-        s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
+        s.max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
         if (s.max_seconds <= 0) {
             rs->out_of_time = 1;
             return RELAX_TIMEOUT;
@@ -228,7 +222,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
         return -1;
     }
-    run_state rs = {p, r, now_seconds(), 0, 0};
+    run_state rs = {p, r, clock_now_s(), 0, 0};
     net *n = net_build(&p->net, err, errlen);
     if (!n)
         return -1;
@@ -309,7 +303,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     pos = NULL;
     rc = 0;
 done:
-    r->wall_s = now_seconds() - rs.t0;
+    r->wall_s = clock_now_s() - rs.t0;
     net_free(passive);
     net_free(n);
     free(pos);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <time.h>
 
+#include "clock.h"
 #include "relax.h"
 
 relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, double *x,
@@ -23,13 +24,8 @@ relax_status relax_gsl_bfgs2_run(const relax_problem *p, const relax_settings *s
 relax_status relax_begin(const relax_problem *p, const relax_settings *s, const double *x,
                          relax_report *r);
 
-/* Seconds on the monotonic clock: the budget must not jump with the wall clock. */
-static inline double relax_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+/* Seconds on the monotonic clock (clock.h): the budget must not jump with the wall clock. */
+static inline double relax_now(void) { return clock_now_s(); }
 
 /* True once the budget (if any) is used up. */
 static inline int relax_out_of_time(const relax_settings *s, double t0)

@@ -1,0 +1,268 @@
+/* cli_run.c - `motornet run JOB.yaml`: the job grid into the SQLite store with the run engine
+ * (runner.h), resumable; the report before and after, and the closing table of the points. */
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cli_opts.h"
+#include "clock.h"
+#include "job.h"
+#include "mem_limit.h"
+#include "runner.h"
+#include "shard.h"
+#include "store.h"
+
+#ifndef MOTORNET_VERSION
+#define MOTORNET_VERSION "0.1.0-dev"
+#endif
+
+#define DEFAULT_MAX_ATTEMPTS 3
+
+static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
+                                "[--force] [--max-attempts N] [--shard I/N] [--max-memory GB]";
+
+typedef struct {
+    const char *job_path, *db, *shard_s, *max_mem;
+    int threads, quiet, force, max_attempts;
+    int shard, nshards;
+} run_opts;
+
+/* The options into o. Returns -1 to go on, else the exit status (0 after --help). */
+static int parse_run_opts(int argc, char **argv, run_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->db = CLI_DEFAULT_DB;
+    o->max_attempts = DEFAULT_MAX_ATTEMPTS;
+    o->nshards = 1;
+    char thr_def[32];
+    snprintf(thr_def, sizeof thr_def, "all cores, %d here", omp_get_num_procs());
+    const opt tab[] = {
+        {"--db", OPT_TEXT, &o->db, "the SQLite store (created if absent)", "FILE", CLI_DEFAULT_DB},
+        {"--threads", OPT_COUNT, &o->threads, "realizations computed in parallel", "N", thr_def},
+        {"--quiet", OPT_FLAG, &o->quiet, "no progress and no closing table", NULL, "off"},
+        {"--force", OPT_FLAG, &o->force, "run a grid larger than 100000 realizations", NULL, "off"},
+        {"--max-attempts", OPT_COUNT, &o->max_attempts,
+         "attempts of a failing realization before it stays failed", "N", "3"},
+        {"--shard", OPT_TEXT, &o->shard_s,
+         "run only shard I of N (1 <= I <= N; the store still lists the whole grid; "
+         "docs/CLUSTER.md)",
+         "I/N", "all"},
+        {"--max-memory", OPT_TEXT, &o->max_mem,
+         "refuse the job if a realization is estimated above this", "GB",
+         "max_memory of the job, else half the memory over the threads"},
+    };
+    const int n = (int)(sizeof tab / sizeof tab[0]);
+    int n_pos, rc = opts_parse_args("run", tab, n, argc, argv, &o->job_path, 1, &n_pos);
+    if (rc == 1) {
+        opts_print_help(stdout, RUN_USAGE,
+                        "Runs every (point, realization) of the job grid into the store, in "
+                        "parallel,\ncommitting each result as soon as it is done. Rerun the same "
+                        "command to resume\nafter any interruption: done realizations never run "
+                        "again.",
+                        tab, n);
+        return 0;
+    }
+    if (rc || n_pos != 1) {
+        if (rc == 0)
+            fprintf(stderr, "usage: %s\n", RUN_USAGE);
+        return 2;
+    }
+    if (o->threads <= 0)
+        o->threads = omp_get_num_procs();
+    char err[256];
+    if (o->shard_s && shard_parse(o->shard_s, &o->shard, &o->nshards, err, sizeof err)) {
+        fprintf(stderr, "motornet run: %s\n", err);
+        return 2;
+    }
+    return -1;
+}
+
+/* The closing table: the run's points with G and G/G0 (at most 40 rows). */
+static void print_table(store *s, FILE *f)
+{
+    store_rows *q;
+    char err[512];
+    if (store_run_summary(s, &q, err, sizeof err)) {
+        fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
+        return;
+    }
+    fprintf(f, "\n%4s %5s %9s %7s %7s %-10s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
+            "motor", "n_sub", "n", "G +- stderr", "G/G0 +- stderr");
+    int rows = 0, more = 0;
+    store_point_row r;
+    while (store_run_summary_next(q, &r, err, sizeof err) == 1) {
+        if (rows >= 40) {
+            more++;
+            continue;
+        }
+        char g[40] = "-", gr[40] = "-";
+        if (r.has_G)
+            snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
+        if (r.has_G_G0)
+            snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
+        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
+                r.f0, r.motor, r.n_sub, r.n, g, gr);
+        rows++;
+    }
+    if (more)
+        fprintf(f, "... and %d more points: sqlite3 DB 'SELECT * FROM point_summary'\n", more);
+    store_rows_close(q);
+}
+
+/* Locks the store, takes back dead runners' rows, submits the job and restricts the run to
+ * its points (and shard). Returns 0, or the exit status after printing the error. */
+static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store_added *add,
+                  int *reclaimed)
+{
+    char err[1024];
+    int rc;
+    if ((rc = store_lock(s, err, sizeof err)) ||
+        (rc = *reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
+        (rc = store_add_campaign(s, j, "motornet " MOTORNET_VERSION, add, ids, err, sizeof err)) ||
+        (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
+        (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err)))) {
+        fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
+        return rc == STORE_CONFLICT ? 2 : 1;
+    }
+    return 0;
+}
+
+/* What the run is about to do. */
+static void print_plan(const job *j, const run_opts *o, const store_counts *c,
+                       const store_added *add, int reclaimed)
+{
+    long long to_run = c->total - c->done - c->exhausted;
+    fprintf(stderr,
+            "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
+            "%d new realizations)\n",
+            j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
+            add->new_realizations);
+    if (reclaimed)
+        fprintf(stderr,
+                "took back %d realizations left running by an earlier run that did "
+                "not finish them\n",
+                reclaimed);
+    if (o->nshards > 1)
+        fprintf(stderr, "shard %d/%d: %lld of the %lld realizations of the grid\n", o->shard + 1,
+                o->nshards, c->total, job_total(j));
+    fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
+}
+
+/* The outcome after the run and its exit status. */
+static int print_outcome(const job *j, const run_opts *o, const run_state *st,
+                         const store_counts *c, int stopped)
+{
+    if (st->error) {
+        fprintf(stderr, "motornet run: stopped: %s\n", st->err);
+        fprintf(stderr, "nothing written is lost; resume with: motornet run %s --db %s\n",
+                o->job_path, o->db);
+        return 1;
+    }
+    if (stopped) {
+        fprintf(stderr,
+                "motornet run: interrupted with %lld of %lld done; resume with: "
+                "motornet run %s --db %s\n",
+                c->done, c->total, o->job_path, o->db);
+        return 1;
+    }
+    if (c->exhausted > 0 || c->done < c->total) {
+        fprintf(stderr,
+                "motornet run: %lld realizations failed %d times and stay failed; see "
+                "sqlite3 %s \"SELECT id, seed, error FROM realizations WHERE status = "
+                "'failed'\"\n",
+                c->total - c->done, o->max_attempts, o->db);
+        return 1;
+    }
+    if (!o->quiet && o->nshards > 1)
+        fprintf(stderr,
+                "shard %d/%d of campaign '%s': all its %lld realizations done "
+                "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together)\n",
+                o->shard + 1, o->nshards, j->name, c->total);
+    else if (!o->quiet)
+        fprintf(stderr, "campaign '%s': all %lld realizations done\n", j->name, c->total);
+    return 0;
+}
+
+/* The run itself on a submitted store: counts, plan, the engine, table and outcome. */
+static int run_submitted(store *s, const job *j, const run_opts *o, const store_added *add,
+                         int reclaimed)
+{
+    char err[1024];
+    run_state st;
+    memset(&st, 0, sizeof st);
+    st.s = s;
+    st.j = j;
+    st.max_attempts = o->max_attempts;
+    char host[64] = "?";
+    gethostname(host, sizeof host - 1);
+    snprintf(st.runner, sizeof st.runner, "%s:%ld", host, (long)getpid());
+    store_counts c;
+    if (store_run_counts(s, o->max_attempts, &c, err, sizeof err)) {
+        fprintf(stderr, "motornet run: %s\n", err);
+        return 1;
+    }
+    st.pg.quiet = o->quiet;
+    st.pg.tty = isatty(STDERR_FILENO);
+    st.pg.total = c.total;
+    st.pg.done0 = st.pg.done = c.done;
+    st.pg.failed = c.failed;
+    st.pg.exhausted = c.exhausted;
+    st.pg.t0 = st.pg.last = clock_now_s();
+    long long to_run = c.total - c.done - c.exhausted, failed0 = c.failed;
+    if (!o->quiet)
+        print_plan(j, o, &c, add, reclaimed);
+    int stopped = to_run > 0 ? runner_run(&st, o->threads) : 0;
+    if (st.pg.done > st.pg.done0 || st.pg.failed > failed0)
+        progress_show(&st.pg, 1);
+    if (store_run_counts(s, o->max_attempts, &c, err, sizeof err) == 0 && !o->quiet && !st.error)
+        print_table(s, stdout);
+    int status = print_outcome(j, o, &st, &c, stopped);
+    if (!o->quiet && st.n_ops > 0) {
+        char el[32];
+        progress_duration(clock_now_s() - st.pg.t0, el, sizeof el);
+        fprintf(stderr,
+                "this run: %lld realizations in %s on %d threads; the store took %.2f ms "
+                "per realization (%.3f %% of the compute)\n",
+                st.n_ops, el, o->threads, 1e3 * st.store_s / (double)st.n_ops,
+                st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
+    }
+    return status;
+}
+
+int cmd_run(int argc, char **argv)
+{
+    run_opts o;
+    int rc = parse_run_opts(argc, argv, &o);
+    if (rc >= 0)
+        return rc;
+    char err[1024];
+    job *j = NULL;
+    if (job_load(o.job_path, o.force, &j, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if (mem_check_job(j, o.max_mem, o.threads, "run")) {
+        job_free(j);
+        return 2;
+    }
+    store *s = NULL;
+    if ((rc = store_open(o.db, STORE_READWRITE, &s, err, sizeof err))) {
+        fprintf(stderr, "motornet run: %s\n", err);
+        job_free(j);
+        return rc == STORE_REFUSED ? 2 : 1;
+    }
+    int status = 1, reclaimed = 0;
+    store_added add;
+    int64_t *ids = malloc((size_t)j->n_points * sizeof *ids);
+    if (!ids)
+        fprintf(stderr, "motornet run: out of memory\n");
+    else if (!(status = submit(s, j, &o, ids, &add, &reclaimed)))
+        status = run_submitted(s, j, &o, &add, reclaimed);
+    free(ids);
+    store_close(s);
+    job_free(j);
+    return status;
+}

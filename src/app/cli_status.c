@@ -1,0 +1,146 @@
+/* cli_status.c - `motornet status [--db FILE] [CAMPAIGN]`: per campaign the realizations
+ * total, done, failed, pending and running, the slowest points, and whether a runner is
+ * writing the store. Reads only; safe while a run writes. */
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cli_opts.h"
+#include "store.h"
+
+static const char STATUS_USAGE[] = "motornet status [--db FILE] [CAMPAIGN]";
+
+enum { N_SLOW = 3 };
+
+typedef struct {
+    double wall;
+    char desc[160];
+} slow_point;
+
+/* One campaign's sums over its points and its N_SLOW slowest points. */
+typedef struct {
+    long long id, tot[5];
+    char name[128], created[40];
+    slow_point slow[N_SLOW];
+    int n_slow;
+} campaign_sum;
+
+static void print_campaign(const campaign_sum *cs)
+{
+    printf("campaign '%s' (created %s): %lld realizations: %lld done, %lld failed, "
+           "%lld pending, %lld running\n",
+           cs->name, cs->created, cs->tot[0], cs->tot[1], cs->tot[2], cs->tot[3], cs->tot[4]);
+    if (cs->n_slow)
+        printf("  slowest points (mean wall time of a done realization):\n");
+    for (int i = 0; i < cs->n_slow; i++)
+        printf("  %9.3f s  %s\n", cs->slow[i].wall, cs->slow[i].desc);
+}
+
+/* Adds one point's row to its campaign's sums, keeping the slowest points in order. */
+static void add_point(campaign_sum *cs, const store_status_row *r)
+{
+    for (int k = 0; k < 5; k++)
+        cs->tot[k] += r->count[k];
+    if (!r->has_wall)
+        return;
+    slow_point sp;
+    sp.wall = r->wall;
+    snprintf(sp.desc, sizeof sp.desc, "W=%d Q=%g kappa=%g rho_M=%g f0=%g %s n_sub=%d", r->W, r->Q,
+             r->kappa, r->rho_m, r->f0, r->motor, r->n_sub);
+    int at = cs->n_slow;
+    while (at > 0 && cs->slow[at - 1].wall < sp.wall)
+        at--;
+    if (at < N_SLOW) {
+        int last = cs->n_slow < N_SLOW ? cs->n_slow : N_SLOW - 1;
+        memmove(&cs->slow[at + 1], &cs->slow[at], (size_t)(last - at) * sizeof cs->slow[0]);
+        cs->slow[at] = sp;
+        if (cs->n_slow < N_SLOW)
+            cs->n_slow++;
+    }
+}
+
+/* Prints every campaign of the query (one row per point, campaign by campaign). Returns how
+ * many. */
+static int print_campaigns(store_rows *q, const char *db)
+{
+    campaign_sum cs;
+    int n_campaigns = 0;
+    char err[512];
+    cs.id = -1;
+    for (;;) {
+        store_status_row r;
+        int step = store_status_next(q, &r, err, sizeof err);
+        long long id = step == 1 ? r.campaign_id : -2;
+        if (id != cs.id && cs.id != -1) {
+            print_campaign(&cs);
+            n_campaigns++;
+        }
+        if (step != 1) {
+            if (step < 0)
+                fprintf(stderr, "motornet status: %s: %s\n", db, err);
+            break;
+        }
+        if (id != cs.id) {
+            memset(&cs, 0, sizeof cs);
+            cs.id = id;
+            snprintf(cs.name, sizeof cs.name, "%s", r.name);
+            snprintf(cs.created, sizeof cs.created, "%s", r.created);
+        }
+        add_point(&cs, &r);
+    }
+    return n_campaigns;
+}
+
+int cmd_status(int argc, char **argv)
+{
+    const char *db = CLI_DEFAULT_DB;
+    const opt o[] = {
+        {"--db", OPT_TEXT, &db, "the SQLite store", "FILE", CLI_DEFAULT_DB},
+    };
+    const int n_o = 1;
+    const char *pos[1] = {NULL};
+    int n_pos, rc = opts_parse_args("status", o, n_o, argc, argv, pos, 1, &n_pos);
+    if (rc == 1) {
+        opts_print_help(stdout, STATUS_USAGE,
+                        "Per campaign (or only CAMPAIGN): realizations total, done, failed, "
+                        "pending,\nrunning, and the slowest points. Reads only; safe while a run "
+                        "writes.",
+                        o, n_o);
+        return 0;
+    }
+    if (rc)
+        return 2;
+    if (access(db, F_OK) != 0) {
+        fprintf(stderr, "motornet status: %s: no such database\n", db);
+        return 1;
+    }
+    char err[1024];
+    store *s = NULL;
+    if ((rc = store_open(db, STORE_READONLY, &s, err, sizeof err))) {
+        fprintf(stderr, "motornet status: %s\n", err);
+        return rc == STORE_REFUSED ? 2 : 1;
+    }
+    store_rows *q;
+    if (store_status(s, pos[0], &q, err, sizeof err)) {
+        fprintf(stderr, "motornet status: %s: %s\n", db, err);
+        store_close(s);
+        return 1;
+    }
+    int n_campaigns = print_campaigns(q, db);
+    store_rows_close(q);
+    store_close(s);
+    if (!n_campaigns) {
+        if (pos[0])
+            fprintf(stderr, "motornet status: %s: no campaign named '%s'\n", db, pos[0]);
+        else
+            printf("%s: no campaigns yet\n", db);
+        return pos[0] ? 1 : 0;
+    }
+    long pid = store_runner_pid(db);
+    if (pid)
+        printf("runner: pid %ld is writing this database\n", pid);
+    else
+        printf("runner: none (rows left 'running' are taken back by the next run)\n");
+    return 0;
+}

@@ -1,0 +1,146 @@
+/* runner.c - the run engine of a campaign (runner.h). */
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "clock.h"
+#include "realize.h"
+#include "runner.h"
+
+/* The one global of the program: set by SIGINT/SIGTERM, read by the workers. */
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig)
+{
+    static const char msg[] = "\nmotornet: stopping: finishing the realizations in progress "
+                              "(interrupt again to quit at once; they will rerun)\n";
+    stop_signal = sig;
+    ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)n;
+}
+
+/* Under the critical section: records the outcome of one realization. */
+static void record(run_state *st, const store_task *t, int ok, const realize_result *r,
+                   const char *rerr, double wall)
+{
+    char err[1024];
+    int rc;
+    double t0 = clock_now_s();
+    if (ok)
+        rc = store_write_result(st->s, t, r, err, sizeof err);
+    else
+        rc = store_fail(st->s, t, rerr, wall, err, sizeof err);
+    st->store_s += clock_now_s() - t0;
+    st->compute_s += wall;
+    st->n_ops++;
+    if (rc < 0) {
+        if (!st->error) {
+            st->error = rc;
+            snprintf(st->err, sizeof st->err, "%s", err);
+        }
+        /* gives it back if it can; if not, the next runner reclaims it */
+        char e2[256];
+        store_release(st->s, t, e2, sizeof e2);
+        return;
+    }
+    if (ok)
+        st->pg.done++;
+    else {
+        st->pg.failed++;
+        if (t->attempts >= st->max_attempts)
+            st->pg.exhausted++;
+    }
+    progress_show(&st->pg, 0);
+}
+
+/* Whether a realization that did not converge is a failure rather than a result (docs/
+ * RELIABILITY.md): a relaxation stopped by the budget (relax.max_iter, or the method's own
+ * cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input) leaves a state that
+ * is no equilibrium, so nothing of it is stored as 'done'; the message says why. A state that
+ * stalled at the rounding floor (no_progress) or is a saddle stays a result with
+ * converged = 0 and its stop_reason. */
+static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
+                          size_t len)
+{
+    const char *why = r->stop_reason;
+    if (!strcmp(why, "max_iter"))
+        snprintf(msg, len,
+                 "over budget: relax.max_iter = %d%s reached (%d iterations in all, max "
+                 "force %.3g > ftol %.3g, %.3g s): not an equilibrium, nothing stored",
+                 p->max_iter, p->max_iter ? "" : " (the method's default)", r->iterations,
+                 r->max_force, p->ftol, wall);
+    else if (!strcmp(why, "timeout"))
+        snprintf(msg, len,
+                 "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations, "
+                 "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
+                 p->max_seconds, wall, r->iterations, r->max_force, p->ftol);
+    else if (!strcmp(why, "not_finite") || !strcmp(why, "no_memory") || !strcmp(why, "bad_input"))
+        snprintf(msg, len, "relaxation failed: %s (%d iterations, %.3g s): nothing stored", why,
+                 r->iterations, wall);
+    else
+        return 0;
+    return 1;
+}
+
+static void run_loop(run_state *st, int threads)
+{
+    omp_set_max_active_levels(1); /* each realization single-threaded */
+#pragma omp parallel num_threads(threads)
+    {
+        for (;;) {
+            store_task t;
+            int got = 0;
+#pragma omp critical(motornet_store)
+            {
+                if (!stop_signal && !st->error) {
+                    char err[1024];
+                    double t0 = clock_now_s();
+                    int rc = store_claim(st->s, st->max_attempts, st->runner, &t, err, sizeof err);
+                    st->store_s += clock_now_s() - t0;
+                    if (rc < 0) {
+                        st->error = rc;
+                        snprintf(st->err, sizeof st->err, "%s", err);
+                    }
+                    got = rc == 1;
+                }
+            }
+            if (!got)
+                break;
+            realize_params p = st->j->points[t.point_index].p;
+            p.net.seed = t.seed;
+            realize_result r;
+            char rerr[512] = "";
+            memset(&r, 0, sizeof r);
+            double t0 = clock_now_s();
+            int ok = realize_run(&p, &r, rerr, sizeof rerr) == 0;
+            double wall = clock_now_s() - t0;
+            if (ok && !r.converged)
+                ok = !budget_failure(&p, &r, wall, rerr, sizeof rerr);
+            if (ok)
+                r.wall_s = wall;
+            else if (!rerr[0])
+                snprintf(rerr, sizeof rerr, "realize_run failed");
+#pragma omp critical(motornet_store)
+            record(st, &t, ok, &r, rerr, wall);
+            realize_result_free(&r);
+        }
+    }
+}
+
+int runner_run(run_state *st, int threads)
+{
+    struct sigaction sa, old_int, old_term;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND | SA_RESTART; /* a second signal acts as usual */
+    sigemptyset(&sa.sa_mask);
+    stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    run_loop(st, threads);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    return stop_signal;
+}

@@ -1,0 +1,125 @@
+/* store_status.c - the store's summaries for `run` and `status` (store.h): the point summary
+ * of a run and the per-point counts of the campaigns, read one row at a time. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "store.h"
+
+struct store_rows {
+    sqlite3 *db;
+    sqlite3_stmt *st;
+};
+
+static int rows_open(store *s, const char *sql, store_rows **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    store_rows *q = calloc(1, sizeof *q);
+    if (!q) {
+        snprintf(err, errlen, "out of memory");
+        return STORE_ERROR;
+    }
+    q->db = store_db(s);
+    if (sqlite3_prepare_v2(q->db, sql, -1, &q->st, NULL) != SQLITE_OK) {
+        snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+        free(q);
+        return STORE_ERROR;
+    }
+    *out = q;
+    return 0;
+}
+
+/* 1 at a row, 0 at the end, STORE_ERROR with the message. */
+static int rows_step(store_rows *q, char *err, size_t errlen)
+{
+    int rc = sqlite3_step(q->st);
+    if (rc == SQLITE_ROW)
+        return 1;
+    if (rc == SQLITE_DONE)
+        return 0;
+    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    return STORE_ERROR;
+}
+
+static void text(sqlite3_stmt *st, int col, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s", (const char *)sqlite3_column_text(st, col));
+}
+
+void store_rows_close(store_rows *q)
+{
+    if (!q)
+        return;
+    sqlite3_finalize(q->st);
+    free(q);
+}
+
+int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
+{
+    return rows_open(s,
+                     "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
+                     "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps JOIN "
+                     "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
+                     out, err, errlen);
+}
+
+int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen)
+{
+    int rc = rows_step(q, err, errlen);
+    if (rc != 1)
+        return rc;
+    sqlite3_stmt *st = q->st;
+    r->W = sqlite3_column_int(st, 0);
+    r->Q = sqlite3_column_double(st, 1);
+    r->kappa = sqlite3_column_double(st, 2);
+    r->rho_m = sqlite3_column_double(st, 3);
+    r->f0 = sqlite3_column_double(st, 4);
+    text(st, 5, r->motor, sizeof r->motor);
+    r->n_sub = sqlite3_column_int(st, 6);
+    r->n = sqlite3_column_int(st, 7);
+    r->has_G = sqlite3_column_type(st, 8) != SQLITE_NULL;
+    r->G = sqlite3_column_double(st, 8);
+    r->G_se = sqlite3_column_double(st, 9);
+    r->has_G_G0 = sqlite3_column_type(st, 10) != SQLITE_NULL;
+    r->G_G0 = sqlite3_column_double(st, 10);
+    r->G_G0_se = sqlite3_column_double(st, 11);
+    return 1;
+}
+
+int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
+{
+    int rc = rows_open(s,
+                       "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
+                       "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
+                       "total(r.status = 'failed'), total(r.status = 'pending'), "
+                       "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
+                       "r.wall_s END) FROM campaigns c JOIN points p ON p.campaign_id = c.id "
+                       "JOIN realizations r ON r.point_id = p.id WHERE ?1 IS NULL OR c.name = "
+                       "?1 GROUP BY p.id ORDER BY c.id, p.id",
+                       out, err, errlen);
+    if (rc == 0 && campaign)
+        sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
+    return rc;
+}
+
+int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errlen)
+{
+    int rc = rows_step(q, err, errlen);
+    if (rc != 1)
+        return rc;
+    sqlite3_stmt *st = q->st;
+    r->campaign_id = sqlite3_column_int64(st, 0);
+    text(st, 1, r->name, sizeof r->name);
+    text(st, 2, r->created, sizeof r->created);
+    r->W = sqlite3_column_int(st, 3);
+    r->Q = sqlite3_column_double(st, 4);
+    r->kappa = sqlite3_column_double(st, 5);
+    r->rho_m = sqlite3_column_double(st, 6);
+    r->f0 = sqlite3_column_double(st, 7);
+    text(st, 8, r->motor, sizeof r->motor);
+    r->n_sub = sqlite3_column_int(st, 9);
+    for (int k = 0; k < 5; k++)
+        r->count[k] = sqlite3_column_int64(st, 10 + k);
+    r->has_wall = sqlite3_column_type(st, 15) != SQLITE_NULL;
+    r->wall = sqlite3_column_double(st, 15);
+    return 1;
+}
