@@ -17,6 +17,12 @@ TESTLIBS = -lcmocka
 CORE_SRC = $(wildcard src/core/*.c)
 APP_SRC  = $(filter-out src/app/main.c,$(wildcard src/app/*.c))
 TEST_SRC = $(wildcard tests/test_*.c)
+# The store's migrations: schema/*.sql is the only copy, compiled in as C strings.
+SCHEMA_SQL = $(sort $(wildcard schema/*.sql))
+
+build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
+	@mkdir -p $(@D)
+	sh tools/schema_c.sh $(SCHEMA_SQL) > $@.tmp && mv $@.tmp $@
 
 # One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
 define flavour
@@ -26,7 +32,9 @@ $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	ar rcs $$@ $$^
-$(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC))
+$(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
+	$$(CC) $$(WARN) $(2) $$(INCS) -c $$< -o $$@
+$(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC)) $(1)/app/store_schema.o
 	ar rcs $$@ $$^
 $(1)/motornet: $(1)/app/main.o $(1)/libmotornet_app.a $(1)/libmotornet.a
 	$$(CC) $(2) $$(OMP) $$^ $$(LIBS) -o $$@
@@ -98,7 +106,10 @@ FUZZ_TARGETS = build/fuzz/fuzz_job build/fuzz/fuzz_realize_args
 build/fuzz/obj/%.o: src/%.c $(wildcard include/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
-build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC))
+build/fuzz/obj/gen/store_schema.o: build/gen/store_schema.c $(wildcard include/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
+build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC)) build/fuzz/obj/gen/store_schema.o
 	ar rcs $@ $^
 build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c build/fuzz/libfuzzed.a
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer $(INCS) $< build/fuzz/libfuzzed.a $(LIBS) -o $@

@@ -27,6 +27,13 @@ static inline int shard_of(const char *hash, int idx, int nshards)
     return (int)(((long long)shard_offset(hash, nshards) + idx) % nshards);
 }
 
+/* The one other form of the partition, for a query over a point's realizations: shard_of(hash,
+ * idx, nshards) == shard exactly when idx % nshards == shard_residue(hash, shard, nshards). */
+static inline int shard_residue(const char *hash, int shard, int nshards)
+{
+    return ((shard - shard_offset(hash, nshards)) % nshards + nshards) % nshards;
+}
+
 /* Parses "I/N" (1 <= I <= N <= SHARD_MAX, 1-based) into *shard (0-based) and *nshards.
  * Returns 0, or -1 with a message in err. */
 int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t errlen);

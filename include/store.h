@@ -1,13 +1,14 @@
 /* store.h - the SQLite results store: the one place that knows the schema (schema/NNN_name.sql,
- * embedded in store_schema.c), its forward migrations, the runner lock, and the few
- * transactions of a campaign (submit, claim, write a result, fail, release). Every function
+ * compiled in at build time), its forward migrations, the runner lock, the few transactions
+ * of a campaign (submit, claim, write a result, fail, release), the summaries of run and
+ * status, and the merge of shards. The only SQL of the program is in store*.c. Every function
  * returns 0 (or a count) on success and a negative STORE_* code with a message in err. */
 #ifndef MOTORNET_STORE_H
 #define MOTORNET_STORE_H
 
+#include <sqlite3.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <sqlite3.h>
 
 #include "job.h"
 #include "realize.h"
@@ -42,7 +43,7 @@ enum { STORE_READWRITE = 0, STORE_READONLY = 1 };
 int store_open(const char *path, int mode, store **out, char *err, size_t errlen);
 void store_close(store *s);
 
-/* The connection, for the CLI's own queries and for tests. */
+/* The connection, for tests (the program itself asks only through store*.c). */
 sqlite3 *store_db(store *s);
 
 /* The schema version of the open database. */
@@ -63,7 +64,7 @@ int store_reclaim(store *s, char *err, size_t errlen);
 
 typedef struct {
     int64_t campaign_id;
-    int created;            /* the campaign is new */
+    int created; /* the campaign is new */
     int new_points, new_realizations;
 } store_added;
 
@@ -149,5 +150,36 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
 int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errlen);
 
 void store_rows_close(store_rows *q);
+
+/* ---- merging shards (store_merge.c) */
+
+/* A campaign as merge compares them. */
+typedef struct {
+    char name[64], yaml_hash[17];
+    long long seed;
+} store_campaign_id;
+
+typedef struct {
+    store_campaign_id *c;
+    int n, cap;
+} store_campaigns;
+
+/* Appends c to cs (free cs->c when done). 0, or -1 out of memory. */
+int store_campaigns_add(store_campaigns *cs, const store_campaign_id *c);
+
+/* The campaigns of an open store (path for messages), appended to cs in id order. */
+int store_read_campaigns(store *s, const char *path, store_campaigns *cs, char *err, size_t errlen);
+
+typedef struct {
+    long long new_real, updated, results, curves, missing, in_shard_done;
+} store_merge_counts;
+
+/* Call before the first store_open of the process: lets ATTACH open a shard read-only. */
+void store_merge_begin(void);
+
+/* Merges the shard database at path into s (open read-write, locked) in one transaction,
+ * counting what came in (missing: realizations of its campaigns still not done in s).
+ * STORE_REFUSED if the shard's seeds differ from s's. */
+int store_merge_shard(store *s, const char *path, store_merge_counts *mc, char *err, size_t errlen);
 
 #endif

@@ -1,0 +1,45 @@
+/* store_impl.h - what the store's files (store*.c) share and nobody else sees: the connection
+ * with the run's state and prepared statements, and the helpers that turn a SQLite failure
+ * into a STORE_* code and one message. */
+#ifndef MOTORNET_STORE_IMPL_H
+#define MOTORNET_STORE_IMPL_H
+
+#include "store.h"
+
+struct store {
+    sqlite3 *db;
+    char path[1024];
+    int readonly, version, lock_fd;
+    /* the run: job point ids sorted, with their job indices */
+    int n_run;
+    int64_t *run_ids;
+    int *run_index;
+    sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
+        *set_released;
+    double last_sync; /* monotonic time of the last commit synced to disk */
+    int claim_floor;  /* idx of the last pending claim: no pending row of the run lies below */
+};
+
+/* Results commit with synchronous = NORMAL (durable against any crash of the process, no
+ * fsync); every SYNC_INTERVAL seconds one commit is made with FULL, which fsyncs the WAL and
+ * so everything before it: a power cut loses at most that much work, which then reruns. */
+#define SYNC_INTERVAL 5.0
+
+#define NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+
+/* The message "PATH: WHAT: sqlite's message" (or the disk-full advice) into err, after
+ * resetting the prepared statements and rolling back an open transaction; returns
+ * STORE_FULL or STORE_ERROR. */
+int store_sql_fail(store *s, int rc, const char *what, char *err, size_t errlen);
+
+/* sqlite3_exec of sql; 0 or store_sql_fail's code. */
+int store_exec(store *s, const char *sql, const char *what, char *err, size_t errlen);
+
+/* Prepares *st once (persistent), or resets it and clears its bindings. */
+int store_prep(store *s, sqlite3_stmt **st, const char *sql, char *err, size_t errlen);
+
+void store_bind_text(sqlite3_stmt *st, int i, const char *t);
+/* x, or NULL when it is not finite. */
+void store_bind_real(sqlite3_stmt *st, int i, double x);
+
+#endif

@@ -1,0 +1,316 @@
+/* store_run.c - the transactions of a run (store.h): its points and shard, claims, results,
+ * failures, releases and counts. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "clock.h"
+#include "shard.h"
+#include "store_impl.h"
+
+static int cmp_pair(const void *a, const void *b)
+{
+    const int64_t *x = a, *y = b;
+    return (x[0] > y[0]) - (x[0] < y[0]);
+}
+
+int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen)
+{
+    int rc;
+    int64_t *pairs = malloc((size_t)j->n_points * 2 * sizeof *pairs);
+    free(s->run_ids);
+    free(s->run_index);
+    s->run_ids = malloc((size_t)j->n_points * sizeof *s->run_ids);
+    s->run_index = malloc((size_t)j->n_points * sizeof *s->run_index);
+    if (!pairs || !s->run_ids || !s->run_index) {
+        free(pairs);
+        snprintf(err, errlen, "%s: out of memory", s->path);
+        return STORE_ERROR;
+    }
+    for (int i = 0; i < j->n_points; i++)
+        pairs[2 * i] = point_ids[i], pairs[2 * i + 1] = i;
+    qsort(pairs, (size_t)j->n_points, 2 * sizeof *pairs, cmp_pair);
+    for (int i = 0; i < j->n_points; i++)
+        s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
+    s->n_run = j->n_points;
+    s->claim_floor = 0;
+    free(pairs);
+
+    /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
+     * shard of a partitioned campaign; 1, 0 for all of them) */
+    if ((rc = store_exec(s,
+                         "CREATE TEMP TABLE IF NOT EXISTS run_points (point_id INTEGER PRIMARY "
+                         "KEY, nreal INTEGER NOT NULL, smod INTEGER NOT NULL DEFAULT 1, srem "
+                         "INTEGER NOT NULL DEFAULT 0); DELETE FROM temp.run_points;",
+                         "run", err, errlen)))
+        return rc;
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(s->db, "INSERT INTO temp.run_points (point_id, nreal) VALUES (?1, ?2)",
+                           -1, &st, NULL) != SQLITE_OK)
+        return store_sql_fail(s, SQLITE_ERROR, "run", err, errlen);
+    if ((rc = store_exec(s, "BEGIN", "run", err, errlen))) {
+        sqlite3_finalize(st);
+        return rc;
+    }
+    for (int i = 0; i < s->n_run; i++) {
+        sqlite3_reset(st);
+        sqlite3_bind_int64(st, 1, s->run_ids[i]);
+        sqlite3_bind_int(st, 2, j->realizations);
+        if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
+            sqlite3_finalize(st);
+            return store_sql_fail(s, rc, "run", err, errlen);
+        }
+    }
+    sqlite3_finalize(st);
+    return store_exec(s, "COMMIT", "run", err, errlen);
+}
+
+int store_run_shard(store *s, const job *j, int shard, int nshards, char *err, size_t errlen)
+{
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(s->db,
+                           "UPDATE temp.run_points SET smod = ?2, srem = ?3 WHERE "
+                           "point_id = ?1",
+                           -1, &st, NULL) != SQLITE_OK)
+        return store_sql_fail(s, SQLITE_ERROR, "shard", err, errlen);
+    int rc = store_exec(s, "BEGIN", "shard", err, errlen);
+    for (int i = 0; !rc && i < s->n_run; i++) {
+        /* the point's realizations in the shard: idx % N == shard_residue (shard.h) */
+        sqlite3_reset(st);
+        sqlite3_bind_int64(st, 1, s->run_ids[i]);
+        sqlite3_bind_int(st, 2, nshards);
+        sqlite3_bind_int(st, 3, shard_residue(j->points[s->run_index[i]].hash, shard, nshards));
+        if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
+            sqlite3_finalize(st);
+            return store_sql_fail(s, rc, "shard", err, errlen);
+        }
+        rc = 0;
+    }
+    sqlite3_finalize(st);
+    return rc ? rc : store_exec(s, "COMMIT", "shard", err, errlen);
+}
+
+static int run_index_of(const store *s, int64_t point_id)
+{
+    int lo = 0, hi = s->n_run - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        if (s->run_ids[mid] == point_id)
+            return s->run_index[mid];
+        if (s->run_ids[mid] < point_id)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return -1;
+}
+
+/* Both claims walk the status index in (idx, point) order and stop at the first row of the
+ * run, so a claim costs the same at 100 or 100,000 rows. The pending claim starts at the idx
+ * of the previous one (claims go in that order, so none of the run's pending rows lies below
+ * it): without that floor a shard's claims would walk past every pending row of the other
+ * shards (54 ms per claim late in a 25,000-realization shard of 100,000). */
+#define CLAIM_SQL(cond)                                                                            \
+    "UPDATE realizations SET status = 'running', attempts = attempts + 1, runner = ?1, "           \
+    "started = " NOW " WHERE id = (SELECT r.id FROM realizations r JOIN temp.run_points t "        \
+    "ON t.point_id = r.point_id WHERE " cond " AND r.idx < t.nreal AND r.idx % t.smod = "          \
+    "t.srem ORDER BY r.idx, "                                                                      \
+    "r.point_id LIMIT 1) RETURNING id, point_id, idx, seed, attempts"
+
+int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
+                size_t errlen)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        sqlite3_stmt **st = pass ? &s->claim_failed : &s->claim_pending;
+        int rc = store_prep(s, st,
+                            pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2")
+                                 : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
+                            err, errlen);
+        if (rc)
+            return rc;
+        store_bind_text(*st, 1, runner);
+        if (pass)
+            sqlite3_bind_int(*st, 2, max_attempts);
+        else
+            sqlite3_bind_int(*st, 3, s->claim_floor);
+        rc = sqlite3_step(*st);
+        if (rc == SQLITE_ROW) {
+            t->realization_id = sqlite3_column_int64(*st, 0);
+            t->point_id = sqlite3_column_int64(*st, 1);
+            t->idx = sqlite3_column_int(*st, 2);
+            t->seed = (uint64_t)sqlite3_column_int64(*st, 3);
+            t->attempts = sqlite3_column_int(*st, 4);
+            t->point_index = run_index_of(s, t->point_id);
+            if (!pass)
+                s->claim_floor = t->idx;
+            rc = sqlite3_step(*st);
+            sqlite3_reset(*st);
+            if (rc != SQLITE_DONE)
+                return store_sql_fail(s, rc, "claim", err, errlen);
+            if (t->point_index < 0) {
+                snprintf(err, errlen, "%s: claimed point %lld is not in the run", s->path,
+                         (long long)t->point_id);
+                return STORE_ERROR;
+            }
+            return 1;
+        }
+        sqlite3_reset(*st);
+        if (rc != SQLITE_DONE)
+            return store_sql_fail(s, rc, "claim", err, errlen);
+        if (!pass && s->claim_floor > 0) { /* a row given back below the floor: look again */
+            s->claim_floor = 0;
+            pass--;
+        }
+    }
+    return 0;
+}
+
+int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
+                       size_t errlen)
+{
+    int rc;
+    if ((rc = store_prep(
+             s, &s->ins_result,
+             "INSERT INTO results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, "
+             "energy, e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, "
+             "converged, folded_fraction, n_crosslinks, n_motors, n_filaments, maxwell, "
+             "evaluations) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
+             "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)",
+             err, errlen)) ||
+        (rc = store_prep(s, &s->ins_curve,
+                         "INSERT INTO curves (realization_id, step, gamma, sigma, K, energy, "
+                         "bend_fraction) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+                         err, errlen)) ||
+        (rc = store_prep(
+             s, &s->set_done,
+             "UPDATE realizations SET status = 'done', error = NULL, finished = " NOW
+             ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, stop_reason = ?6 "
+             "WHERE id = ?1 AND status = 'running'",
+             err, errlen)))
+        return rc;
+    int sync = clock_now_s() - s->last_sync > SYNC_INTERVAL;
+    if (sync && (rc = store_exec(s, "PRAGMA synchronous = FULL", "write result", err, errlen)))
+        return rc;
+    if ((rc = store_exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
+        return rc;
+    sqlite3_stmt *st = s->ins_result;
+    double elastic = r->e.stretch + r->e.bend;
+    sqlite3_bind_int64(st, 1, t->realization_id);
+    store_bind_real(st, 2, r->G);
+    store_bind_real(st, 3, r->G_fd);
+    store_bind_real(st, 4, r->G0);
+    store_bind_real(st, 5, r->G_aff);
+    store_bind_real(st, 6, r->Gamma);
+    store_bind_real(st, 7, r->sigma_c);
+    store_bind_real(st, 8, r->e.total);
+    store_bind_real(st, 9, r->e.stretch);
+    store_bind_real(st, 10, r->e.bend);
+    store_bind_real(st, 11, r->e.motor);
+    store_bind_real(st, 12, elastic > 0 ? r->e.bend / elastic : NAN);
+    store_bind_real(st, 13, r->e.sigma);
+    store_bind_real(st, 14, r->max_force);
+    sqlite3_bind_int(st, 15, r->converged != 0);
+    store_bind_real(st, 16, r->folded_fraction);
+    sqlite3_bind_int(st, 17, r->n_crosslinks);
+    sqlite3_bind_int(st, 18, r->n_motors);
+    sqlite3_bind_int(st, 19, r->n_filaments);
+    sqlite3_bind_int(st, 20, r->maxwell);
+    sqlite3_bind_int(st, 21, r->evaluations);
+    if ((rc = sqlite3_step(st)) != SQLITE_DONE)
+        return store_sql_fail(s, rc, "write result", err, errlen);
+    for (int i = 0; i < r->n_curve; i++) {
+        const curve_point *c = &r->curve[i];
+        st = s->ins_curve;
+        sqlite3_reset(st);
+        sqlite3_bind_int64(st, 1, t->realization_id);
+        sqlite3_bind_int(st, 2, i);
+        sqlite3_bind_double(st, 3, isfinite(c->gamma) ? c->gamma : 0);
+        store_bind_real(st, 4, c->sigma);
+        store_bind_real(st, 5, c->K);
+        store_bind_real(st, 6, c->energy);
+        store_bind_real(st, 7, c->bend_fraction);
+        if ((rc = sqlite3_step(st)) != SQLITE_DONE)
+            return store_sql_fail(s, rc, "write curve", err, errlen);
+    }
+    st = s->set_done;
+    sqlite3_bind_int64(st, 1, t->realization_id);
+    store_bind_real(st, 2, r->wall_s);
+    sqlite3_bind_int(st, 3, r->iterations);
+    sqlite3_bind_int(st, 4, r->n_nodes);
+    sqlite3_bind_int(st, 5, r->n_bonds);
+    store_bind_text(st, 6, r->stop_reason);
+    if ((rc = sqlite3_step(st)) != SQLITE_DONE)
+        return store_sql_fail(s, rc, "write result", err, errlen);
+    if (sqlite3_changes(s->db) != 1) {
+        sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
+        snprintf(err, errlen, "%s: realization %lld is no longer running", s->path,
+                 (long long)t->realization_id);
+        return STORE_ERROR;
+    }
+    if ((rc = store_exec(s, "COMMIT", "write result", err, errlen)))
+        return rc;
+    if (sync) {
+        s->last_sync = clock_now_s();
+        return store_exec(s, "PRAGMA synchronous = NORMAL", "write result", err, errlen);
+    }
+    return 0;
+}
+
+int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
+               size_t errlen)
+{
+    int rc = store_prep(s, &s->set_failed,
+                        "UPDATE realizations SET status = 'failed', error = ?2, finished = " NOW
+                        ", wall_s = ?3 WHERE id = ?1 AND status = 'running'",
+                        err, errlen);
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(s->set_failed, 1, t->realization_id);
+    store_bind_text(s->set_failed, 2, message);
+    store_bind_real(s->set_failed, 3, wall_s);
+    rc = sqlite3_step(s->set_failed);
+    sqlite3_reset(s->set_failed);
+    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "record failure", err, errlen);
+}
+
+int store_release(store *s, const store_task *t, char *err, size_t errlen)
+{
+    int rc =
+        store_prep(s, &s->set_released,
+                   "UPDATE realizations SET status = 'pending', attempts = max(attempts - 1, 0), "
+                   "runner = NULL, started = NULL WHERE id = ?1 AND status = 'running'",
+                   err, errlen);
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(s->set_released, 1, t->realization_id);
+    rc = sqlite3_step(s->set_released);
+    sqlite3_reset(s->set_released);
+    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "release", err, errlen);
+}
+
+int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen)
+{
+    sqlite3_stmt *st;
+    memset(c, 0, sizeof *c);
+    if (sqlite3_prepare_v2(s->db,
+                           "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
+                           "total(r.status = 'pending'), total(r.status = 'running'), "
+                           "total(r.status = 'failed' AND r.attempts >= ?1) FROM temp.run_points "
+                           "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
+                           "AND r.idx % t.smod = t.srem",
+                           -1, &st, NULL) != SQLITE_OK)
+        return store_sql_fail(s, SQLITE_ERROR, "count", err, errlen);
+    sqlite3_bind_int(st, 1, max_attempts);
+    int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        c->total = sqlite3_column_int64(st, 0);
+        c->done = sqlite3_column_int64(st, 1);
+        c->failed = sqlite3_column_int64(st, 2);
+        c->pending = sqlite3_column_int64(st, 3);
+        c->running = sqlite3_column_int64(st, 4);
+        c->exhausted = sqlite3_column_int64(st, 5);
+    }
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW ? 0 : store_sql_fail(s, rc, "count", err, errlen);
+}

@@ -1,0 +1,187 @@
+/* store_submit.c - submitting a campaign to the store (store_add_campaign, store.h): the
+ * campaign, its points and their realizations with their seeds, in one transaction. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "store_impl.h"
+
+/* A failed step returns the SQLite code (never 0) for store_sql_fail. */
+static int prepare(store *s, sqlite3_stmt **st, const char *sql)
+{
+    return sqlite3_prepare_v2(s->db, sql, -1, st, NULL) == SQLITE_OK ? 0 : SQLITE_ERROR;
+}
+
+static int step_done(sqlite3_stmt *st)
+{
+    int rc = sqlite3_step(st);
+    return rc == SQLITE_DONE ? 0 : rc ? rc : SQLITE_ERROR;
+}
+
+/* The campaign of the job's name: found (its job hash into old_hash) or inserted. Returns 0,
+ * STORE_CONFLICT (rolled back, message in err) for another seed, or a SQLite code. */
+static int find_campaign(store *s, const job *j, const char *code_version, store_added *a,
+                         char old_hash[17], char *err, size_t errlen)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = prepare(s, &st, "SELECT id, seed, yaml_hash FROM campaigns WHERE name = ?1");
+    if (rc)
+        return rc;
+    store_bind_text(st, 1, j->name);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        a->campaign_id = sqlite3_column_int64(st, 0);
+        uint64_t seed = (uint64_t)sqlite3_column_int64(st, 1);
+        snprintf(old_hash, 17, "%s", (const char *)sqlite3_column_text(st, 2));
+        sqlite3_finalize(st);
+        if (seed == j->seed)
+            return 0;
+        sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
+        snprintf(err, errlen,
+                 "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "
+                 "'%s' already in %s: give this job another name",
+                 j->file, j->seed_line ? j->seed_line : 1, j->seed_col ? j->seed_col : 1,
+                 (unsigned long long)j->seed, (unsigned long long)seed, j->name, s->path);
+        return STORE_CONFLICT;
+    }
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE)
+        return rc ? rc : SQLITE_ERROR;
+    if ((rc = prepare(s, &st,
+                      "INSERT INTO campaigns (name, yaml, yaml_hash, seed, code_version, "
+                      "created) VALUES (?1, ?2, ?3, ?4, ?5, " NOW ")")))
+        return rc;
+    store_bind_text(st, 1, j->name);
+    sqlite3_bind_text(st, 2, j->yaml, (int)j->yaml_len, SQLITE_TRANSIENT);
+    store_bind_text(st, 3, j->yaml_hash);
+    sqlite3_bind_int64(st, 4, (sqlite3_int64)j->seed);
+    store_bind_text(st, 5, code_version);
+    rc = step_done(st);
+    sqlite3_finalize(st);
+    if (rc)
+        return rc;
+    a->campaign_id = sqlite3_last_insert_rowid(s->db);
+    a->created = 1;
+    return 0;
+}
+
+/* Point i of the job (inserted, or found) and its realizations; its id into *pid. */
+static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt *ins_p,
+                     sqlite3_stmt *sel_p, sqlite3_stmt *ins_r, int64_t *pid)
+{
+    const job_point *pt = &j->points[i];
+    const net_params *np = &pt->p.net;
+    int rc;
+    sqlite3_reset(ins_p);
+    sqlite3_bind_int64(ins_p, 1, a->campaign_id);
+    store_bind_text(ins_p, 2, pt->hash);
+    sqlite3_bind_int(ins_p, 3, np->W);
+    sqlite3_bind_double(ins_p, 4, np->Q);
+    sqlite3_bind_double(ins_p, 5, np->kappa);
+    sqlite3_bind_double(ins_p, 6, np->rho_m);
+    sqlite3_bind_double(ins_p, 7, np->f0);
+    sqlite3_bind_double(ins_p, 8, np->rho_m * np->f0);
+    store_bind_text(ins_p, 9, job_motor_name(np->motor));
+    sqlite3_bind_int(ins_p, 10, np->n_sub);
+    store_bind_text(ins_p, 11, pt->settings);
+    store_bind_text(ins_p, 12, pt->canon);
+    if ((rc = step_done(ins_p)))
+        return rc;
+    if (sqlite3_changes(s->db) == 1) {
+        *pid = sqlite3_last_insert_rowid(s->db);
+        a->new_points++;
+    } else {
+        sqlite3_reset(sel_p);
+        sqlite3_bind_int64(sel_p, 1, a->campaign_id);
+        store_bind_text(sel_p, 2, pt->hash);
+        if ((rc = sqlite3_step(sel_p)) != SQLITE_ROW)
+            return rc ? rc : SQLITE_ERROR;
+        *pid = sqlite3_column_int64(sel_p, 0);
+    }
+    for (int k = 0; k < j->realizations; k++) {
+        sqlite3_reset(ins_r);
+        sqlite3_bind_int64(ins_r, 1, *pid);
+        sqlite3_bind_int(ins_r, 2, k);
+        sqlite3_bind_int64(ins_r, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        if ((rc = step_done(ins_r)))
+            return rc;
+        a->new_realizations += sqlite3_changes(s->db);
+    }
+    return 0;
+}
+
+/* Every point of the job with its realizations. */
+static int add_points(store *s, const job *j, store_added *a, int64_t *point_ids)
+{
+    sqlite3_stmt *ins_p = NULL, *sel_p = NULL, *ins_r = NULL;
+    int rc;
+    if (!(rc = prepare(s, &ins_p,
+                       "INSERT INTO points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
+                       "motor, n_sub, settings, canonical) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+                       "?8, ?9, ?10, ?11, ?12) ON CONFLICT (campaign_id, hash) DO NOTHING")) &&
+        !(rc = prepare(s, &sel_p, "SELECT id FROM points WHERE campaign_id = ?1 AND hash = ?2")) &&
+        !(rc = prepare(s, &ins_r,
+                       "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, "
+                       "?2, ?3) ON CONFLICT (point_id, idx) DO NOTHING")))
+        for (int i = 0; i < j->n_points && !rc; i++) {
+            int64_t pid = 0;
+            rc = add_point(s, j, i, a, ins_p, sel_p, ins_r, &pid);
+            if (point_ids)
+                point_ids[i] = pid;
+        }
+    sqlite3_finalize(ins_p);
+    sqlite3_finalize(sel_p);
+    sqlite3_finalize(ins_r);
+    return rc;
+}
+
+/* Another job file for this campaign: keep it, and make it the current one. */
+static int add_submission(store *s, const job *j, const char *code_version, const store_added *a)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = prepare(s, &st,
+                     "INSERT INTO submissions (campaign_id, yaml, yaml_hash, code_version, "
+                     "submitted, new_points, new_realizations) VALUES (?1, ?2, ?3, ?4, " NOW
+                     ", ?5, ?6) ON CONFLICT (campaign_id, yaml_hash) DO NOTHING");
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(st, 1, a->campaign_id);
+    sqlite3_bind_text(st, 2, j->yaml, (int)j->yaml_len, SQLITE_TRANSIENT);
+    store_bind_text(st, 3, j->yaml_hash);
+    store_bind_text(st, 4, code_version);
+    sqlite3_bind_int(st, 5, a->new_points);
+    sqlite3_bind_int(st, 6, a->new_realizations);
+    rc = step_done(st);
+    sqlite3_finalize(st);
+    if (rc ||
+        (rc = prepare(s, &st, "UPDATE campaigns SET yaml = ?2, yaml_hash = ?3 WHERE id = ?1")))
+        return rc;
+    sqlite3_bind_int64(st, 1, a->campaign_id);
+    sqlite3_bind_text(st, 2, j->yaml, (int)j->yaml_len, SQLITE_TRANSIENT);
+    store_bind_text(st, 3, j->yaml_hash);
+    rc = step_done(st);
+    sqlite3_finalize(st);
+    return rc;
+}
+
+int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
+                       int64_t *point_ids, char *err, size_t errlen)
+{
+    int rc;
+    char old_hash[17] = "";
+    memset(a, 0, sizeof *a);
+    if ((rc = store_exec(s, "BEGIN IMMEDIATE", "submit", err, errlen)))
+        return rc;
+    rc = find_campaign(s, j, code_version, a, old_hash, err, errlen);
+    if (rc == STORE_CONFLICT)
+        return rc;
+    if (!rc)
+        rc = add_points(s, j, a, point_ids);
+    if (!rc && strcmp(old_hash, j->yaml_hash) != 0)
+        rc = add_submission(s, j, code_version, a);
+    if (rc) {
+        rc = store_sql_fail(s, rc, "submit", err, errlen);
+        return rc == STORE_OK ? STORE_ERROR : rc;
+    }
+    return store_exec(s, "COMMIT", "submit", err, errlen);
+}
