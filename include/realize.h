@@ -17,10 +17,10 @@ typedef struct {
     double gamma;       /* strain of the relaxed state (realize --gamma), 0 for campaigns */
     double perturb;     /* symmetry-breaking amplitude (1e-3 l0) */
     int relax;          /* 0: evaluate the perturbed affine state only (--no-relax) */
-    char method[16];    /* relaxer name ("cg") */
+    char method[16];    /* relaxer name (relax.h: "newton", "cg", ...) */
     double ftol;        /* max force tolerance (mu) */
     int max_iter;       /* per relaxation */
-    double max_seconds; /* per realization, <= 0: none */
+    double max_seconds; /* per realization, 0: none */
     unsigned measure;   /* MEASURE_* flags */
     double ramp_min, ramp_max;
     int ramp_steps, ramp_log;
@@ -29,6 +29,18 @@ typedef struct {
 } realize_params;
 
 void realize_params_default(realize_params *p);
+
+/* The limits every caller shares (job files, realize, draw). */
+#define REALIZE_MAX_PERTURB 0.1  /* l0: a symmetry breaking, not a disorder */
+#define REALIZE_RAMP_MIN_STEPS 2 /* a ramp has a start and an end */
+#define REALIZE_RAMP_MAX_STEPS 100000
+
+/* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
+ * ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB, a finite
+ * gamma, fd_dgamma >= 0 and, with MEASURE_RAMP, REALIZE_RAMP_MIN_STEPS <= steps <=
+ * REALIZE_RAMP_MAX_STEPS, 0 <= min < max (min > 0 with log spacing) and sigma_c_factor > 1.
+ * Returns 0, or -1 with one line naming the parameter in err. */
+int realize_params_check(const realize_params *p, char *err, size_t errlen);
 
 /* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (newton,
  * ftol 1e-8, no G_fd) or "accurate" (newton, ftol 1e-10, G_fd at dgamma 1e-4), both with the

@@ -39,7 +39,7 @@ measure: [linear, ramp]
 ramp: {min: 0.01, max: 0.1, steps: 2}
 YAML
 check realize 0 "$M" realize --W 8 --Q 0.25 --kappa 1e-3 --seed 3 --rho-m 0.1 --f0 0.01 \
-    --ramp 0.01:0.1:1 --measure linear,nonaffine --field --export-lammps "$T/net.data" --json
+    --ramp 0.01:0.1:2 --measure linear,nonaffine --field --export-lammps "$T/net.data" --json
 grep -q '"converged": true' "$T/realize.out" && echo "ok   realize printed its JSON" ||
     { echo "FAIL realize output"; fails=$((fails + 1)); }
 check run 0 "$M" run "$T/tiny.yaml" --db "$T/t.db" --threads 2 --quiet

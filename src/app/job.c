@@ -63,8 +63,9 @@ static int parse_ramp(yaml_ctx *c, yaml_node_t *n, realize_params *p)
     if ((v = yc_lookup(c, n, "steps", NULL))) {
         if (yc_get_int(c, v, "ramp.steps", &steps))
             return -1;
-        if (steps < 2 || steps > 100000)
-            return YC_FAIL(c, v, "ramp.steps: %lld is out of range (2 <= steps <= 100000)", steps);
+        if (steps < REALIZE_RAMP_MIN_STEPS || steps > REALIZE_RAMP_MAX_STEPS)
+            return YC_FAIL(c, v, "ramp.steps: %lld is out of range (%d <= steps <= %d)", steps,
+                           REALIZE_RAMP_MIN_STEPS, REALIZE_RAMP_MAX_STEPS);
         p->ramp_steps = (int)steps;
     }
     if ((v = yc_lookup(c, n, "spacing", NULL))) {
@@ -224,9 +225,9 @@ static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, j
     if ((v = yc_lookup(c, root, "perturb", NULL))) {
         if (yc_get_double(c, v, "perturb", &base->perturb))
             return -1;
-        if (!(base->perturb >= 0 && base->perturb <= 0.1))
-            return YC_FAIL(c, v, "perturb: %s is out of range (0 <= perturb <= 0.1, in l0)",
-                           yc_stext(v));
+        if (!(base->perturb >= 0 && base->perturb <= REALIZE_MAX_PERTURB))
+            return YC_FAIL(c, v, "perturb: %s is out of range (0 <= perturb <= %g, in l0)",
+                           yc_stext(v), REALIZE_MAX_PERTURB);
     }
     return 0;
 }
@@ -270,7 +271,7 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
         pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
         char perr[200];
-        if (net_params_check(&pt->p.net, perr, sizeof perr))
+        if (realize_params_check(&pt->p, perr, sizeof perr))
             return YC_FAIL(c, root, "%s", perr);
         job_point_canonical(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
         canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);

@@ -29,7 +29,7 @@ static int parse_measure(const char *text, unsigned *out)
     return 0;
 }
 
-/* GMIN:GMAX:STEPS[:log|lin] */
+/* GMIN:GMAX:STEPS[:log|lin], the syntax only (realize_params_check checks the values). */
 static int parse_ramp(const char *text, realize_params *p)
 {
     char buf[128], *parts[4] = {0};
@@ -38,8 +38,9 @@ static int parse_ramp(const char *text, realize_params *p)
     for (char *tok = strtok(buf, ":"); tok && k < 4; tok = strtok(NULL, ":"))
         parts[k++] = tok;
     double steps;
-    if (k < 3 || opts_parse_double(parts[0], &p->ramp_min) || opts_parse_double(parts[1], &p->ramp_max) ||
-        opts_parse_double(parts[2], &steps) || steps < 1 || steps != floor(steps) || steps > 1e6)
+    if (k < 3 || opts_parse_double(parts[0], &p->ramp_min) ||
+        opts_parse_double(parts[1], &p->ramp_max) || opts_parse_double(parts[2], &steps) ||
+        steps != floor(steps) || fabs(steps) > 1e9)
         return -1;
     p->ramp_steps = (int)steps;
     p->ramp_log = 1;
@@ -49,9 +50,7 @@ static int parse_ramp(const char *text, realize_params *p)
         else if (strcmp(parts[3], "log"))
             return -1;
     }
-    if (p->ramp_max < p->ramp_min || (p->ramp_log && p->ramp_min <= 0))
-        return -1;
-    return 0;
+    return 0; /* the values are checked by realize_params_check */
 }
 
 void realize_opts_init(realize_opts *o)
@@ -74,20 +73,27 @@ int realize_opts_table(realize_opts *o, opt *tab)
         {"--rho-m", OPT_DOUBLE, &p->net.rho_m, "motors per unit area (l0^-2)", NULL, NULL},
         {"--f0", OPT_DOUBLE, &p->net.f0, "force per motor (mu), 0 <= f0 <= 1", NULL, NULL},
         {"--motor", OPT_TEXT, &o->motor, "motor model: dipole | restlength", NULL, NULL},
-        {"--motor-eps", OPT_DOUBLE, &p->net.motor_eps, "dipole regularization eps (l0)", NULL, NULL},
+        {"--motor-eps", OPT_DOUBLE, &p->net.motor_eps, "dipole regularization eps (l0)", NULL,
+         NULL},
         {"--subdiv", OPT_INT, &p->net.n_sub, "bonds per lattice segment (n_sub)", NULL, NULL},
         {"--gamma", OPT_DOUBLE, &p->gamma, "shear strain of the state", NULL, NULL},
         {"--perturb", OPT_DOUBLE, &p->perturb, "symmetry-breaking amplitude (l0)", NULL, NULL},
-        {"--no-relax", OPT_FLAG, &o->no_relax, "evaluate the perturbed affine state only", NULL, NULL},
+        {"--no-relax", OPT_FLAG, &o->no_relax, "evaluate the perturbed affine state only", NULL,
+         NULL},
         {"--measure", OPT_TEXT, &o->measure,
-         "none | linear,ramp,nonaffine, comma-separated (linear; none with --no-relax)", NULL, NULL},
+         "none | linear,ramp,nonaffine, comma-separated (linear; none with --no-relax)", NULL,
+         NULL},
         {"--method", OPT_TEXT, &o->method, "relaxer (see motornet realize --help)", NULL, NULL},
         {"--ftol", OPT_DOUBLE, &p->ftol, "max force per node at convergence (mu)", NULL, NULL},
-        {"--max-iter", OPT_INT, &p->max_iter, "iteration cap per relaxation (0: method default)", NULL, NULL},
-        {"--max-seconds", OPT_DOUBLE, &p->max_seconds, "time budget of the realization (0: none)", NULL, NULL},
-        {"--ramp", OPT_TEXT, &o->ramp, "GMIN:GMAX:STEPS[:log|lin] (default 1e-3:1:20:log)", NULL, NULL},
+        {"--max-iter", OPT_INT, &p->max_iter, "iteration cap per relaxation (0: method default)",
+         NULL, NULL},
+        {"--max-seconds", OPT_DOUBLE, &p->max_seconds, "time budget of the realization (0: none)",
+         NULL, NULL},
+        {"--ramp", OPT_TEXT, &o->ramp, "GMIN:GMAX:STEPS[:log|lin] (default 1e-3:1:20:log)", NULL,
+         NULL},
         {"--sigma-c-factor", OPT_DOUBLE, &p->sigma_c_factor, "c in K(sigma_c) = c G0", NULL, NULL},
-        {"--fd-dgamma", OPT_DOUBLE, &p->fd_dgamma, "strain step of G_fd (0: skip G_fd)", NULL, NULL},
+        {"--fd-dgamma", OPT_DOUBLE, &p->fd_dgamma, "strain step of G_fd (0: skip G_fd)", NULL,
+         NULL},
     };
     const int n = (int)(sizeof rows / sizeof rows[0]);
     memcpy(tab, rows, sizeof rows);
@@ -116,8 +122,8 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     if (o->ramp) {
         if (parse_ramp(o->ramp, p) != 0) {
             fprintf(stderr,
-                    "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] with "
-                    "GMAX >= GMIN (> 0 for log), got '%s'\n",
+                    "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
+                    "whole one), got '%s'\n",
                     cmd, o->ramp);
             return 2;
         }
@@ -131,16 +137,8 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     snprintf(p->method, sizeof p->method, "%s", o->method);
     p->relax = !o->no_relax;
     char err[256];
-    if (net_params_check(&p->net, err, sizeof err) != 0) {
+    if (realize_params_check(p, err, sizeof err) != 0) {
         fprintf(stderr, "motornet %s: %s\n", cmd, err);
-        return 2;
-    }
-    if (!(p->ftol > 0) || p->perturb < 0 || p->max_iter < 0 || p->fd_dgamma < 0) {
-        fprintf(stderr, "motornet %s: %s\n", cmd,
-                !(p->ftol > 0)    ? "--ftol must be > 0"
-                : p->perturb < 0  ? "--perturb must be >= 0"
-                : p->max_iter < 0 ? "--max-iter must be >= 0"
-                                  : "--fd-dgamma must be >= 0");
         return 2;
     }
     return 0;

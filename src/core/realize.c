@@ -208,20 +208,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
     r->converged = 1;
     snprintf(r->stop_reason, sizeof r->stop_reason, "%s", p->relax ? "converged" : "not_relaxed");
-    if (p->relax && !relax_method_find(p->method)) {
-        snprintf(err, errlen, "method must be one of %s (got '%s')", relax_method_names(),
-                 p->method);
+    if (realize_params_check(p, err, errlen) != 0)
         return -1;
-    }
-    if (!(p->ftol > 0) || !isfinite(p->perturb) || p->perturb < 0) {
-        snprintf(err, errlen, "%s", !(p->ftol > 0) ? "ftol must be > 0" : "perturb must be >= 0");
-        return -1;
-    }
-    if ((p->measure & MEASURE_RAMP) &&
-        (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) || !(p->ramp_min > 0 || !p->ramp_log))) {
-        snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
-        return -1;
-    }
     run_state rs = {p, r, clock_now_s(), 0, 0};
     net *n = net_build(&p->net, err, errlen);
     if (!n)

@@ -43,11 +43,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = { /* cmd_realize's own rows (cli_realize.c) */
-        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)"},
-        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON"},
-        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)"},
-        {"--max-memory", OPT_DOUBLE, &max_memory_gb, "memory limit (GB)"},
-        {"--help", OPT_FLAG, &help, "this text"},
+        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)", NULL, NULL},
+        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON", NULL, NULL},
+        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)", NULL, NULL},
+        {"--max-memory", OPT_DOUBLE, &max_memory_gb, "memory limit (GB)", NULL, NULL},
+        {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
         opts[n_opts++] = own[k];
@@ -62,11 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             abort();
         if (rc == 0) { /* accepted: what realize_run would get must pass the model's checks */
             char err[256];
-            if (net_params_check(&o.p.net, err, sizeof err) != 0 || !(o.p.ftol > 0) ||
-                o.p.max_iter < 0 || !(o.p.perturb >= 0))
-                abort();
-            if ((o.p.measure & MEASURE_RAMP) &&
-                (o.p.ramp_steps < 1 || !(o.p.ramp_max >= o.p.ramp_min)))
+            if (realize_params_check(&o.p, err, sizeof err) != 0)
                 abort();
         }
     }
