@@ -31,11 +31,11 @@ $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
-	ar rcs $$@ $$^
+	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) -c $$< -o $$@
 $(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC)) $(1)/app/store_schema.o
-	ar rcs $$@ $$^
+	rm -f $$@ && ar rcs $$@ $$^
 $(1)/motornet: $(1)/app/main.o $(1)/libmotornet_app.a $(1)/libmotornet.a
 	$$(CC) $(2) $$(OMP) $$^ $$(LIBS) -o $$@
 $(1)/tests/%: tests/%.c $(1)/libmotornet_app.a $(1)/libmotornet.a tests/testutil.h | $(1)/tests
@@ -110,7 +110,7 @@ build/fuzz/obj/gen/store_schema.o: build/gen/store_schema.c $(wildcard include/*
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
 build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC)) build/fuzz/obj/gen/store_schema.o
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c build/fuzz/libfuzzed.a
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer $(INCS) $< build/fuzz/libfuzzed.a $(LIBS) -o $@
 fuzz-build: $(FUZZ_TARGETS)

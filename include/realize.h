@@ -3,8 +3,11 @@
 #ifndef MOTORNET_REALIZE_H
 #define MOTORNET_REALIZE_H
 
+#include <math.h>
+
 #include "energy.h"
 #include "net.h"
+#include "relax.h"
 
 enum {
     MEASURE_LINEAR = 1u << 0,    /* G by linear response, G_fd, G0, G_aff */
@@ -47,6 +50,17 @@ int realize_params_check(const realize_params *p, char *err, size_t errlen);
  * method's own iteration cap. Returns 0, or -1 for an unknown name. */
 int realize_params_preset(realize_params *p, const char *name);
 
+/* The bending share of the elastic energy, e_bend / (e_stretch + e_bend); NAN when there is
+ * no elastic energy. The one definition, for the results and the curves alike: not over
+ * e_total, which holds the motors' potential (negative where they do work), so that with
+ * motors e_bend / e_total is no fraction at all (it can exceed 1 or change sign). Without
+ * motors the two agree to the bit (e_total = e_stretch + e_bend + 0). */
+static inline double realize_bend_fraction(const energy_parts *e)
+{
+    double elastic = e->stretch + e->bend;
+    return elastic > 0 ? e->bend / elastic : NAN;
+}
+
 typedef struct {
     double gamma, sigma, K, energy, bend_fraction;
 } curve_point;
@@ -61,7 +75,9 @@ typedef struct {
     /* relaxation (summed over every relaxation of the realization) */
     int iterations, evaluations, converged;
     double max_force, wall_s;
-    char stop_reason[24]; /* a relax_status_name, or "saddle" (no minimum found) */
+    int stop;             /* why it stopped: a relax_status (RELAX_CONVERGED, or the first
+                             failure) or REALIZE_SADDLE, REALIZE_NOT_RELAXED */
+    char stop_reason[24]; /* realize_stop_name(stop) */
     int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
@@ -73,6 +89,15 @@ typedef struct {
     int n_na;
     double *na_field;
 } realize_result;
+
+/* The stop reasons of a realization beyond relax_status's (relax.h). */
+enum {
+    REALIZE_SADDLE = 64, /* every relaxation ended on a saddle: no minimum found */
+    REALIZE_NOT_RELAXED  /* --no-relax: the perturbed affine state as it is */
+};
+
+/* The stable name of a stop reason: relax_status_name, "saddle" or "not_relaxed". */
+const char *realize_stop_name(int stop);
 
 /* Runs the realization. 0 on success (also when a relaxation did not converge: see
  * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation

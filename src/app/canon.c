@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "canon.h"
+#include "names.h"
 
 uint64_t job_fnv1a64(const void *data, size_t n)
 {
@@ -55,17 +56,16 @@ void canon_hex64(uint64_t h, char out[17])
 
 const char *job_motor_name(motor_model m)
 {
-    return m == MOTOR_RESTLENGTH ? "restlength" : "dipole";
+    return motor_name(m);
 }
 
 const char *canon_measure_text(unsigned m, char *buf, size_t len)
 {
-    static const char *const names[] = {"linear", "ramp", "nonaffine"};
     buf[0] = 0;
-    for (int i = 0; i < 3; i++)
-        if (m & (1u << i)) {
+    for (int i = 0; i < MEASURE_N_SINGLE; i++)
+        if (m & measure_flags[i]) {
             size_t l = strlen(buf);
-            snprintf(buf + l, len - l, "%s%s", l ? "+" : "", names[i]);
+            snprintf(buf + l, len - l, "%s%s", l ? "+" : "", measure_names[i]);
         }
     return buf;
 }

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "export.h"
 #include "mem_limit.h"
+#include "names.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -30,7 +31,7 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "kappa", np->kappa, 1);
     json_num(f, "rho_m", np->rho_m, 1);
     json_num(f, "f0", np->f0, 1);
-    fprintf(f, "\"motor\": \"%s\", ", np->motor == MOTOR_DIPOLE ? "dipole" : "restlength");
+    fprintf(f, "\"motor\": \"%s\", ", motor_name(np->motor));
     json_num(f, "motor_eps", np->motor_eps, 1);
     fprintf(f, "\"n_sub\": %d, \"seed\": %llu, ", np->n_sub, (unsigned long long)np->seed);
     json_num(f, "gamma", p->gamma, 1);
@@ -57,8 +58,8 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "ftol", p->ftol, 1);
     fprintf(f, "\"iterations\": %d, \"evaluations\": %d, ", r->iterations, r->evaluations);
     json_num(f, "max_force", r->max_force, 1);
-    fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ",
-            r->converged ? "true" : "false", r->stop_reason);
+    fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ", r->converged ? "true" : "false",
+            r->stop_reason);
     if (p->measure & MEASURE_RAMP) {
         fputs("\"curve\": [", f);
         for (int k = 0; k < r->n_curve; k++) {
@@ -94,7 +95,8 @@ int cmd_realize(int argc, char **argv)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)", NULL, NULL},
+        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)", NULL,
+         NULL},
         {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON", NULL, NULL},
         {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)", NULL, NULL},
         {"--max-memory", OPT_DOUBLE, &max_memory_gb,

@@ -11,6 +11,7 @@
 
 #include "job.h"
 #include "job_axes.h"
+#include "names.h"
 #include "relax.h"
 #include "yaml_check.h"
 
@@ -22,15 +23,12 @@ static const char *const top_names[] = {
 
 static int parse_measure(yaml_ctx *c, yaml_node_t *n, unsigned *out)
 {
-    static const char *const names[] = {"linear", "ramp", "nonaffine", "sigma_c", NULL};
-    static const unsigned flags[] = {MEASURE_LINEAR, MEASURE_RAMP, MEASURE_NONAFFINE,
-                                     MEASURE_RAMP | MEASURE_LINEAR};
     *out = 0;
     int i;
     if (n->type == YAML_SCALAR_NODE) {
-        if (yc_get_choice(c, n, "measurement", names, &i))
+        if (yc_get_choice(c, n, "measurement", measure_names, &i))
             return -1;
-        *out = flags[i];
+        *out = measure_flags[i];
         return 0;
     }
     if (n->type != YAML_SEQUENCE_NODE)
@@ -40,9 +38,9 @@ static int parse_measure(yaml_ctx *c, yaml_node_t *n, unsigned *out)
             c, n, "measure: empty list (give at least one of linear, ramp, nonaffine, sigma_c)");
     for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top;
          it++) {
-        if (yc_get_choice(c, yc_node(c, *it), "measurement", names, &i))
+        if (yc_get_choice(c, yc_node(c, *it), "measurement", measure_names, &i))
             return -1;
-        *out |= flags[i];
+        *out |= measure_flags[i];
     }
     return 0;
 }

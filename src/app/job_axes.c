@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "job_axes.h"
+#include "names.h"
 
 enum { K_INT, K_REAL, K_MOTOR };
 static const struct {
@@ -15,7 +16,6 @@ static const struct {
 } axis_def[N_AX] = {{"W", K_INT},   {"Q", K_REAL},      {"kappa", K_REAL}, {"rho_M", K_REAL},
                     {"f0", K_REAL}, {"motor", K_MOTOR}, {"n_sub", K_INT}};
 static const char *const axis_names[] = {"W", "Q", "kappa", "rho_M", "f0", "motor", "n_sub", NULL};
-static const char *const motor_names[] = {"dipole", "restlength", NULL};
 
 static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
 {

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "names.h"
 #include "realize_opts.h"
 #include "relax.h"
 
@@ -14,15 +15,12 @@ static int parse_measure(const char *text, unsigned *out)
     char buf[128];
     snprintf(buf, sizeof buf, "%s", text);
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-        if (!strcmp(tok, "none"))
-            continue;
-        else if (!strcmp(tok, "linear"))
-            m |= MEASURE_LINEAR;
-        else if (!strcmp(tok, "ramp"))
-            m |= MEASURE_RAMP;
-        else if (!strcmp(tok, "nonaffine"))
-            m |= MEASURE_NONAFFINE;
-        else
+        int k = 0;
+        while (k < MEASURE_N_SINGLE && strcmp(tok, measure_names[k]))
+            k++;
+        if (k < MEASURE_N_SINGLE)
+            m |= measure_flags[k];
+        else if (strcmp(tok, "none"))
             return -1;
     }
     *out = m;
@@ -58,7 +56,7 @@ void realize_opts_init(realize_opts *o)
     memset(o, 0, sizeof *o);
     realize_params_default(&o->p);
     snprintf(o->default_method, sizeof o->default_method, "%s", o->p.method);
-    o->motor = "dipole";
+    o->motor = motor_name(MOTOR_DIPOLE);
     o->method = o->default_method;
 }
 
@@ -103,11 +101,7 @@ int realize_opts_table(realize_opts *o, opt *tab)
 int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure)
 {
     realize_params *p = &o->p;
-    if (!strcmp(o->motor, "dipole"))
-        p->net.motor = MOTOR_DIPOLE;
-    else if (!strcmp(o->motor, "restlength"))
-        p->net.motor = MOTOR_RESTLENGTH;
-    else {
+    if (motor_find(o->motor, &p->net.motor)) {
         fprintf(stderr, "motornet %s: --motor must be dipole or restlength (got '%s')\n", cmd,
                 o->motor);
         return 2;

@@ -60,25 +60,25 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
  * cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input) leaves a state that
  * is no equilibrium, so nothing of it is stored as 'done'; the message says why. A state that
  * stalled at the rounding floor (no_progress) or is a saddle stays a result with
- * converged = 0 and its stop_reason. */
+ * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. */
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
 {
-    const char *why = r->stop_reason;
-    if (!strcmp(why, "max_iter"))
+    if (r->stop == RELAX_MAX_ITER)
         snprintf(msg, len,
                  "over budget: relax.max_iter = %d%s reached (%d iterations in all, max "
                  "force %.3g > ftol %.3g, %.3g s): not an equilibrium, nothing stored",
                  p->max_iter, p->max_iter ? "" : " (the method's default)", r->iterations,
                  r->max_force, p->ftol, wall);
-    else if (!strcmp(why, "timeout"))
+    else if (r->stop == RELAX_TIMEOUT)
         snprintf(msg, len,
                  "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations, "
                  "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
                  p->max_seconds, wall, r->iterations, r->max_force, p->ftol);
-    else if (!strcmp(why, "not_finite") || !strcmp(why, "no_memory") || !strcmp(why, "bad_input"))
-        snprintf(msg, len, "relaxation failed: %s (%d iterations, %.3g s): nothing stored", why,
-                 r->iterations, wall);
+    else if (r->stop == RELAX_NOT_FINITE || r->stop == RELAX_NO_MEMORY ||
+             r->stop == RELAX_BAD_INPUT)
+        snprintf(msg, len, "relaxation failed: %s (%d iterations, %.3g s): nothing stored",
+                 realize_stop_name(r->stop), r->iterations, wall);
     else
         return 0;
     return 1;

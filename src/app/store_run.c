@@ -195,7 +195,6 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     if ((rc = store_exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
         return rc;
     sqlite3_stmt *st = s->ins_result;
-    double elastic = r->e.stretch + r->e.bend;
     sqlite3_bind_int64(st, 1, t->realization_id);
     store_bind_real(st, 2, r->G);
     store_bind_real(st, 3, r->G_fd);
@@ -207,7 +206,7 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     store_bind_real(st, 9, r->e.stretch);
     store_bind_real(st, 10, r->e.bend);
     store_bind_real(st, 11, r->e.motor);
-    store_bind_real(st, 12, elastic > 0 ? r->e.bend / elastic : NAN);
+    store_bind_real(st, 12, realize_bend_fraction(&r->e));
     store_bind_real(st, 13, r->e.sigma);
     store_bind_real(st, 14, r->max_force);
     sqlite3_bind_int(st, 15, r->converged != 0);

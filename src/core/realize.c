@@ -22,7 +22,7 @@ void realize_params_default(realize_params *p)
     p->perturb = 1e-3;
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
-    p->ftol = 1e-9; /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
+    p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
     p->ramp_min = 1e-3;
@@ -62,8 +62,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     objective o;
     relax_problem prob = objective_init(&o, n, gamma);
     int is_newton = !strcmp(p->method, "newton");
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
-                        0};
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000), 0};
     if (p->max_seconds > 0) {
         s.max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
         if (s.max_seconds <= 0) {
@@ -82,12 +81,25 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     return st;
 }
 
-static void record_failure(run_state *rs, const char *reason)
+const char *realize_stop_name(int stop)
+{
+    return stop == REALIZE_SADDLE        ? "saddle"
+           : stop == REALIZE_NOT_RELAXED ? "not_relaxed"
+                                         : relax_status_name((relax_status)stop);
+}
+
+static void set_stop(realize_result *r, int stop)
+{
+    r->stop = stop;
+    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", realize_stop_name(stop));
+}
+
+static void record_failure(run_state *rs, int stop)
 {
     if (rs->first_failure_recorded)
         return;
     rs->r->converged = 0;
-    snprintf(rs->r->stop_reason, sizeof rs->r->stop_reason, "%s", reason);
+    set_stop(rs->r, stop);
     rs->first_failure_recorded = 1;
 }
 
@@ -117,11 +129,11 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
         if (m == 1)
             return;
         if (m < 0) {
-            record_failure(rs, "no_memory");
+            record_failure(rs, RELAX_NO_MEMORY);
             return;
         }
         if (k == MAX_ESCAPES || !(p->perturb > 0)) {
-            record_failure(rs, "saddle");
+            record_failure(rs, REALIZE_SADDLE);
             return;
         }
         rs->r->saddle_escapes++;
@@ -129,7 +141,7 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
             pos[i] += p->perturb * n->noise[i];
         st = relax_once(rs, n, pos, gamma);
     }
-    record_failure(rs, relax_status_name(st));
+    record_failure(rs, st);
 }
 
 static void shear_affinely(const net *n, double *pos, double dgamma)
@@ -146,8 +158,8 @@ static double stress_at(const net *n, const double *pos, double gamma)
 }
 
 /* The differential modulus K at a relaxed state (and du/dgamma if du is not NULL). */
-static int linear_modulus(const net *n, const double *pos, double gamma, double *K,
-                          double *du, char *err, size_t errlen)
+static int linear_modulus(const net *n, const double *pos, double gamma, double *K, double *du,
+                          char *err, size_t errlen)
 {
     measure_linear_info li;
     if (measure_linear(n, pos, gamma, &li, du, err, errlen) != 0)
@@ -156,8 +168,8 @@ static int linear_modulus(const net *n, const double *pos, double gamma, double 
     return 0;
 }
 
-static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0,
-                    char *err, size_t errlen)
+static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0, char *err,
+                    size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
@@ -186,7 +198,7 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         c->gamma = g;
         c->sigma = e.sigma;
         c->energy = e.total;
-        c->bend_fraction = e.total > 0 ? e.bend / e.total : 0;
+        c->bend_fraction = realize_bend_fraction(&e);
         if (linear_modulus(n, pos, g, &c->K, NULL, err, errlen) != 0) {
             free(sig);
             free(K);
@@ -207,7 +219,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     memset(r, 0, sizeof *r);
     r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
     r->converged = 1;
-    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", p->relax ? "converged" : "not_relaxed");
+    set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
     if (realize_params_check(p, err, errlen) != 0)
         return -1;
     run_state rs = {p, r, clock_now_s(), 0, 0};
