@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "json_out.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -287,22 +288,6 @@ static int svg_to_png(const char *svg, const char *png)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-static void json_str(FILE *f, const char *key, const char *v)
-{
-    if (v)
-        fprintf(f, "\"%s\": \"%s\", ", key, v);
-    else
-        fprintf(f, "\"%s\": null, ", key);
-}
-
-static void json_num(FILE *f, const char *key, double v)
-{
-    if (isfinite(v))
-        fprintf(f, "\"%s\": %.17g, ", key, v);
-    else
-        fprintf(f, "\"%s\": null, ", key);
-}
-
 int cmd_draw(int argc, char **argv)
 {
     realize_opts o;
@@ -391,11 +376,11 @@ int cmd_draw(int argc, char **argv)
         json_str(stdout, "xyz", xyz_path);
         printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ",
                n->n_nodes, n->n_bonds, n->n_crosslinks, n->n_motors);
-        json_num(stdout, "folded_fraction", r.folded_fraction);
-        json_num(stdout, "G", r.G);
-        json_num(stdout, "G0", r.G0);
-        json_num(stdout, "Gamma", r.Gamma);
-        json_num(stdout, "arrow_scale", field ? arrow_scale : NAN);
+        json_num(stdout, "folded_fraction", r.folded_fraction, 1);
+        json_num(stdout, "G", r.G, 1);
+        json_num(stdout, "G0", r.G0, 1);
+        json_num(stdout, "Gamma", r.Gamma, 1);
+        json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
         printf("\"converged\": %s}\n", r.converged ? "true" : "false");
     }
     free(png);

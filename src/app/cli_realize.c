@@ -7,21 +7,12 @@
 
 #include "cli.h"
 #include "export.h"
+#include "json_out.h"
 #include "mem_limit.h"
 #include "names.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
-
-static void json_num(FILE *f, const char *key, double v, int comma)
-{
-    if (isfinite(v))
-        fprintf(f, "\"%s\": %.17g", key, v);
-    else
-        fprintf(f, "\"%s\": null", key);
-    if (comma)
-        fputs(", ", f);
-}
 
 static void print_json(FILE *f, const realize_params *p, const realize_result *r, int field)
 {

@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "relax.h"
+
 /* The bond vector of (a -> c, shift nx, ny) at shear gamma. */
 static inline void bond_vector(const net *n, const double *pos, double gamma, int a, int c,
                                int nx, int ny, double *dx, double *dy)
@@ -102,13 +104,7 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
 
 double energy_max_force(int n_nodes, const double *grad)
 {
-    double m2 = 0;
-    for (int i = 0; i < n_nodes; i++) {
-        double f2 = grad[2 * i] * grad[2 * i] + grad[2 * i + 1] * grad[2 * i + 1];
-        if (f2 > m2 || f2 != f2)
-            m2 = f2;
-    }
-    return sqrt(m2);
+    return relax_max_force(2 * n_nodes, grad); /* the one norm of the stop rule */
 }
 
 /* ---- Hessian ----------------------------------------------------------------------------

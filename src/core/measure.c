@@ -14,14 +14,7 @@
 #include <string.h>
 
 #include "chol.h"
-
-static double dot(int n, const double *a, const double *b)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
-}
+#include "vec.h"
 
 /* y = H x with the pinned rows and columns removed (x and y zero there). */
 static void reduced_mul(const energy_hessian *h, const int *pin, double *x, double *y)
@@ -41,7 +34,7 @@ static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b
     if (!r)
         return -1;
     double *z = r + n, *p = r + 2 * n, *q = r + 3 * n;
-    double bn = sqrt(dot(n, b, b));
+    double bn = sqrt(vec_dot(n, b, b));
     chol_solve(M, b, v);
     reduced_mul(h, pin, v, q);
     for (int i = 0; i < n; i++)
@@ -49,11 +42,11 @@ static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b
     r[pin[0]] = r[pin[1]] = 0;
     chol_solve(M, r, z);
     memcpy(p, z, sizeof(double) * n);
-    double rz = dot(n, r, z), rn = sqrt(dot(n, r, r));
+    double rz = vec_dot(n, r, z), rn = sqrt(vec_dot(n, r, r));
     int it = 0;
     while (rn > tol * bn && it < max_it) {
         reduced_mul(h, pin, p, q);
-        double pq = dot(n, p, q);
+        double pq = vec_dot(n, p, q);
         if (!(pq > 0))
             break; /* not positive on p: the state is not a minimum; keep what we have */
         double a = rz / pq;
@@ -62,11 +55,11 @@ static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b
             r[i] -= a * q[i];
         }
         chol_solve(M, r, z);
-        double rz1 = dot(n, r, z);
+        double rz1 = vec_dot(n, r, z);
         for (int i = 0; i < n; i++)
             p[i] = z[i] + (rz1 / rz) * p[i];
         rz = rz1;
-        rn = sqrt(dot(n, r, r));
+        rn = sqrt(vec_dot(n, r, r));
         it++;
     }
     *rel_res = bn > 0 ? rn / bn : 0;
@@ -146,7 +139,7 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
         goto fail;
     }
     info->cg_iterations = it;
-    info->K = (h->e_gg + dot(n2, h->e_ug, v)) / net_area(n);
+    info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
     if (du_dgamma) {
         double mx = 0, my = 0;
         for (int i = 0; i < N; i++) {

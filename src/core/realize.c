@@ -150,11 +150,18 @@ static void shear_affinely(const net *n, double *pos, double dgamma)
         pos[2 * i] += dgamma * pos[2 * i + 1];
 }
 
-static double stress_at(const net *n, const double *pos, double gamma)
+/* The stress at a state into *sigma: 0, or -1 with the message if the energy's scratch space
+ * cannot be allocated. */
+static int stress_at(const net *n, const double *pos, double gamma, double *sigma, char *err,
+                     size_t errlen)
 {
     energy_parts e;
-    energy_eval(n, pos, gamma, &e, NULL);
-    return e.sigma;
+    if (energy_eval(n, pos, gamma, &e, NULL) != 0) {
+        snprintf(err, errlen, "out of memory for the energy of %d nodes", n->n_nodes);
+        return -1;
+    }
+    *sigma = e.sigma;
+    return 0;
 }
 
 /* The differential modulus K at a relaxed state (and du/dgamma if du is not NULL). */
@@ -193,7 +200,12 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         if (rs->out_of_time)
             break; /* the curve keeps the steps that were finished */
         energy_parts e;
-        energy_eval(n, pos, g, &e, NULL);
+        if (energy_eval(n, pos, g, &e, NULL) != 0) {
+            free(sig);
+            free(K);
+            snprintf(err, errlen, "ramp: out of memory for the energy");
+            return -1;
+        }
         curve_point *c = &r->curve[k];
         c->gamma = g;
         c->sigma = e.sigma;
@@ -214,6 +226,99 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
     return 0;
 }
 
+/* G_fd: the stress of the states relaxed at gamma +- h, centred difference. */
+static int measure_g_fd(run_state *rs, const net *n, const double *pos, double *tmp, char *err,
+                        size_t errlen)
+{
+    const realize_params *p = rs->p;
+    double sp, sm, h = p->fd_dgamma;
+    memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+    shear_affinely(n, tmp, h);
+    relax_at(rs, n, tmp, p->gamma + h);
+    if (stress_at(n, tmp, p->gamma + h, &sp, err, errlen))
+        return -1;
+    memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+    shear_affinely(n, tmp, -h);
+    relax_at(rs, n, tmp, p->gamma - h);
+    if (stress_at(n, tmp, p->gamma - h, &sm, err, errlen))
+        return -1;
+    rs->r->G_fd = rs->out_of_time ? NAN : (sp - sm) / (2 * h);
+    return 0;
+}
+
+/* G0: the same network and noise without motors, relaxed the same way (tmp: scratch). */
+static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    r->G0 = r->G;
+    if (n->n_motors == 0)
+        return 0;
+    net_params pp = p->net;
+    pp.rho_m = 0;
+    net *passive = net_build(&pp, err, errlen);
+    if (!passive)
+        return -1;
+    net_initial_state(passive, p->gamma, p->perturb, tmp);
+    if (p->relax)
+        relax_at(rs, passive, tmp, p->gamma);
+    int rc = 0;
+    if (rs->out_of_time)
+        r->G0 = NAN;
+    else
+        rc = linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen);
+    net_free(passive);
+    return rc;
+}
+
+/* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp. Past
+ * the time budget every further number would come from an unrelaxed state: the measurements
+ * stay NAN and stop_reason says "timeout". */
+static int measure_all(run_state *rs, const net *n, const double *pos, double *tmp, double *du,
+                       char *err, size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    if (rs->out_of_time || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+        return 0;
+    if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
+        return -1;
+    measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
+    if (p->measure & MEASURE_NONAFFINE) {
+        r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
+        if (!r->na_field) {
+            snprintf(err, errlen, "out of memory for the non-affine field");
+            return -1;
+        }
+        r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
+        r->n_na = n->n_crosslinks;
+    }
+    if ((p->measure & MEASURE_LINEAR) && p->fd_dgamma > 0 && p->relax &&
+        measure_g_fd(rs, n, pos, tmp, err, errlen))
+        return -1;
+    if (measure_g0(rs, n, tmp, err, errlen))
+        return -1;
+    if (!rs->out_of_time && (p->measure & MEASURE_RAMP)) {
+        /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
+        memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+        if (run_ramp(rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static void count_network(const net *n, realize_result *r)
+{
+    r->n_nodes = n->n_nodes;
+    r->n_bonds = n->n_bonds;
+    r->n_bend = n->n_tri;
+    r->n_crosslinks = n->n_crosslinks;
+    r->n_motors = n->n_motors;
+    r->n_filaments = n->n_filaments;
+    r->maxwell = net_maxwell_count(n, 0);
+    r->area = net_area(n);
+}
+
 int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
@@ -229,82 +334,27 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     const int N = n->n_nodes;
     double *pos = malloc(sizeof(double) * 2 * N), *tmp = malloc(sizeof(double) * 2 * N);
     double *du = malloc(sizeof(double) * 2 * N);
-    net *passive = NULL;
     int rc = -1;
     if (!pos || !tmp || !du) {
         snprintf(err, errlen, "out of memory for %d nodes", N);
         goto done;
     }
-    r->n_nodes = N;
-    r->n_bonds = n->n_bonds;
-    r->n_bend = n->n_tri;
-    r->n_crosslinks = n->n_crosslinks;
-    r->n_motors = n->n_motors;
-    r->n_filaments = n->n_filaments;
-    r->maxwell = net_maxwell_count(n, 0);
-    r->area = net_area(n);
-
+    count_network(n, r);
     net_initial_state(n, p->gamma, p->perturb, pos);
     if (p->relax)
         relax_at(&rs, n, pos, p->gamma);
-    energy_eval(n, pos, p->gamma, &r->e, NULL);
+    if (energy_eval(n, pos, p->gamma, &r->e, NULL) != 0) {
+        snprintf(err, errlen, "out of memory for the energy of %d nodes", N);
+        goto done;
+    }
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
-
-    /* Past the time budget every further number would come from an unrelaxed state: the
-     * measurements stay NAN and stop_reason says "timeout". */
-    if (!rs.out_of_time && (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE))) {
-        if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
-            goto done;
-        measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
-        if (p->measure & MEASURE_NONAFFINE) {
-            r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
-            if (!r->na_field) {
-                snprintf(err, errlen, "out of memory for the non-affine field");
-                goto done;
-            }
-            r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
-            r->n_na = n->n_crosslinks;
-        }
-        if ((p->measure & MEASURE_LINEAR) && p->fd_dgamma > 0 && p->relax) {
-            double sp, sm, h = p->fd_dgamma;
-            memcpy(tmp, pos, sizeof(double) * 2 * N);
-            shear_affinely(n, tmp, h);
-            relax_at(&rs, n, tmp, p->gamma + h);
-            sp = stress_at(n, tmp, p->gamma + h);
-            memcpy(tmp, pos, sizeof(double) * 2 * N);
-            shear_affinely(n, tmp, -h);
-            relax_at(&rs, n, tmp, p->gamma - h);
-            sm = stress_at(n, tmp, p->gamma - h);
-            r->G_fd = rs.out_of_time ? NAN : (sp - sm) / (2 * h);
-        }
-        /* G0: the same network and noise without motors, relaxed the same way. */
-        r->G0 = r->G;
-        if (n->n_motors > 0) {
-            net_params pp = p->net;
-            pp.rho_m = 0;
-            if (!(passive = net_build(&pp, err, errlen)))
-                goto done;
-            net_initial_state(passive, p->gamma, p->perturb, tmp);
-            if (p->relax)
-                relax_at(&rs, passive, tmp, p->gamma);
-            if (rs.out_of_time)
-                r->G0 = NAN;
-            else if (linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen) != 0)
-                goto done;
-        }
-    }
-    if (!rs.out_of_time && (p->measure & MEASURE_RAMP)) {
-        /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
-        memcpy(tmp, pos, sizeof(double) * 2 * N);
-        if (run_ramp(&rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
-            goto done;
-    }
+    if (measure_all(&rs, n, pos, tmp, du, err, errlen) != 0)
+        goto done;
     r->pos = pos;
     pos = NULL;
     rc = 0;
 done:
     r->wall_s = clock_now_s() - rs.t0;
-    net_free(passive);
     net_free(n);
     free(pos);
     free(tmp);

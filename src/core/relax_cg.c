@@ -9,6 +9,7 @@
 
 #include "linesearch.h"
 #include "relax_impl.h"
+#include "vec.h"
 
 typedef struct {
     const relax_problem *p;
@@ -32,14 +33,6 @@ static double line_phi(void *ctx, double alpha, double *dphi)
     return f;
 }
 
-static double dot(int n, const double *a, const double *b)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
-}
-
 /* Hager-Zhang's first step: move the largest coordinate by ~1 %, whatever the units. */
 static double first_step(int n, const double *x, double f, const double *g)
 {
@@ -51,7 +44,7 @@ static double first_step(int n, const double *x, double f, const double *g)
     if (xm > 0)
         return 0.01 * xm / gm;
     if (f != 0)
-        return 0.01 * fabs(f) / dot(n, g, g);
+        return 0.01 * fabs(f) / vec_dot(n, g, g);
     return 1;
 }
 
@@ -76,14 +69,14 @@ relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, doubl
         return RELAX_NOT_FINITE;
     }
     linesearch_params prm = linesearch_defaults();
-    double gg = dot(n, g, g), alpha = first_step(n, xc, f, g), dg_prev = 0;
+    double gg = vec_dot(n, g, g), alpha = first_step(n, xc, f, g), dg_prev = 0;
     int restart = 1;
 
     for (;;) {
         if ((st = relax_check_stop(n, g, s, r, t0)) != RELAX_CONTINUE)
             break;
         /* d = -g + beta d; beta was computed when the step was accepted (below) */
-        double dg = dot(n, g, d);
+        double dg = vec_dot(n, g, d);
         if (restart || !(dg < 0)) {
             for (int i = 0; i < n; i++)
                 d[i] = -g[i];
@@ -115,7 +108,7 @@ relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, doubl
         if (!ls.is_last) /* the buffers hold another trial: recompute the accepted one */
             line_phi(&l, alpha, &ls.dphi);
         /* beta_PR+ = max(0, g+ . (g+ - g) / g.g), then d+ = -g+ + beta d */
-        double gtg = dot(n, gt, gt), beta = (gtg - dot(n, gt, g)) / gg;
+        double gtg = vec_dot(n, gt, gt), beta = (gtg - vec_dot(n, gt, g)) / gg;
         if (!(beta > 0) || lst == LINESEARCH_NO_WOLFE)
             beta = 0; /* beta = 0 is the restart: a weak step breaks conjugacy */
         for (int i = 0; i < n; i++)
