@@ -12,6 +12,7 @@
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
+#include "objective.h"
 #include "realize.h"
 #include "relax.h"
 
@@ -91,40 +92,15 @@ static void assert_sane(const realize_params *p, const realize_result *r)
 
 /* ---- a relaxer on a network, outside realize_run ------------------------------------------ */
 
-typedef struct {
-    const net *n;
-    double gamma;
-    energy_hessian *h;
-} objective;
-
-static double obj_fdf(void *ctx, const double *x, double *g)
-{
-    objective *o = ctx;
-    energy_parts e;
-    assert_int_equal(energy_eval(o->n, x, o->gamma, &e, g), 0);
-    return e.total;
-}
-
-static int obj_hess(void *ctx, const double *x, relax_sparse *out)
-{
-    objective *o = ctx;
-    if (!o->h)
-        o->h = energy_hessian_alloc(o->n);
-    assert_non_null(o->h);
-    energy_hessian_eval(o->n, x, o->gamma, o->h);
-    *out = (relax_sparse){o->h->n, o->h->nnz, o->h->row_ptr, o->h->col, o->h->val};
-    return 0;
-}
-
 static relax_report relax_state(const char *method, const net *n, double *pos, double gamma,
                                 double ftol)
 {
-    objective o = {n, gamma, NULL};
-    relax_problem prob = {2 * n->n_nodes, obj_fdf, obj_hess, &o};
+    objective o;
+    relax_problem prob = objective_init(&o, n, gamma); /* the pipeline's own objective */
     relax_settings s = {ftol, strcmp(method, "newton") ? 500000 : 2000, 0};
     relax_report rep;
     relax_run(method, &prob, &s, pos, &rep);
-    energy_hessian_free(o.h);
+    objective_free(&o);
     return rep;
 }
 
@@ -238,8 +214,7 @@ static void test_q0_ramp_affine(void **state)
         worst_s = fmax(worst_s, fabs(c->sigma / s - 1));
         worst_k = fmax(worst_k, fabs(c->K / K - 1));
     }
-    print_message("Q=0 kappa=1 ramp to 0.1: max rel dev sigma %.1e, K %.1e\n", worst_s,
-                  worst_k);
+    print_message("Q=0 kappa=1 ramp to 0.1: max rel dev sigma %.1e, K %.1e\n", worst_s, worst_k);
     realize_result_free(&r);
 }
 
@@ -359,8 +334,8 @@ static void test_stretching_dominated(void **state)
     (void)state;
     double g1 = modulus(24, 0.25, 1.0, 1), g10 = modulus(24, 0.25, 10.0, 1), G_aff;
     measure_affine(0.25, 0, NULL, NULL, &G_aff);
-    print_message("W=24 Q=0.25: G(1) = %.4e, G(10) = %.4e, G_aff = %.4e, G(10)/G(1) = %.3f\n",
-                  g1, g10, G_aff, g10 / g1);
+    print_message("W=24 Q=0.25: G(1) = %.4e, G(10) = %.4e, G_aff = %.4e, G(10)/G(1) = %.3f\n", g1,
+                  g10, G_aff, g10 / g1);
     assert_true(g1 < G_aff);
     assert_true(g10 < G_aff);
     assert_true(g10 >= g1);
@@ -399,8 +374,7 @@ static void test_sigma_is_dE(void **state)
         }
         double fd = (E[0] - E[1]) / (2 * h * net_area(n));
         print_message("%s gamma=%g: sigma = %.10e, dE/dgamma/A = %.10e (rel %.1e)\n",
-                      m ? "dipole f0=0.02" : "passive", gamma, r.e.sigma, fd,
-                      fd / r.e.sigma - 1);
+                      m ? "dipole f0=0.02" : "passive", gamma, r.e.sigma, fd, fd / r.e.sigma - 1);
         assert_rel(fd, r.e.sigma, 1e-6);
         free(x);
         net_free(n);
@@ -488,8 +462,8 @@ static void extreme(realize_params *p, const char *what, realize_result *r)
     assert_sane(p, r);
     print_message("%-26s W=%-3d: converged %d (%s), %d iterations, max force %.1e, G = %.4e, "
                   "G_fd = %.4e, folded %.2f, %.2f s\n",
-                  what, p->net.W, r->converged, r->stop_reason, r->iterations, r->max_force,
-                  r->G, r->G_fd, r->folded_fraction, r->wall_s);
+                  what, p->net.W, r->converged, r->stop_reason, r->iterations, r->max_force, r->G,
+                  r->G_fd, r->folded_fraction, r->wall_s);
 }
 
 static void test_extreme_kappa(void **state)
@@ -634,7 +608,9 @@ static void test_methods_agree(void **state)
 }
 
 /* A time budget that runs out leaves every measurement NAN, says "timeout", and does not
- * spend more time than the budget (plus one relaxer iteration). */
+ * spend more time than the budget (plus one relaxer iteration: ~8 ms here, ~30 ms under
+ * ASan; measured 0.200-0.221 s in all). Without the budget this realization takes several
+ * seconds; 1 s leaves room for a loaded machine. */
 static void test_time_budget(void **state)
 {
     (void)state;
@@ -647,29 +623,23 @@ static void test_time_budget(void **state)
     assert_false(r.converged);
     assert_string_equal(r.stop_reason, "timeout");
     assert_true(isnan(r.G) && isnan(r.G0) && isnan(r.G_fd) && isnan(r.sigma_c));
-    assert_true(r.wall_s < 5.0);
+    print_message("0.2 s budget: stopped after %.3f s wall, %d iterations\n", r.wall_s,
+                  r.iterations);
+    assert_true(r.wall_s >= 0.2 && r.wall_s < 1.0);
     realize_result_free(&r);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_q0_modulus),
-        cmocka_unit_test(test_q0_ramp_affine),
-        cmocka_unit_test(test_q0_ramp_buckles),
-        cmocka_unit_test(test_linear_vs_fd),
-        cmocka_unit_test(test_bending_dominated),
-        cmocka_unit_test(test_stretching_dominated),
-        cmocka_unit_test(test_sigma_is_dE),
-        cmocka_unit_test(test_minima_passive),
-        cmocka_unit_test(test_minima_active),
-        cmocka_unit_test(test_extreme_kappa),
-        cmocka_unit_test(test_extreme_sparse),
-        cmocka_unit_test(test_extreme_motor_force),
-        cmocka_unit_test(test_extreme_ramp),
-        cmocka_unit_test(test_extreme_size),
-        cmocka_unit_test(test_methods_agree),
-        cmocka_unit_test(test_time_budget),
+        cmocka_unit_test(test_q0_modulus),        cmocka_unit_test(test_q0_ramp_affine),
+        cmocka_unit_test(test_q0_ramp_buckles),   cmocka_unit_test(test_linear_vs_fd),
+        cmocka_unit_test(test_bending_dominated), cmocka_unit_test(test_stretching_dominated),
+        cmocka_unit_test(test_sigma_is_dE),       cmocka_unit_test(test_minima_passive),
+        cmocka_unit_test(test_minima_active),     cmocka_unit_test(test_extreme_kappa),
+        cmocka_unit_test(test_extreme_sparse),    cmocka_unit_test(test_extreme_motor_force),
+        cmocka_unit_test(test_extreme_ramp),      cmocka_unit_test(test_extreme_size),
+        cmocka_unit_test(test_methods_agree),     cmocka_unit_test(test_time_budget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

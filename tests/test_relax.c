@@ -450,10 +450,18 @@ static void test_deterministic(void **state)
         relax_report r1, r2;
         ring_start(M, x1);
         ring_start(M, x2);
-        relax_run(all_methods[k], &p, &s, x1, &r1);
-        relax_run(all_methods[k], &p, &s, x2, &r2);
+        relax_status s1 = relax_run(all_methods[k], &p, &s, x1, &r1);
+        relax_status s2 = relax_run(all_methods[k], &p, &s, x2, &r2);
+        /* the same stop for the same reason: a real stop of the method on this floppy ring
+         * (converged, its cap, or the rounding floor), never an error */
+        assert_true(s1 == RELAX_CONVERGED || s1 == RELAX_MAX_ITER || s1 == RELAX_NO_PROGRESS);
+        assert_int_equal(s2, s1);
+        assert_true(r1.iterations > 0 && isfinite(r1.max_force) && r1.max_force > 0);
+        assert_true(s1 != RELAX_CONVERGED || r1.max_force <= s.ftol);
+        assert_int_equal(r1.status, s1);
         assert_memory_equal(x1, x2, sizeof x1);
         assert_int_equal(r1.evaluations, r2.evaluations);
+        assert_int_equal(r1.iterations, r2.iterations);
     }
 }
 

@@ -7,7 +7,7 @@
 #include "relax.h"
 #include "relax_impl.h"
 
-/* The methods: adding one (e.g. a Newton-type one using p->hess) is one more line here. */
+/* The methods: adding one is one more line here (newton is the one that uses p->hess). */
 #define RELAX_METHODS(X)                                                                           \
     X("cg", relax_cg_run)                                                                          \
     X("fire", relax_fire_run)                                                                      \
