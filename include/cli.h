@@ -12,6 +12,6 @@ int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one r
 int cmd_run(int argc, char **argv);      /* cli_run.c: run a job grid into the store */
 int cmd_validate(int argc, char **argv); /* cli_validate.c: check a job, print size and cost */
 int cmd_status(int argc, char **argv);   /* cli_status.c: progress of the store's campaigns */
-int cmd_merge(int argc, char **argv);    /* merge.c: shard databases into one store */
+int cmd_merge(int argc, char **argv);    /* cli_merge.c: shard databases into one store */
 
 #endif

@@ -147,7 +147,7 @@ static void test_cover_store(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
-/* A shard's claims start at the previous claim's idx (store.c's claim floor); a row given back
+/* A shard's claims start at the previous claim's idx (store_run.c's claim floor); a row given back
  * below it is still claimed again, first. */
 static void test_claim_floor(void **state)
 {

@@ -1,15 +1,14 @@
-/* merge.c - `motornet merge TARGET.db SHARD.db ...`: puts the shard databases of a campaign
+/* cli_merge.c - `motornet merge TARGET.db SHARD.db ...`: puts the shard databases of a campaign
  * (written by `motornet run --shard I/N`, docs/CLUSTER.md) together into one store. Every shard
  * holds the campaign's whole grid (its own realizations run, the others pending), so the
  * merged store knows the grid even when shards are missing, and `status` shows what is left.
  *
  * All shards are checked before anything is written: each must be a motornet store of this
  * schema version whose campaigns are those of the target (same name, seed and job hash; or,
- * into a new target, those of the first shard). Then, one shard at a time, ATTACH (read-only)
- * and one transaction of INSERT ... SELECT keyed by (campaign name, point hash, realization
- * idx): new rows come in, a done realization of the shard replaces a pending or failed one of
- * the target, and a done one of the target is never touched. Merging twice, or overlapping
- * shards, adds nothing. */
+ * into a new target, those of the first shard). Then one shard at a time, one transaction
+ * each (store_merge_shard, store_merge.c): a done realization of the shard replaces a pending
+ * or failed one of the target, and a done one of the target is never touched. Merging twice,
+ * or overlapping shards, adds nothing. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
