@@ -10,6 +10,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "err.h"
 #include "yaml_check.h"
 
 int yc_fail_at(yaml_ctx *c, int line, int col, const char *fmt, ...)
@@ -18,7 +19,7 @@ int yc_fail_at(yaml_ctx *c, int line, int col, const char *fmt, ...)
     if (n >= 0 && (size_t)n < c->errlen) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(c->err + n, c->errlen - (size_t)n, fmt, ap);
+        err_vset(c->err + n, c->errlen - (size_t)n, fmt, ap);
         va_end(ap);
     }
     return -1;

@@ -2,8 +2,8 @@
  * realize.h), beside net_params_check: the job loader, `realize`, `draw`, the fuzz targets and
  * realize_run itself all ask it, so they accept exactly the same parameters. */
 #include <math.h>
-#include <stdio.h>
 
+#include "err.h"
 #include "realize.h"
 #include "relax.h"
 
@@ -11,17 +11,17 @@
 static int ramp_check(const realize_params *p, char *err, size_t errlen)
 {
     if (p->ramp_steps < REALIZE_RAMP_MIN_STEPS || p->ramp_steps > REALIZE_RAMP_MAX_STEPS)
-        snprintf(err, errlen, "ramp: steps = %d is out of range (%d <= steps <= %d)", p->ramp_steps,
-                 REALIZE_RAMP_MIN_STEPS, REALIZE_RAMP_MAX_STEPS);
+        err_set(err, errlen, "ramp: steps = %d is out of range (%d <= steps <= %d)", p->ramp_steps,
+                REALIZE_RAMP_MIN_STEPS, REALIZE_RAMP_MAX_STEPS);
     else if (!(p->ramp_min >= 0) || !isfinite(p->ramp_min))
-        snprintf(err, errlen, "ramp: min must be >= 0 (got %g)", p->ramp_min);
+        err_set(err, errlen, "ramp: min must be >= 0 (got %g)", p->ramp_min);
     else if (p->ramp_log && !(p->ramp_min > 0))
-        snprintf(err, errlen, "ramp: min must be > 0 with log spacing");
+        err_set(err, errlen, "ramp: min must be > 0 with log spacing");
     else if (!(p->ramp_max > p->ramp_min) || !isfinite(p->ramp_max))
-        snprintf(err, errlen, "ramp: max must be larger than min (got min %g, max %g)", p->ramp_min,
-                 p->ramp_max);
+        err_set(err, errlen, "ramp: max must be larger than min (got min %g, max %g)", p->ramp_min,
+                p->ramp_max);
     else if (!(p->sigma_c_factor > 1) || !isfinite(p->sigma_c_factor))
-        snprintf(err, errlen, "sigma_c_factor: %g is out of range (> 1)", p->sigma_c_factor);
+        err_set(err, errlen, "sigma_c_factor: %g is out of range (> 1)", p->sigma_c_factor);
     else
         return 0;
     return -1;
@@ -32,23 +32,23 @@ int realize_params_check(const realize_params *p, char *err, size_t errlen)
     if (net_params_check(&p->net, err, errlen) != 0)
         return -1;
     if (!relax_method_find(p->method))
-        snprintf(err, errlen, "method must be one of %s (got '%.15s')", relax_method_names(),
-                 p->method);
+        err_set(err, errlen, "method must be one of %s (got '%.15s')", relax_method_names(),
+                p->method);
     else if (!isfinite(p->gamma))
-        snprintf(err, errlen, "gamma: %g is not a finite strain", p->gamma);
+        err_set(err, errlen, "gamma: %g is not a finite strain", p->gamma);
     else if (!(p->ftol > 0) || !isfinite(p->ftol))
-        snprintf(err, errlen, "ftol: %g is out of range (ftol > 0)", p->ftol);
+        err_set(err, errlen, "ftol: %g is out of range (ftol > 0)", p->ftol);
     else if (!(p->perturb >= 0 && p->perturb <= REALIZE_MAX_PERTURB))
-        snprintf(err, errlen, "perturb: %g is out of range (0 <= perturb <= %g, in l0)", p->perturb,
-                 REALIZE_MAX_PERTURB);
+        err_set(err, errlen, "perturb: %g is out of range (0 <= perturb <= %g, in l0)", p->perturb,
+                REALIZE_MAX_PERTURB);
     else if (p->max_iter < 0)
-        snprintf(err, errlen, "max_iter: %d is out of range (>= 0; 0 means the method's default)",
-                 p->max_iter);
+        err_set(err, errlen, "max_iter: %d is out of range (>= 0; 0 means the method's default)",
+                p->max_iter);
     else if (!(p->max_seconds >= 0) || isnan(p->max_seconds))
-        snprintf(err, errlen, "max_seconds: %g is out of range (>= 0; 0 means none)",
-                 p->max_seconds);
+        err_set(err, errlen, "max_seconds: %g is out of range (>= 0; 0 means none)",
+                p->max_seconds);
     else if (!(p->fd_dgamma >= 0) || !isfinite(p->fd_dgamma))
-        snprintf(err, errlen, "fd_dgamma: %g is out of range (>= 0; 0 skips G_fd)", p->fd_dgamma);
+        err_set(err, errlen, "fd_dgamma: %g is out of range (>= 0; 0 skips G_fd)", p->fd_dgamma);
     else
         return (p->measure & MEASURE_RAMP) ? ramp_check(p, err, errlen) : 0;
     return -1;
