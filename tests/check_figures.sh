@@ -5,7 +5,8 @@
 # unchanged below their threshold and raise G/G0 above 2 beyond it, and the threshold moves
 # with kappa; restlength motors barely change G; Gamma with motors above threshold < without.
 # Then tools/plot_figures.py writes non-empty PNGs whose plotted values equal direct queries,
-# and motornet draw writes its SVG and extended XYZ. Run from the repository root.
+# and motornet draw writes its SVG and extended XYZ; docs/REPRODUCTION.md's SQL runs on the
+# store. Run from the repository root.
 set -u
 : "${MOTORNET:?set MOTORNET to the motornet binary}"
 case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
@@ -25,6 +26,24 @@ for j in jobs/fig*_ci.yaml; do
 done
 [ "$(q "SELECT count(*) FROM realizations WHERE status != 'done'")" = 0 ] &&
     ok "every realization done" || bad "realizations not done"
+
+# 1b. docs/REPRODUCTION.md's SQL (printed against out/figures.db) runs as printed on this store,
+# its campaign names mapped to the _ci companions (fig4_nsub and fig4_perturb_check have none:
+# their queries run and return no rows), all blocks in one session (later ones use the TEMP
+# views act and active_sigma_c of the first)
+mkdir -p "$T/blocks"
+awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION.md
+for b in "$T"/blocks/[0-9]*.sql; do
+    echo ".print -- block docs/REPRODUCTION.md:${b##*_}" | sed 's/\.sql$//'
+    sed "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
+done >"$T/repro.sql"
+nb=$(grep -c '^\.print -- block' "$T/repro.sql")
+if sqlite3 -bail "$T/ci.db" <"$T/repro.sql" >"$T/repro.out" 2>&1 && [ "$nb" -ge 8 ]; then
+    ok "docs/REPRODUCTION.md: its $nb SQL blocks run on the CI store ($(wc -l <"$T/repro.out") lines)"
+else
+    bad "docs/REPRODUCTION.md SQL ($nb blocks) fails in $(grep '^-- block' "$T/repro.out" | tail -1):"
+    tail -n 5 "$T/repro.out"
+fi
 
 # 2. passive G ~ kappa at low kappa: least-squares slope of ln G vs ln kappa, kappa <= 1e-3
 slope=$(q "WITH d AS (SELECT ln(kappa) AS x, ln(G) AS y FROM point_summary
