@@ -1,0 +1,103 @@
+#!/bin/sh
+# check_plot.sh - tools/plot_campaign.py on a small store made here with $MOTORNET: the values
+# it plots (--data) equal a direct query of point_summary, to the last bit, with one curve per
+# --by value and no bar where the standard error is NULL (n = 1); it writes a PNG and an SVG
+# with a log axis only where the values are > 0 and span more than a decade; and it refuses an
+# unknown campaign or column (listing the valid ones) and a curve that is not a function of x,
+# with exit status 2. Run from the repository root.
+set -u
+check_name=check_plot
+. tests/lib.sh
+PY=${PYTHON:-/usr/bin/python3}
+R=$(pwd)
+plot() { "$PY" "$R/tools/plot_campaign.py" "$@"; }
+cat >"$T/scan.yaml" <<'YAML'
+name: scan
+W: 8
+kappa: [1e-4, 1e-3, 1e-2]
+rho_M: 0.1
+f0: [0, 0.005, 0.02]
+realizations: 3
+YAML
+cat >"$T/one.yaml" <<'YAML'
+name: one
+W: 8
+rho_M: 0.1
+f0: [0, 0.02]
+YAML
+for j in scan one; do
+    "$M" run "$T/$j.yaml" --db "$T/p.db" --quiet >"$T/run_$j.log" 2>&1 || { bad "run $j"; cat "$T/run_$j.log"; }
+done
+if ! "$PY" -c 'import matplotlib' 2>/dev/null; then
+    bad "no matplotlib for $PY (make deps installs python3-matplotlib)"; echo "$fails failed"; exit 1
+fi
+# same COLUMNS A B: the CSV files A and B have equal rows, field by field ("" = NULL), numbers to
+# 1e-14 relative: the tool prints the stored doubles exactly (repr), but SQLite's printf('%.17g')
+# is off by an ulp or so
+same() {
+    [ "$(wc -l <"$2")" -eq "$(wc -l <"$3")" ] && [ "$(wc -l <"$2")" -gt 0 ] &&
+        paste -d '|' "$2" "$3" | awk -F'[,|]' -v n="$1" '
+            { for (i = 1; i <= n; i++) { a = $i; b = $(i + n)
+                d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b
+                if ((a == "") != (b == "") || d > 1e-14 * m) bad = 1 } }
+            END { exit bad }'
+}
+nul() { echo "CASE WHEN $1 IS NULL THEN '' ELSE printf('%.17g', $1) END"; }
+
+# 1. --data: the plotted x, y, err per curve = point_summary (sqlite3), ordered by curve then x
+plot --db "$T/p.db" scan --x f0 --y G_G0 --by kappa --data >"$T/d1.csv" 2>"$T/d1.err" ||
+    { bad "plot --data"; cat "$T/d1.err"; }
+[ "$(head -1 "$T/d1.csv")" = "kappa,f0,G_G0,G_G0_se" ] && ok "CSV header kappa,f0,G_G0,G_G0_se" ||
+    bad "CSV header '$(head -1 "$T/d1.csv")'"
+tail -n +2 "$T/d1.csv" >"$T/d1.rows"
+q "$T/p.db" "SELECT printf('%.17g', kappa), printf('%.17g', f0), $(nul G_G0), $(nul G_G0_se)
+    FROM point_summary WHERE campaign = 'scan' ORDER BY kappa, f0" | tr '|' , >"$T/q1.rows"
+same 4 "$T/d1.rows" "$T/q1.rows" && ok "scan: G/G0 vs f0 by kappa, 9 points = point_summary" ||
+    { bad "plotted data differ from point_summary"; paste -d '|' "$T/d1.rows" "$T/q1.rows"; }
+[ "$(cut -d, -f1 "$T/d1.rows" | sort -u | wc -l)" -eq 3 ] && ok "three curves (kappa)" || bad "curves"
+
+# 2. n = 1: G_se is NULL, the error column empty; another campaign of the store is not mixed in
+plot --db "$T/p.db" one --x f0 --y G --data 2>"$T/d2.err" | tail -n +2 >"$T/d2.rows"
+q "$T/p.db" "SELECT printf('%.17g', f0), $(nul G), $(nul G_se) FROM point_summary
+    WHERE campaign = 'one' ORDER BY f0" | tr '|' , >"$T/q2.rows"
+same 3 "$T/d2.rows" "$T/q2.rows" && [ "$(cut -d, -f3 "$T/d2.rows" | tr -d '\n')" = "" ] &&
+    ok "one (n = 1): G vs f0 = point_summary, no error bars" ||
+    { bad "campaign one"; cat "$T/d2.rows" "$T/q2.rows" "$T/d2.err"; }
+
+# 3. --where
+plot --db "$T/p.db" scan --x kappa --y G --by f0 --where 'f0 > 0' --data | tail -n +2 >"$T/d3.rows"
+q "$T/p.db" "SELECT printf('%.17g', f0), printf('%.17g', kappa), $(nul G), $(nul G_se)
+    FROM point_summary WHERE campaign = 'scan' AND f0 > 0 ORDER BY f0, kappa" | tr '|' , >"$T/q3.rows"
+same 4 "$T/d3.rows" "$T/q3.rows" && [ "$(wc -l <"$T/d3.rows")" -eq 6 ] &&
+    ok "--where 'f0 > 0': G vs kappa by f0, 6 points = point_summary" || bad "--where"
+
+# 4. the pictures, and the axes: kappa 1e-4..1e-2 log; f0 (with 0) linear; G/G0 1..367 log,
+# G 0.0057..0.022 (less than a decade) linear
+plot --db "$T/p.db" scan --x kappa --y G --by f0 --out "$T/a.png" 2>"$T/a.err" &&
+    [ "$(head -c 8 "$T/a.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] &&
+    grep -q '<svg' "$T/a.svg" && grep -q '3 curves, 9 points; x kappa log, y G linear' "$T/a.err" &&
+    ok "a.png + a.svg: $(sed 's/.*: //' "$T/a.err")" || { bad "PNG/SVG of G vs kappa"; cat "$T/a.err"; }
+(cd "$T" && plot --db p.db scan --x f0 --y G_G0 --by kappa) 2>"$T/b.err" &&
+    [ -s "$T/scan_G_G0_vs_f0.png" ] && [ -s "$T/scan_G_G0_vs_f0.svg" ] &&
+    grep -q 'x f0 linear, y G_G0 log' "$T/b.err" &&
+    ok "default output scan_G_G0_vs_f0.png/.svg: $(sed 's/.*: //' "$T/b.err")" ||
+    { bad "default output / axes"; cat "$T/b.err"; }
+
+# 5. refusals, exit status 2, naming what is valid
+refuse() { # LABEL PATTERN ARGS...
+    l=$1; p=$2; shift 2
+    plot "$@" >"$T/r.out" 2>"$T/r.err"
+    s=$?
+    [ $s -eq 2 ] && grep -q "$p" "$T/r.err" && ok "$l: $(cat "$T/r.err")" ||
+        { bad "$l: status $s, $(cat "$T/r.err")"; }
+}
+refuse "unknown campaign" "campaign 'scna' is not in .*it holds: one, scan" --db "$T/p.db" scna --x f0 --y G
+refuse "unknown column" "no such column; it has: .*G_G0, G_G0_se" --db "$T/p.db" scan --x f0 --y G_mean
+refuse "text column as x" "a text column" --db "$T/p.db" scan --x motor --y G
+refuse "kappa varies too" "several points at one f0: kappa varies too" --db "$T/p.db" scan --x f0 --y G
+refuse "not measured" "no values of Gamma" --db "$T/p.db" scan --x f0 --y Gamma
+refuse "not a store" "not a motornet store" --db "$T/scan.yaml" scan --x f0 --y G
+refuse "no such file" "no such file" --db "$T/nothing.db" scan --x f0 --y G
+
+echo "$fails failed"
+[ $fails -eq 0 ]
