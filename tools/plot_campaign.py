@@ -86,7 +86,8 @@ def load(db, cols, a):
     except sqlite3.Error as e:
         raise Bad("--where %s: %s" % (a.where, e))
     if not rows:
-        raise Bad("campaign '%s' has no points%s" % (a.campaign, " with --where" if a.where else ""))
+        raise Bad("campaign '%s' has no points%s"
+                  % (a.campaign, " with --where" if a.where else ""))
     kept = [r for r in rows if r[1] is not None and r[0] is not None]
     if not kept:
         raise Bad("campaign '%s' has no values of %s (not measured, or not run yet)"
