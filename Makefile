@@ -48,7 +48,8 @@ all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
-       libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind
+       libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
+       librsvg2-bin
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \

@@ -2,7 +2,9 @@
 # W = 16, Q = 0.25, kappa = 1e-3 (bending dominated), rho_M = 0.061 motors per unit area, and
 # f0 across the dipole threshold near the buckling load of a segment, 8 kappa = 0.008: G/G0
 # stays at 1 below it and rises above it. f0 = 0 is the passive network itself.
-# About a minute on 2 cores. docs/CAMPAIGNS.md explains every key.
+# 16 CPU seconds: 9 s of wall time on 2 idle cores, 20 s on a loaded machine (2-core AMD
+# EPYC, `time ./build/motornet run jobs/quick.yaml --db /tmp/q.db`). docs/CAMPAIGNS.md explains
+# every key.
 name: quick
 W: 16
 Q: 0.25
