@@ -19,6 +19,7 @@ import csv
 import os
 import sqlite3
 import sys
+import urllib.request
 
 # The columns of point_summary that are parameters of a point (what a curve may vary in).
 PARAMS = ["W", "Q", "kappa", "rho_m", "f0", "sigma_m", "motor", "n_sub", "settings"]
@@ -38,8 +39,8 @@ def open_store(path):
     if not os.path.exists(path):
         raise Bad("%s: no such file" % path)
     try:
-        db = sqlite3.connect("file:%s?mode=ro" % path.replace("?", "%3f").replace("#", "%23"),
-                             uri=True)
+        uri = "file:%s?mode=ro" % urllib.request.pathname2url(os.path.abspath(path))
+        db = sqlite3.connect(uri, uri=True)
         cols = [r[1] for r in db.execute("PRAGMA table_info(point_summary)")]
     except sqlite3.DatabaseError as e:
         raise Bad("%s: not a motornet store (%s)" % (path, e))
@@ -129,7 +130,11 @@ def is_log(values):
 
 
 def plot(a, by, err, curves, const, stem):
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        raise Bad("no matplotlib for %s (make deps installs python3-matplotlib for "
+                  "/usr/bin/python3); --data needs none" % sys.executable)
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -201,6 +206,9 @@ def main(argv):
         stem = os.path.splitext(out)[0] if out.endswith((".png", ".svg")) else out
         try:
             plot(a, by, err, curves, const, stem)
+        except Bad as e:
+            print("plot_campaign.py: %s" % e, file=sys.stderr)
+            return 2
         except OSError as e:
             print("plot_campaign.py: %s: %s" % (out, e), file=sys.stderr)
             return 1
