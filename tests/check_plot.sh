@@ -3,8 +3,9 @@
 # it plots (--data) equal a direct query of point_summary, to the last bit, with one curve per
 # --by value and no bar where the standard error is NULL (n = 1); it writes a PNG and an SVG
 # with a log axis only where the values are > 0 and span more than a decade; and it refuses an
-# unknown campaign or column (listing the valid ones) and a curve that is not a function of x,
-# with exit status 2. Run from the repository root.
+# unknown campaign or column (listing the valid ones) and a curve that is not a function of x
+# (another parameter varies, or twin points of a rerun with other settings), with exit status
+# 2. Run from the repository root.
 set -u
 check_name=check_plot
 . tests/lib.sh
@@ -28,6 +29,14 @@ YAML
 for j in scan one; do
     "$M" run "$T/$j.yaml" --db "$T/p.db" --quiet >"$T/run_$j.log" 2>&1 || { bad "run $j"; cat "$T/run_$j.log"; }
 done
+# p2.db and p3.db: a copy of scan's points, then in p2 the same points again with other
+# settings (nonaffine measured: twin points), in p3 a point at kappa 1e-3 and rho_M 0.2
+cp "$T/scan.yaml" "$T/scan2.yaml"
+printf 'measure: [linear, nonaffine]\n' >>"$T/scan2.yaml"
+printf 'name: scan\nW: 8\nkappa: 1e-3\nrho_M: 0.2\nf0: 0.005\n' >"$T/scan3.yaml"
+q "$T/p.db" ".backup '$T/p2.db'" && q "$T/p.db" ".backup '$T/p3.db'"
+"$M" run "$T/scan2.yaml" --db "$T/p2.db" --quiet >"$T/run2.log" 2>&1 || { bad "run scan2"; cat "$T/run2.log"; }
+"$M" run "$T/scan3.yaml" --db "$T/p3.db" --quiet >"$T/run3.log" 2>&1 || { bad "run scan3"; cat "$T/run3.log"; }
 if ! "$PY" -c 'import matplotlib' 2>/dev/null; then
     bad "no matplotlib for $PY (make deps installs python3-matplotlib)"; echo "$fails failed"; exit 1
 fi
@@ -71,6 +80,16 @@ q "$T/p.db" "SELECT printf('%.17g', f0), printf('%.17g', kappa), $(nul G), $(nul
 same 4 "$T/d3.rows" "$T/q3.rows" && [ "$(wc -l <"$T/d3.rows")" -eq 6 ] &&
     ok "--where 'f0 > 0': G vs kappa by f0, 6 points = point_summary" || bad "--where"
 
+# 3b. twin points: only the nonaffine set has Gamma, so Gamma vs f0 is one point per f0 again
+plot --db "$T/p2.db" scan --x f0 --y Gamma --by kappa --data 2>"$T/d4.err" | tail -n +2 >"$T/d4.rows"
+q "$T/p2.db" "SELECT printf('%.17g', kappa), printf('%.17g', f0), $(nul Gamma), $(nul Gamma_se)
+    FROM point_summary WHERE campaign = 'scan' AND Gamma IS NOT NULL ORDER BY kappa, f0" |
+    tr '|' , >"$T/q4.rows"
+same 4 "$T/d4.rows" "$T/q4.rows" && [ "$(wc -l <"$T/d4.rows")" -eq 9 ] &&
+    grep -q 'left out 9 of 18 points without a value of Gamma' "$T/d4.err" &&
+    ok "twin points: Gamma vs f0 by kappa from the nonaffine set, 9 points = point_summary" ||
+    { bad "Gamma of the twin points"; cat "$T/d4.err"; }
+
 # 4. the pictures, and the axes: kappa 1e-4..1e-2 log; f0 (with 0) linear; G/G0 1..367 log,
 # G 0.0057..0.022 (less than a decade) linear
 plot --db "$T/p.db" scan --x kappa --y G --by f0 --out "$T/a.png" 2>"$T/a.err" &&
@@ -95,6 +114,9 @@ refuse "unknown campaign" "campaign 'scna' is not in .*it holds: one, scan" --db
 refuse "unknown column" "no such column; it has: .*G_G0, G_G0_se" --db "$T/p.db" scan --x f0 --y G_mean
 refuse "text column as x" "a text column" --db "$T/p.db" scan --x motor --y G
 refuse "kappa varies too" "several points at one f0: kappa varies too" --db "$T/p.db" scan --x f0 --y G
+refuse "rho_m varies too" "kappa = 0.001 has several points at one f0: rho_m varies too" \
+    --db "$T/p3.db" scan --x f0 --y G --by kappa
+refuse "twin points" "twin points of a job rerun with other settings" --db "$T/p2.db" scan --x f0 --y G --by kappa
 refuse "not measured" "no values of Gamma" --db "$T/p.db" scan --x f0 --y Gamma
 refuse "not a store" "not a motornet store" --db "$T/scan.yaml" scan --x f0 --y G
 refuse "no such file" "no such file" --db "$T/nothing.db" scan --x f0 --y G
