@@ -13,5 +13,7 @@ int cmd_run(int argc, char **argv);      /* cli_run.c: run a job grid into the s
 int cmd_validate(int argc, char **argv); /* cli_validate.c: check a job, print size and cost */
 int cmd_status(int argc, char **argv);   /* cli_status.c: progress of the store's campaigns */
 int cmd_merge(int argc, char **argv);    /* cli_merge.c: shard databases into one store */
+int cmd_drop(int argc, char **argv);     /* cli_drop.c: delete a campaign from the store */
+int cmd_summary(int argc, char **argv);  /* cli_summary.c: the point table of a store */
 
 #endif

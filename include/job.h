@@ -25,9 +25,10 @@
  * defines its results and the hash of that text. */
 typedef struct {
     realize_params p;
-    char canon[512];    /* sorted "key=value;" text, floats in job_format_double form */
-    char hash[17];      /* FNV-1a 64 of canon, 16 lower-case hex digits */
-    char settings[384]; /* measurement and relaxer settings as a JSON object */
+    char canon[512];       /* sorted "key=value;" text, floats in job_format_double form */
+    char hash[17];         /* FNV-1a 64 of canon, 16 lower-case hex digits */
+    char settings[384];    /* measurement and relaxer settings as a JSON object */
+    int rho_line, rho_col; /* where its rho_M value is in the file (0 when defaulted) */
 } job_point;
 
 typedef struct {

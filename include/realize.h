@@ -81,6 +81,7 @@ typedef struct {
     int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
+    double Gamma0; /* Gamma of the motor-free twin (G0's network) */
     int n_curve;
     curve_point *curve;
     /* the final state at gamma (2 n_nodes), e.g. to export or draw it */

@@ -7,6 +7,7 @@
 #define MOTORNET_RUNNER_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "job.h"
 #include "progress.h"
@@ -21,7 +22,10 @@ typedef struct {
     char err[1024];
     progress pg;
     double store_s, compute_s; /* time in the store's transactions, in realize_run */
-    long long n_ops;           /* realizations recorded */
+    long long n_ops;           /* attempts recorded */
+    long long n_real;          /* distinct realizations recorded */
+    int64_t *failed_ids;       /* realizations that failed in this run (internal) */
+    long long n_failed_ids, cap_failed_ids;
 } run_state;
 
 /* Runs on threads workers until nothing is left to claim, a store error (st->error) or a

@@ -75,6 +75,16 @@ typedef struct {
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen);
 
+typedef struct {
+    long long found; /* 1 if the campaign existed */
+    long long points, realizations, results, curves;
+} store_dropped;
+
+/* Deletes the campaign named name with its points, realizations, results, curves and
+ * submissions in one transaction (the runner lock must be held: store_lock). found = 0 if
+ * there is no such campaign. */
+int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err, size_t errlen);
+
 /* Restricts the following claims and counts to the job's points (their ids from
  * store_add_campaign) and to realization indices below j->realizations. */
 int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen);
@@ -87,12 +97,18 @@ typedef struct {
     int64_t realization_id, point_id;
     int point_index; /* into the job's points */
     int idx, attempts;
+    int was_failed; /* it had failed before (a retry) */
     uint64_t seed;
 } store_task;
 
+/* The start of the error of a realization that failed on its parameters (the same at every
+ * attempt): never claimed again, counted as exhausted. */
+#define STORE_PARAM_ERROR "parameter error (not retried): "
+
 /* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
- * max_attempts attempts, in order of (idx, point) so that a partial campaign covers the grid.
- * Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if none is left. */
+ * max_attempts attempts (and no STORE_PARAM_ERROR), in order of (idx, point) so that a partial
+ * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if
+ * none is left. */
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
                 size_t errlen);
 
@@ -109,7 +125,7 @@ int store_release(store *s, const store_task *t, char *err, size_t errlen);
 
 typedef struct {
     long long total, done, failed, pending, running;
-    long long exhausted; /* failed with no attempt left */
+    long long exhausted; /* failed with no attempt left, or on its parameters */
 } store_counts;
 
 /* Counts over the run's realizations (after store_run_begin). */
@@ -118,17 +134,20 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
 /* ---- reading summaries (store_status.c): a query's rows one at a time. */
 typedef struct store_rows store_rows;
 
-/* One point of the run (after store_run_begin) from the point_summary view. */
+/* One point from the point_summary view: the run's (after store_run_begin) or a campaign's. */
 typedef struct {
-    int W, n_sub, n;
+    char campaign[128];
+    int W, n_sub, n, n_unstable;
     double Q, kappa, rho_m, f0;
     char motor[16];
-    int has_G, has_G_G0; /* 0 where the view has NULL */
+    int has_G, has_G_se, has_G_G0, has_G_G0_se; /* 0 where the view has NULL */
     double G, G_se, G_G0, G_G0_se;
 } store_point_row;
 
 /* The run's points in point order. */
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen);
+/* Every stored point (only the named campaign's if not NULL) in point order. */
+int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
 /* 1 with the next row in *r, 0 after the last one, STORE_ERROR with the message in err. */
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen);
 
@@ -142,6 +161,7 @@ typedef struct {
     long long count[5]; /* realizations: total, done, failed, pending, running */
     int has_wall;       /* a done realization exists: wall is their mean wall time */
     double wall;
+    long long unstable; /* done realizations unstable to shear (G < 0) */
 } store_status_row;
 
 /* Every point of every campaign (only of the one named campaign if not NULL), ordered by

@@ -29,6 +29,10 @@ const char *yc_stext(const yaml_node_t *n);
 /* "a list", "a mapping" or "a value". */
 const char *yc_kind_name(const yaml_node_t *n);
 
+/* The closest of the NULL-terminated names to s (case-insensitive edit distance at most 1, 2
+ * from 5 characters on), or NULL if none is close: for YAML keys and values, and for the
+ * command line's options and commands (cli_opts.c, main.c). */
+const char *yc_did_you_mean(const char *s, const char *const *names);
 /* "unknown WHAT 's' (did you mean 'y'?)", or with the list of the NULL-terminated names. */
 int yc_fail_unknown(yaml_ctx *c, yaml_node_t *at, const char *what, const char *s,
                     const char *const *names);

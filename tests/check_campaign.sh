@@ -76,7 +76,7 @@ rc=$?
 after=$(q "$T/k.db" "SELECT (SELECT count(*) FROM points), (SELECT count(*) FROM realizations), (SELECT count(*) FROM submissions), (SELECT count(*) FROM results)")
 [ $rc -eq 0 ] && [ "$before" = "$after" ] && grep -q "(0 new points, 0 new realizations)" "$T/re.err" &&
     ok "resubmission adds nothing ($after)" || bad "resubmission: exit $rc, $before -> $after"
-grep -q "G +- stderr" "$T/re.out" && ok "closing table" || bad "no closing table"
+grep -q "  n_unstable  *G  *G_se  *G_G0  *G_G0_se$" "$T/re.out" && ok "closing table" || bad "no closing table"
 dump "$T/k.db" | cmp -s - "$T/k.txt" && ok "resubmission changes no result" || bad "resubmission changed results"
 
 # 4. a new axis value adds only its points (f0 is an axis of the passive points too)

@@ -29,8 +29,8 @@ done
 
 # 1b. docs/REPRODUCTION.md's SQL (printed against out/figures.db) runs as printed on this store,
 # its campaign names mapped to the _ci companions (fig4_nsub and fig4_perturb_check have none:
-# their queries run and return no rows), all blocks in one session (later ones use the TEMP
-# views act and active_sigma_c of the first)
+# their queries run and return no rows), all blocks in one session (act and active_sigma_c
+# are views of the store)
 mkdir -p "$T/blocks"
 awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION.md
 for b in "$T"/blocks/[0-9]*.sql; do

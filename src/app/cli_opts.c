@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli_opts.h"
+#include "yaml_check.h"
 
 int opts_parse_double(const char *text, double *out)
 {
@@ -65,6 +66,24 @@ static const opt *find(const opt *tab, int n, const char *name, size_t len)
     return NULL;
 }
 
+/* "unknown option '--x' (did you mean '--y'?)" over the table's names and --help. */
+static void unknown_option(const char *cmd, const opt *tab, int n, const char *a, size_t len)
+{
+    char name[64];
+    snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), a);
+    const char *names[66];
+    int k = 0;
+    for (; k < n && k < 64; k++)
+        names[k] = tab[k].name;
+    names[k++] = "--help";
+    names[k] = NULL;
+    const char *dym = yc_did_you_mean(name, names);
+    if (dym)
+        fprintf(stderr, "motornet %s: unknown option '%s' (did you mean '%s'?)\n", cmd, name, dym);
+    else
+        fprintf(stderr, "motornet %s: unknown option '%s' (see --help)\n", cmd, name);
+}
+
 /* One option at argv[*i] (advancing *i past its value). Returns 0 or 2. */
 static int parse_one(const char *cmd, const opt *o, const char *eq, int argc, char **argv, int *i)
 {
@@ -108,7 +127,7 @@ int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **arg
         if (pos && (!strcmp(a, "--help") || !strcmp(a, "-h")))
             return 1;
         if (!pos || (a[0] == '-' && a[1])) {
-            fprintf(stderr, "motornet %s: unknown option '%.*s' (see --help)\n", cmd, (int)len, a);
+            unknown_option(cmd, tab, n, a, len);
             return 2;
         }
         if (*n_pos >= max_pos) {

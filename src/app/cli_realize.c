@@ -44,6 +44,7 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "G0", r->G0, 1);
     json_num(f, "G_aff", r->G_aff, 1);
     json_num(f, "Gamma", r->Gamma, 1);
+    json_num(f, "Gamma0", r->Gamma0, 1);
     json_num(f, "sigma_c", r->sigma_c, 1);
     fprintf(f, "\"method\": \"%s\", ", p->relax ? p->method : "none");
     json_num(f, "ftol", p->ftol, 1);

@@ -14,6 +14,7 @@
 #include "runner.h"
 #include "shard.h"
 #include "store.h"
+#include "summary_table.h"
 
 #ifndef MOTORNET_VERSION
 #define MOTORNET_VERSION "0.1.0-dev"
@@ -80,7 +81,7 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
     return -1;
 }
 
-/* The closing table: the run's points with G and G/G0 (at most 40 rows). */
+/* The closing table: the run's points (at most 40 rows), summary_table.h. */
 static void print_table(store *s, FILE *f)
 {
     store_rows *q;
@@ -89,26 +90,8 @@ static void print_table(store *s, FILE *f)
         fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
         return;
     }
-    fprintf(f, "\n%4s %5s %9s %7s %7s %-10s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
-            "motor", "n_sub", "n", "G +- stderr", "G/G0 +- stderr");
-    int rows = 0, more = 0;
-    store_point_row r;
-    while (store_run_summary_next(q, &r, err, sizeof err) == 1) {
-        if (rows >= 40) {
-            more++;
-            continue;
-        }
-        char g[40] = "-", gr[40] = "-";
-        if (r.has_G)
-            snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
-        if (r.has_G_G0)
-            snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
-        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
-                r.f0, r.motor, r.n_sub, r.n, g, gr);
-        rows++;
-    }
-    if (more)
-        fprintf(f, "... and %d more points: sqlite3 DB 'SELECT * FROM point_summary'\n", more);
+    fputc('\n', f);
+    summary_table_print(f, q, 0, 40, "motornet run");
     store_rows_close(q);
 }
 
@@ -170,9 +153,9 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     }
     if (c->exhausted > 0 || c->done < c->total) {
         fprintf(stderr,
-                "motornet run: %lld realizations failed %d times and stay failed; see "
-                "sqlite3 %s \"SELECT id, seed, error FROM realizations WHERE status = "
-                "'failed'\"\n",
+                "motornet run: %lld realizations stay failed (after %d attempts, or at once "
+                "on a parameter error); see sqlite3 %s \"SELECT id, seed, error FROM "
+                "realizations WHERE status = 'failed'\"\n",
                 c->total - c->done, o->max_attempts, o->db);
         return 1;
     }
@@ -224,9 +207,9 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
         char el[32];
         progress_duration(clock_now_s() - st.pg.t0, el, sizeof el);
         fprintf(stderr,
-                "this run: %lld realizations in %s on %d threads; the store took %.2f ms "
-                "per realization (%.3f %% of the compute)\n",
-                st.n_ops, el, o->threads, 1e3 * st.store_s / (double)st.n_ops,
+                "this run: %lld realizations (%lld attempts) in %s on %d threads; the store "
+                "took %.2f ms per attempt (%.3f %% of the compute)\n",
+                st.n_real, st.n_ops, el, o->threads, 1e3 * st.store_s / (double)st.n_ops,
                 st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
     }
     return status;

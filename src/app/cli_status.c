@@ -20,7 +20,7 @@ typedef struct {
 
 /* One campaign's sums over its points and its N_SLOW slowest points. */
 typedef struct {
-    long long id, tot[5];
+    long long id, tot[5], unstable;
     char name[128], created[40];
     slow_point slow[N_SLOW];
     int n_slow;
@@ -31,6 +31,10 @@ static void print_campaign(const campaign_sum *cs)
     printf("campaign '%s' (created %s): %lld realizations: %lld done, %lld failed, "
            "%lld pending, %lld running\n",
            cs->name, cs->created, cs->tot[0], cs->tot[1], cs->tot[2], cs->tot[3], cs->tot[4]);
+    if (cs->unstable)
+        printf("  %lld done realizations are unstable to shear (G < 0): left out of the point "
+               "means (point_summary.n_unstable)\n",
+               cs->unstable);
     if (cs->n_slow)
         printf("  slowest points (mean wall time of a done realization):\n");
     for (int i = 0; i < cs->n_slow; i++)
@@ -42,6 +46,7 @@ static void add_point(campaign_sum *cs, const store_status_row *r)
 {
     for (int k = 0; k < 5; k++)
         cs->tot[k] += r->count[k];
+    cs->unstable += r->unstable;
     if (!r->has_wall)
         return;
     slow_point sp;

@@ -9,6 +9,7 @@
 #include "cli_opts.h"
 #include "job.h"
 #include "mem_limit.h"
+#include "motor_check.h"
 #include "progress.h"
 #include "shard.h"
 
@@ -80,6 +81,11 @@ int cmd_validate(int argc, char **argv)
     if (mem_check_job(j, max_mem, threads, "validate")) {
         job_free(j);
         return 2;
+    }
+    int bad_motors = motor_check_job(j);
+    if (bad_motors) {
+        job_free(j);
+        return bad_motors < 0 ? 1 : 2;
     }
     double cpu = 0;
     for (int i = 0; i < j->n_points; i++)

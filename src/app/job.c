@@ -268,6 +268,11 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         pt->p.net.f0 = ax[AX_F0].v[val[AX_F0]];
         pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
         pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
+        const yaml_node_t *rho_at = ax[AX_RHO].at ? ax[AX_RHO].at[val[AX_RHO]] : NULL;
+        if (rho_at) {
+            pt->rho_line = (int)rho_at->start_mark.line + 1;
+            pt->rho_col = (int)rho_at->start_mark.column + 1;
+        }
         char perr[200];
         if (realize_params_check(&pt->p, perr, sizeof perr))
             return YC_FAIL(c, root, "%s", perr);

@@ -2,10 +2,12 @@
 #include <omp.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "clock.h"
+#include "motor_check.h"
 #include "realize.h"
 #include "runner.h"
 
@@ -19,6 +21,27 @@ static void on_signal(int sig)
     stop_signal = sig;
     ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
     (void)n;
+}
+
+/* Counts t in st->n_real unless it is a retry of a realization that failed earlier in this
+ * run (st->failed_ids: those, few). */
+static void count_realization(run_state *st, const store_task *t, int ok)
+{
+    int seen = 0;
+    for (long long i = 0; i < st->n_failed_ids && !seen; i++)
+        seen = st->failed_ids[i] == t->realization_id;
+    st->n_real += !seen;
+    if (ok || seen)
+        return;
+    if (st->n_failed_ids == st->cap_failed_ids) {
+        long long cap = st->cap_failed_ids ? 2 * st->cap_failed_ids : 16;
+        int64_t *m = realloc(st->failed_ids, (size_t)cap * sizeof *m);
+        if (!m)
+            return; /* a retry of it may be counted twice */
+        st->failed_ids = m;
+        st->cap_failed_ids = cap;
+    }
+    st->failed_ids[st->n_failed_ids++] = t->realization_id;
 }
 
 /* Under the critical section: records the outcome of one realization. */
@@ -35,6 +58,7 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     st->store_s += clock_now_s() - t0;
     st->compute_s += wall;
     st->n_ops++;
+    count_realization(st, t, ok);
     if (rc < 0) {
         if (!st->error) {
             st->error = rc;
@@ -45,11 +69,16 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
         store_release(st->s, t, e2, sizeof e2);
         return;
     }
-    if (ok)
+    /* progress counts realizations: a retry that fails again is the same failed one */
+    if (ok) {
         st->pg.done++;
-    else {
-        st->pg.failed++;
-        if (t->attempts >= st->max_attempts)
+        if (t->was_failed)
+            st->pg.failed--;
+    } else {
+        if (!t->was_failed)
+            st->pg.failed++;
+        if (t->attempts >= st->max_attempts ||
+            !strncmp(rerr, STORE_PARAM_ERROR, sizeof STORE_PARAM_ERROR - 1))
             st->pg.exhausted++;
     }
     progress_show(&st->pg, 0);
@@ -122,6 +151,13 @@ static void run_loop(run_state *st, int threads)
                 r.wall_s = wall;
             else if (!rerr[0])
                 snprintf(rerr, sizeof rerr, "realize_run failed");
+            else if (!r.converged || !motor_check_deterministic(&p, t.seed))
+                ; /* a budget or a transient failure: retried */
+            else {
+                char m[sizeof rerr];
+                snprintf(m, sizeof m, STORE_PARAM_ERROR "%s", rerr);
+                snprintf(rerr, sizeof rerr, "%s", m);
+            }
 #pragma omp critical(motornet_store)
             record(st, &t, ok, &r, rerr, wall);
             realize_result_free(&r);
@@ -140,6 +176,9 @@ int runner_run(run_state *st, int threads)
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
     run_loop(st, threads);
+    free(st->failed_ids);
+    st->failed_ids = NULL;
+    st->n_failed_ids = st->cap_failed_ids = 0;
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     return stop_signal;

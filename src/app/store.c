@@ -231,8 +231,14 @@ void store_close(store *s)
         sqlite3_finalize(sts[i]);
     if (s->db)
         sqlite3_close(s->db);
-    if (s->lock_fd >= 0)
+    if (s->lock_fd >= 0) {
+        /* a clean end leaves no DB.lock behind: removed while still held (store_lock checks
+         * that the file it locked is still the one at the path) */
+        char lp[1100];
+        snprintf(lp, sizeof lp, "%s.lock", s->path);
+        unlink(lp);
         close(s->lock_fd); /* drops the fcntl lock */
+    }
     free(s->run_ids);
     free(s->run_index);
     free(s);
@@ -273,10 +279,33 @@ static long lock_file_pid(int fd)
     return n > 0 ? strtol(buf, NULL, 10) : 0;
 }
 
+/* 1 when fd is still the file at path (a holder that ends removes it, and a runner that
+ * opened it before then must not hold a lock on a file nobody else sees). */
+static int same_file(int fd, const char *path)
+{
+    struct stat a, b;
+    return fstat(fd, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
+           a.st_ino == b.st_ino;
+}
+
+static int lock_once(store *s, const char *lp, char *err, size_t errlen);
+
 int store_lock(store *s, char *err, size_t errlen)
 {
     char lp[1100];
     lock_path(s->path, lp, sizeof lp);
+    for (int tries = 0; tries < 100; tries++) {
+        int rc = lock_once(s, lp, err, errlen);
+        if (rc != 1)
+            return rc;
+    }
+    snprintf(err, errlen, "%s: the runner lock keeps being removed under us", lp);
+    return STORE_ERROR;
+}
+
+/* One try: 0 locked, 1 the file was removed meanwhile (try again), else STORE_*. */
+static int lock_once(store *s, const char *lp, char *err, size_t errlen)
+{
     int fd = open(lp, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot open the runner lock: %s", lp, strerror(errno));
@@ -296,6 +325,10 @@ int store_lock(store *s, char *err, size_t errlen)
         }
         snprintf(err, errlen, "%s: cannot lock: %s", lp, strerror(e));
         return STORE_ERROR;
+    }
+    if (!same_file(fd, lp)) {
+        close(fd);
+        return 1;
     }
     /* the holder's pid, for people; the lock itself is the kernel's */
     char buf[32];

@@ -132,10 +132,11 @@ static const struct {
     {"results",
      "INSERT INTO main.results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, energy, "
      "e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, converged, folded_fraction, "
-     "n_crosslinks, n_motors, n_filaments, maxwell, evaluations) SELECT m.mid, s.G, s.G_fd, "
-     "s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.e_stretch, s.e_bend, s.e_motor, "
-     "s.bend_fraction, s.sigma0, s.max_force, s.converged, s.folded_fraction, s.n_crosslinks, "
-     "s.n_motors, s.n_filaments, s.maxwell, s.evaluations FROM temp.merge_map m JOIN "
+     "n_crosslinks, n_motors, n_filaments, maxwell, evaluations, shear_unstable, Gamma0) "
+     "SELECT m.mid, s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.e_stretch, "
+     "s.e_bend, s.e_motor, s.bend_fraction, s.sigma0, s.max_force, s.converged, "
+     "s.folded_fraction, s.n_crosslinks, s.n_motors, s.n_filaments, s.maxwell, s.evaluations, "
+     "s.shear_unstable, s.Gamma0 FROM temp.merge_map m JOIN "
      "shard.results s ON s.realization_id = m.sid WHERE m.srank = 3 AND m.mrank < 3 ORDER BY "
      "m.mid ON CONFLICT (realization_id) DO NOTHING"},
     {"curves", "INSERT INTO main.curves (realization_id, step, gamma, sigma, K, energy, "

@@ -124,7 +124,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
     for (int pass = 0; pass < 2; pass++) {
         sqlite3_stmt **st = pass ? &s->claim_failed : &s->claim_pending;
         int rc = store_prep(s, st,
-                            pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2")
+                            pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
+                                             "r.error NOT LIKE '" STORE_PARAM_ERROR "%'")
                                  : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
                             err, errlen);
         if (rc)
@@ -142,6 +143,7 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
             t->seed = (uint64_t)sqlite3_column_int64(*st, 3);
             t->attempts = sqlite3_column_int(*st, 4);
             t->point_index = run_index_of(s, t->point_id);
+            t->was_failed = pass;
             if (!pass)
                 s->claim_floor = t->idx;
             rc = sqlite3_step(*st);
@@ -175,8 +177,8 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
              "INSERT INTO results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, "
              "energy, e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, "
              "converged, folded_fraction, n_crosslinks, n_motors, n_filaments, maxwell, "
-             "evaluations) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-             "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)",
+             "evaluations, shear_unstable, Gamma0) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+             "?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23)",
              err, errlen)) ||
         (rc = store_prep(s, &s->ins_curve,
                          "INSERT INTO curves (realization_id, step, gamma, sigma, K, energy, "
@@ -216,6 +218,11 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     sqlite3_bind_int(st, 19, r->n_filaments);
     sqlite3_bind_int(st, 20, r->maxwell);
     sqlite3_bind_int(st, 21, r->evaluations);
+    if (isfinite(r->G))
+        sqlite3_bind_int(st, 22, r->G < 0);
+    else
+        sqlite3_bind_null(st, 22);
+    store_bind_real(st, 23, r->Gamma0);
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     for (int i = 0; i < r->n_curve; i++) {
@@ -292,13 +299,15 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
 {
     sqlite3_stmt *st;
     memset(c, 0, sizeof *c);
-    if (sqlite3_prepare_v2(s->db,
-                           "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
-                           "total(r.status = 'pending'), total(r.status = 'running'), "
-                           "total(r.status = 'failed' AND r.attempts >= ?1) FROM temp.run_points "
-                           "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
-                           "AND r.idx % t.smod = t.srem",
-                           -1, &st, NULL) != SQLITE_OK)
+    if (sqlite3_prepare_v2(
+            s->db,
+            "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
+            "total(r.status = 'pending'), total(r.status = 'running'), "
+            "total(r.status = 'failed' AND (r.attempts >= ?1 OR r.error LIKE '" STORE_PARAM_ERROR
+            "%')) FROM temp.run_points "
+            "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
+            "AND r.idx % t.smod = t.srem",
+            -1, &st, NULL) != SQLITE_OK)
         return store_sql_fail(s, SQLITE_ERROR, "count", err, errlen);
     sqlite3_bind_int(st, 1, max_attempts);
     int rc = sqlite3_step(st);

@@ -53,13 +53,32 @@ void store_rows_close(store_rows *q)
     free(q);
 }
 
+#define SUMMARY_COLS                                                                               \
+    "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "        \
+    "ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps "
+
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
     return rows_open(s,
-                     "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
-                     "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps JOIN "
-                     "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
+                     SUMMARY_COLS "JOIN temp.run_points t ON t.point_id = ps.point_id ORDER BY "
+                                  "ps.point_id",
                      out, err, errlen);
+}
+
+int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
+{
+    int rc = rows_open(s, SUMMARY_COLS "WHERE ?1 IS NULL OR ps.campaign = ?1 ORDER BY ps.point_id",
+                       out, err, errlen);
+    if (rc == 0 && campaign)
+        sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_TRANSIENT);
+    return rc;
+}
+
+/* The column as a double, with *has 0 where it is NULL. */
+static double opt_real(sqlite3_stmt *st, int col, int *has)
+{
+    *has = sqlite3_column_type(st, col) != SQLITE_NULL;
+    return sqlite3_column_double(st, col);
 }
 
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen)
@@ -68,20 +87,20 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
     if (rc != 1)
         return rc;
     sqlite3_stmt *st = q->st;
-    r->W = sqlite3_column_int(st, 0);
-    r->Q = sqlite3_column_double(st, 1);
-    r->kappa = sqlite3_column_double(st, 2);
-    r->rho_m = sqlite3_column_double(st, 3);
-    r->f0 = sqlite3_column_double(st, 4);
-    text(st, 5, r->motor, sizeof r->motor);
-    r->n_sub = sqlite3_column_int(st, 6);
-    r->n = sqlite3_column_int(st, 7);
-    r->has_G = sqlite3_column_type(st, 8) != SQLITE_NULL;
-    r->G = sqlite3_column_double(st, 8);
-    r->G_se = sqlite3_column_double(st, 9);
-    r->has_G_G0 = sqlite3_column_type(st, 10) != SQLITE_NULL;
-    r->G_G0 = sqlite3_column_double(st, 10);
-    r->G_G0_se = sqlite3_column_double(st, 11);
+    text(st, 0, r->campaign, sizeof r->campaign);
+    r->W = sqlite3_column_int(st, 1);
+    r->Q = sqlite3_column_double(st, 2);
+    r->kappa = sqlite3_column_double(st, 3);
+    r->rho_m = sqlite3_column_double(st, 4);
+    r->f0 = sqlite3_column_double(st, 5);
+    text(st, 6, r->motor, sizeof r->motor);
+    r->n_sub = sqlite3_column_int(st, 7);
+    r->n = sqlite3_column_int(st, 8);
+    r->n_unstable = sqlite3_column_int(st, 9);
+    r->G = opt_real(st, 10, &r->has_G);
+    r->G_se = opt_real(st, 11, &r->has_G_se);
+    r->G_G0 = opt_real(st, 12, &r->has_G_G0);
+    r->G_G0_se = opt_real(st, 13, &r->has_G_G0_se);
     return 1;
 }
 
@@ -92,9 +111,10 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
                        "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
                        "total(r.status = 'failed'), total(r.status = 'pending'), "
                        "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-                       "r.wall_s END) FROM campaigns c JOIN points p ON p.campaign_id = c.id "
-                       "JOIN realizations r ON r.point_id = p.id WHERE ?1 IS NULL OR c.name = "
-                       "?1 GROUP BY p.id ORDER BY c.id, p.id",
+                       "r.wall_s END), total(r.status = 'done' AND s.shear_unstable = 1) FROM "
+                       "campaigns c JOIN points p ON p.campaign_id = c.id JOIN realizations r "
+                       "ON r.point_id = p.id LEFT JOIN results s ON s.realization_id = r.id "
+                       "WHERE ?1 IS NULL OR c.name = ?1 GROUP BY p.id ORDER BY c.id, p.id",
                        out, err, errlen);
     if (rc == 0 && campaign)
         sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
@@ -121,5 +141,6 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
         r->count[k] = sqlite3_column_int64(st, 10 + k);
     r->has_wall = sqlite3_column_type(st, 15) != SQLITE_NULL;
     r->wall = sqlite3_column_double(st, 15);
+    r->unstable = sqlite3_column_int64(st, 16);
     return 1;
 }

@@ -1,5 +1,6 @@
 /* store_submit.c - submitting a campaign to the store (store_add_campaign, store.h): the
- * campaign, its points and their realizations with their seeds, in one transaction. */
+ * campaign, its points and their realizations with their seeds, in one transaction; and
+ * dropping one (store_drop_campaign). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,4 +185,39 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
         return rc == STORE_OK ? STORE_ERROR : rc;
     }
     return store_exec(s, "COMMIT", "submit", err, errlen);
+}
+
+int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err, size_t errlen)
+{
+    memset(d, 0, sizeof *d);
+    if (s->lock_fd < 0) {
+        snprintf(err, errlen, "%s: dropping a campaign needs the runner lock", s->path);
+        return STORE_ERROR;
+    }
+    static const char *const sql[] = {
+        "DELETE FROM curves WHERE realization_id IN (SELECT r.id FROM realizations r JOIN "
+        "points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = ?1)",
+        "DELETE FROM results WHERE realization_id IN (SELECT r.id FROM realizations r JOIN "
+        "points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = ?1)",
+        "DELETE FROM realizations WHERE point_id IN (SELECT p.id FROM points p JOIN campaigns c "
+        "ON c.id = p.campaign_id WHERE c.name = ?1)",
+        "DELETE FROM points WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = ?1)",
+        "DELETE FROM submissions WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = ?1)",
+        "DELETE FROM campaigns WHERE name = ?1",
+    };
+    long long *counts[] = {&d->curves, &d->results, &d->realizations, &d->points, NULL, &d->found};
+    int rc = store_exec(s, "BEGIN IMMEDIATE", "drop", err, errlen);
+    for (size_t k = 0; !rc && k < sizeof sql / sizeof sql[0]; k++) {
+        sqlite3_stmt *st;
+        if (sqlite3_prepare_v2(s->db, sql[k], -1, &st, NULL) != SQLITE_OK)
+            return store_sql_fail(s, SQLITE_ERROR, "drop", err, errlen);
+        store_bind_text(st, 1, name);
+        int src = sqlite3_step(st);
+        sqlite3_finalize(st);
+        if (src != SQLITE_DONE)
+            return store_sql_fail(s, src, "drop", err, errlen);
+        if (counts[k])
+            *counts[k] = sqlite3_changes(s->db);
+    }
+    return rc ? rc : store_exec(s, "COMMIT", "drop", err, errlen);
 }

@@ -69,8 +69,7 @@ static int edit_distance(const char *a, const char *b)
     return row[lb];
 }
 
-/* The closest of the NULL-terminated names to s, or NULL if none is close. */
-static const char *did_you_mean(const char *s, const char *const *names)
+const char *yc_did_you_mean(const char *s, const char *const *names)
 {
     const char *best = NULL;
     int bd = 99;
@@ -97,7 +96,7 @@ static void join_names(const char *const *names, char *buf, size_t len)
 int yc_fail_unknown(yaml_ctx *c, yaml_node_t *at, const char *what, const char *s,
                     const char *const *names)
 {
-    const char *dym = did_you_mean(s, names);
+    const char *dym = yc_did_you_mean(s, names);
     if (dym)
         return YC_FAIL(c, at, "unknown %s '%s' (did you mean '%s'?)", what, s, dym);
     char list[400];

@@ -246,12 +246,14 @@ static int measure_g_fd(run_state *rs, const net *n, const double *pos, double *
     return 0;
 }
 
-/* G0: the same network and noise without motors, relaxed the same way (tmp: scratch). */
+/* G0 (and Gamma0 with MEASURE_NONAFFINE): the same network and noise without motors, relaxed
+ * the same way (tmp: scratch). */
 static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
     r->G0 = r->G;
+    r->Gamma0 = r->Gamma;
     if (n->n_motors == 0)
         return 0;
     net_params pp = p->net;
@@ -262,11 +264,17 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
     net_initial_state(passive, p->gamma, p->perturb, tmp);
     if (p->relax)
         relax_at(rs, passive, tmp, p->gamma);
-    int rc = 0;
-    if (rs->out_of_time)
+    int rc = 0, na = (p->measure & MEASURE_NONAFFINE) != 0;
+    double *du0 = na ? malloc(sizeof(double) * 2 * (size_t)passive->n_nodes) : NULL;
+    if (na && !du0) {
+        snprintf(err, errlen, "out of memory for the motor-free twin");
+        rc = -1;
+    } else if (rs->out_of_time) {
         r->G0 = NAN;
-    else
-        rc = linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen);
+    } else if ((rc = linear_modulus(passive, tmp, p->gamma, &r->G0, du0, err, errlen)) == 0 && na) {
+        r->Gamma0 = measure_nonaffinity(passive, tmp, du0, NULL);
+    }
+    free(du0);
     net_free(passive);
     return rc;
 }
@@ -322,7 +330,7 @@ static void count_network(const net *n, realize_result *r)
 int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
-    r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
+    r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->Gamma0 = r->sigma_c = NAN;
     r->converged = 1;
     set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
     if (realize_params_check(p, err, errlen) != 0)

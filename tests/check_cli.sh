@@ -1,0 +1,89 @@
+#!/bin/sh
+# check_cli.sh - the command line around the store, with $MOTORNET: validate refuses a rho_M
+# whose motors do not fit the networks, at the value's FILE:LINE:COL, every such value in one
+# pass; run records such a parameter error failed once and never retries it, and counts
+# realizations, not attempts; --version; did-you-mean for unknown options and commands; a
+# clean end of a runner leaves no DB.lock; drop deletes a campaign and is refused while a
+# runner holds the store. Run from the repository root.
+set -u
+check_name=check_cli
+. tests/lib.sh
+cat >"$T/rho.yaml" <<'YAML'
+name: rho
+W: 8
+Q: 0.25
+kappa: 1e-3
+rho_M: [0.2, 5, 9]
+f0: 0.01
+realizations: 2
+measure: [linear]
+YAML
+"$M" validate "$T/rho.yaml" >"$T/v.out" 2>"$T/v.err"; rc=$?
+[ $rc = 2 ] && [ "$(wc -l <"$T/v.err")" = 2 ] &&
+    grep -q "^$T/rho.yaml:5:14: rho_M = 5 asks for 277 motors but realization [01] (seed [0-9]*) of W = 8, Q = 0.25 has only [0-9]* segments between two crosslinks: at most rho_M = 0\.[0-9]* fits every realization$" "$T/v.err" &&
+    grep -q "^$T/rho.yaml:5:17: rho_M = 9 asks for 499 motors" "$T/v.err" &&
+    ok "validate: rho_M = 5 and 9 refused at their FILE:LINE:COL in one pass, exit 2" ||
+    { bad "validate rho_M = 5: exit $rc"; cat "$T/v.err"; }
+# the bound it prints is exact: that rho_M validates, 3 % more (one motor more at W = 8) does not
+fit=$(sed -n 's/.*at most rho_M = \([0-9.]*\) fits.*/\1/p' "$T/v.err" | head -1)
+sed "s/^rho_M: .*/rho_M: $fit/" "$T/rho.yaml" >"$T/fit.yaml"
+over=$(awk -v f="$fit" 'BEGIN { printf "%.4g", f * 1.03 }')
+sed "s/^rho_M: .*/rho_M: $over/" "$T/rho.yaml" >"$T/over.yaml"
+"$M" validate "$T/fit.yaml" >/dev/null 2>&1 && ! "$M" validate "$T/over.yaml" >/dev/null 2>&1 &&
+    ok "validate: rho_M = $fit (the bound printed) fits, $over does not" || bad "the bound $fit / $over"
+
+"$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >"$T/r.out" 2>"$T/r.err"; rc=$?
+st=$(q "$T/r.db" "SELECT group_concat(p.rho_m || ':' || r.status || ':' || r.attempts, ' ') FROM realizations r
+                  JOIN points p ON p.id = r.point_id ORDER BY r.id")
+[ $rc = 1 ] && [ "$st" = "0.2:done:1 0.2:done:1 5.0:failed:1 5.0:failed:1 9.0:failed:1 9.0:failed:1" ] &&
+    [ "$(q "$T/r.db" "SELECT count(*) FROM realizations WHERE error LIKE 'parameter error (not retried): rho_m = % asks for % motors%'")" = 4 ] &&
+    ok "run: the parameter errors are failed after 1 attempt each, with the message, exit 1" ||
+    { bad "run rho.yaml: exit $rc, $st"; cat "$T/r.err"; }
+grep -q "^this run: 6 realizations (6 attempts)" "$T/r.err" && grep -q "^progress: 2/6 done (33%), 4 failed" "$T/r.err" &&
+    ok "run: progress and the closing line count realizations (2 done, 4 failed of 6)" || { bad "run counts:"; cat "$T/r.err"; }
+"$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >/dev/null 2>"$T/r2.err"
+[ "$(q "$T/r.db" "SELECT max(attempts) FROM realizations")" = 1 ] && grep -q "^0 done\|^2 done, 0 to run" "$T/r2.err" &&
+    ok "run again: the parameter errors are not retried (nothing to run)" || { bad "rerun retried:"; cat "$T/r2.err"; }
+[ ! -e "$T/r.db.lock" ] && ok "no DB.lock left after the runner ended" || bad "DB.lock left behind"
+
+v=$("$M" --version)
+echo "$v" | grep -Eq '^motornet [0-9a-f]{7}' && ok "--version: $v" || bad "--version: '$v'"
+"$M" run --thread 2 "$T/rho.yaml" 2>"$T/e"; rc=$?
+[ $rc = 2 ] && grep -qx "motornet run: unknown option '--thread' (did you mean '--threads'?)" "$T/e" &&
+    ok "unknown option: did you mean '--threads'" || bad "did-you-mean option: $rc $(cat "$T/e")"
+"$M" sumary 2>"$T/e"; rc=$?
+[ $rc = 2 ] && grep -qx "motornet: unknown command 'sumary' (did you mean 'summary'?)" "$T/e" &&
+    ok "unknown command: did you mean 'summary'" || bad "did-you-mean command: $rc $(cat "$T/e")"
+
+# drop: refused while a runner holds the store, then deletes exactly that campaign
+cat >"$T/slow.yaml" <<'YAML'
+name: slow
+W: 16
+Q: 0.25
+kappa: 1e-3
+rho_M: 0.061
+f0: [0.02, 0.03]
+realizations: 20
+measure: [linear]
+YAML
+"$M" run "$T/slow.yaml" --db "$T/r.db" --threads 1 --quiet &
+pid=$!
+i=0
+while [ $i -lt 100 ] && ! "$M" status --db "$T/r.db" 2>/dev/null | grep -q "^runner: pid $pid"; do sleep 0.1; i=$((i + 1)); done
+"$M" drop --db "$T/r.db" rho >"$T/d.out" 2>"$T/d.err"; rc=$?
+[ $rc = 1 ] && grep -q "another motornet run (pid $pid) is writing this database.*(nothing dropped)" "$T/d.err" &&
+    [ "$(q "$T/r.db" "SELECT count(*) FROM campaigns WHERE name = 'rho'")" = 1 ] &&
+    ok "drop refused while a runner holds the store (exit 1, nothing dropped)" || { bad "drop under a runner: $rc"; cat "$T/d.err"; }
+kill -INT $pid
+wait $pid
+[ ! -e "$T/r.db.lock" ] && ok "no DB.lock left after an interrupted runner ended" || bad "DB.lock left after SIGINT"
+nslow=$(q "$T/r.db" "SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'slow'")
+"$M" drop --db "$T/r.db" rho >"$T/d.out" 2>"$T/d.err"; rc=$?
+[ $rc = 0 ] && grep -qx "dropped campaign 'rho' from $T/r.db: 3 points, 6 realizations, 2 results, 0 curve rows" "$T/d.out" &&
+    [ "$(q "$T/r.db" "SELECT (SELECT count(*) FROM campaigns), (SELECT count(*) FROM points), (SELECT count(*) FROM realizations), (SELECT count(*) FROM submissions), (SELECT count(*) FROM results WHERE realization_id NOT IN (SELECT id FROM realizations))")" = "1|2|$nslow|1|0" ] &&
+    [ "$nslow" = 40 ] && [ "$(q "$T/r.db" "PRAGMA foreign_key_check")" = "" ] &&
+    ok "drop: campaign 'rho' gone with its rows, 'slow' untouched ($nslow realizations)" || { bad "drop: $rc"; cat "$T/d.out" "$T/d.err"; }
+"$M" drop --db "$T/r.db" rho 2>"$T/e"; rc=$?
+[ $rc = 1 ] && grep -q "no campaign named 'rho'" "$T/e" && ok "drop of an absent campaign: exit 1" || bad "drop absent: $rc"
+echo "$fails failed"
+[ $fails -eq 0 ]

@@ -1,0 +1,103 @@
+#!/bin/sh
+# check_summary.sh - what the store says about its points, with $MOTORNET: a realization
+# unstable to shear (G < 0, W = 16 dipole f0 = 0.02 seed 1 idx 4) is marked, counted in
+# n_unstable and left out of point_summary's means (equal to a direct average over the G >= 0
+# rows), and run, status and summary say so; the motor-free twin's G0 and Gamma0 equal the
+# passive point's G and Gamma on the same network; `summary` prints NULL standard errors as
+# '-', keeps its columns aligned for any value, and --csv gives the exact numbers. Run from the
+# repository root.
+set -u
+check_name=check_summary
+. tests/lib.sh
+cat >"$T/unstable.yaml" <<'YAML'
+name: unstable
+W: 16
+Q: 0.25
+kappa: 1e-3
+rho_M: 0.061
+f0: [0.02]
+realizations: 5
+seed: 1
+measure: [linear]
+YAML
+D=$T/u.db
+"$M" run "$T/unstable.yaml" --db "$D" --threads 2 >"$T/run.out" 2>"$T/run.err" ||
+    bad "run unstable.yaml: $(cat "$T/run.err")"
+[ "$(q "$D" "SELECT group_concat(r.idx) FROM results s JOIN realizations r ON r.id = s.realization_id
+            WHERE s.shear_unstable = 1")" = 4 ] &&
+    [ "$(q "$D" "SELECT count(*) FROM results WHERE shear_unstable = (G < 0)")" = 5 ] &&
+    ok "results.shear_unstable = 1 exactly for the realization with G < 0 (idx 4)" ||
+    bad "shear_unstable: $(q "$D" 'SELECT realization_id, G, shear_unstable FROM results')"
+[ "$(q "$D" "SELECT n, n_unstable FROM point_summary")" = "5|1" ] &&
+    ok "point_summary: n = 5, n_unstable = 1" || bad "n, n_unstable: $(q "$D" 'SELECT n, n_unstable FROM point_summary')"
+# the means and standard error over the 4 stable realizations, computed directly
+cmp=$(q "$D" "WITH d AS (SELECT G, G / G0 AS R, G0 FROM results WHERE G >= 0),
+              m AS (SELECT avg(G) AS G, avg(R) AS R, avg(G0) AS G0, count(*) AS n FROM d),
+              e AS (SELECT sqrt(sum((d.G - m.G) * (d.G - m.G)) / (m.n - 1) / m.n) AS se FROM d, m)
+              SELECT abs(p.G - m.G) <= 1e-15 * abs(m.G) AND abs(p.G_G0 - m.R) <= 1e-14 * m.R
+                     AND abs(p.G0 - m.G0) <= 1e-15 * m.G0 AND abs(p.G_se - e.se) <= 1e-12 * e.se
+                     AND abs(p.G - (SELECT avg(G) FROM results)) > 1e-4
+              FROM point_summary p, m, e")
+[ "$cmp" = 1 ] && ok "the means of G, G/G0, G0 and G_se are over the G >= 0 rows only (the all-rows mean differs)" ||
+    bad "point means over stable rows: '$cmp'"
+grep -q '^1 realization unstable to shear (G < 0, column n_unstable) is left out of the means$' "$T/run.out" &&
+    ok "run's closing table says that 1 realization is left out" || { bad "run's closing table:"; cat "$T/run.out"; }
+"$M" status --db "$D" | grep -q '^  1 done realizations are unstable to shear (G < 0): left out' &&
+    ok "status says how many are left out" || bad "status: $("$M" status --db "$D")"
+
+# the motor-free twin: G0 and Gamma0 of the active point = G and Gamma of the passive point
+cat >"$T/twin.yaml" <<'YAML'
+name: twin
+W: 8
+Q: 0.25
+kappa: 1e-3
+rho_M: [0, 0.2]
+f0: 0.02
+realizations: 2
+seed: 3
+measure: [linear, nonaffine]
+YAML
+"$M" run "$T/twin.yaml" --db "$T/t.db" --quiet || bad "run twin.yaml"
+tw=$(q "$T/t.db" "SELECT count(*), total(a.G0 = b.G AND a.Gamma0 = b.Gamma AND a.Gamma != a.Gamma0)
+                  FROM (SELECT r.idx, s.* FROM results s JOIN realizations r ON r.id = s.realization_id
+                        JOIN points p ON p.id = r.point_id WHERE p.rho_m > 0) a
+                  JOIN (SELECT r.idx, s.* FROM results s JOIN realizations r ON r.id = s.realization_id
+                        JOIN points p ON p.id = r.point_id WHERE p.rho_m = 0) b USING (idx)")
+[ "$tw" = "2|2.0" ] && ok "G0, Gamma0 of the active realizations = G, Gamma of the passive twin, exactly" ||
+    bad "twin: '$tw'"
+g=$(q "$T/t.db" "SELECT abs(Gamma0 - (SELECT avg(Gamma) FROM point_summary WHERE rho_m = 0)) < 1e-12 * Gamma0
+                 FROM point_summary WHERE rho_m > 0")
+[ "$g" = 1 ] && ok "point_summary.Gamma0 = the passive point's mean Gamma" || bad "point_summary.Gamma0: '$g'"
+
+# summary: '-' for NULL standard errors, aligned columns whatever the value, exact CSV
+cat >"$T/odd.yaml" <<'YAML'
+name: odd_values
+W: 8
+Q: 0.25
+kappa: 1e-3
+rho_M: 0.2
+f0: [0, 0.00234035, 0.1]
+realizations: 1
+seed: 1
+measure: [linear]
+YAML
+"$M" run "$T/odd.yaml" --db "$D" --quiet || bad "run odd.yaml"
+"$M" summary --db "$D" >"$T/sum.txt" || bad "summary exits non-zero"
+lens=$(grep -v 'left out' "$T/sum.txt" | awk '{ print length($0) }' | sort -u | wc -l)
+[ "$lens" = 1 ] && [ "$(wc -l <"$T/sum.txt")" = 6 ] && ok "summary: 4 points + header + note, every line as wide" ||
+    { bad "summary not aligned:"; cat "$T/sum.txt"; }
+grep -q '^odd_values .* 0\.00234035 .*  -$' "$T/sum.txt" && ! grep -q '+-' "$T/sum.txt" &&
+    ok "summary: f0 = 0.00234035 printed exactly, a NULL standard error as '-'" ||
+    { bad "summary cells:"; cat "$T/sum.txt"; }
+"$M" summary --db "$D" odd_values --csv >"$T/sum.csv" || bad "summary --csv exits non-zero"
+[ "$(sed -n 1p "$T/sum.csv")" = "campaign,W,Q,kappa,rho_M,f0,motor,n_sub,n,n_unstable,G,G_se,G_G0,G_G0_se" ] &&
+    [ "$(wc -l <"$T/sum.csv")" = 4 ] && ok "summary --csv: header and one line per point of the campaign" ||
+    { bad "summary --csv:"; cat "$T/sum.csv"; }
+got=$(awk -F, '$6 == "0.1" { print $11 }' "$T/sum.csv")
+[ -n "$got" ] && [ "$(q "$D" "SELECT G = $got FROM point_summary WHERE campaign = 'odd_values' AND f0 = 0.1")" = 1 ] && awk -F, 'NR > 1 && $12 != "" { exit 1 }' "$T/sum.csv" &&
+    ok "summary --csv: G reads back as the stored double ($got), empty G_se" || bad "csv G '$got' is not the stored G"
+"$M" summary --db "$D" nosuch 2>"$T/e"; rc=$?
+[ $rc = 1 ] && grep -q "no campaign named 'nosuch'" "$T/e" && ok "summary of an absent campaign: exit 1, named" ||
+    bad "summary nosuch: rc $rc $(cat "$T/e")"
+echo "$fails failed"
+[ $fails -eq 0 ]
