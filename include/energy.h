@@ -18,12 +18,12 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
 /* Sparse symmetric Hessian d2E/du2 in compressed sparse row form (full pattern, both
  * triangles), plus E_ug = d2E/du dgamma and E_gg = d2E/dgamma2 (partials at fixed nodes). */
 typedef struct {
-    int n; /* 2 n_nodes */
+    int n;            /* 2 n_nodes */
     int nnz;
-    int *row_ptr; /* n + 1 */
-    int *col;     /* nnz, sorted within a row */
-    double *val;  /* nnz */
-    double *e_ug; /* n */
+    int *row_ptr;     /* n + 1 */
+    int *col;         /* nnz, sorted within a row */
+    double *val;      /* nnz */
+    double *e_ug;     /* n */
     double e_gg;
     /* Private: for every term, where its 2x2 node blocks live in val (see energy.c). */
     int *off_bond, *off_tri, *off_motor;

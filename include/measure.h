@@ -31,7 +31,8 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
  * displacement removed (MODEL.md), from v = du/dgamma. If field is not NULL it receives
  * (x, y, dx, dy) per crosslink (4 n_crosslinks entries), dx, dy the non-affine part per unit
  * strain. Returns Gamma (NAN without crosslinks). */
-double measure_nonaffinity(const net *n, const double *pos, const double *du_dgamma, double *field);
+double measure_nonaffinity(const net *n, const double *pos, const double *du_dgamma,
+                           double *field);
 
 /* The affine reference at strain gamma for dilution Q (mu = l0 = 1): energy per area, its
  * first derivative sigma_aff and second derivative K_aff. G_aff = K_aff(0). */

@@ -53,31 +53,31 @@ typedef struct {
     motor_model motor;
 
     int n_nodes;
-    double *pos0;                /* 2 n_nodes */
+    double *pos0;       /* 2 n_nodes */
     unsigned char *is_crosslink; /* n_nodes: 1 for crosslink vertex nodes */
-    int *node_fil; /* n_nodes: filament piece id (crosslinks: of one of their filaments) */
+    int *node_fil;      /* n_nodes: filament piece id (crosslinks: of one of their filaments) */
 
     int n_bonds;
     int *bond_a, *bond_c, *bond_nx, *bond_ny;
-    double *bond_rest; /* rest length (s; shorter on restlength motor segments) */
-    int *bond_fil;     /* filament piece id of each bond */
+    double *bond_rest;  /* rest length (s; shorter on restlength motor segments) */
+    int *bond_fil;      /* filament piece id of each bond */
 
     int n_tri;
     int *tri_b1, *tri_b2;
 
-    int n_motors; /* dipole motors carry an energy term; restlength ones only change rests */
+    int n_motors;       /* dipole motors carry an energy term; restlength ones only change rests */
     int *motor_i, *motor_j, *motor_nx, *motor_ny, *motor_bond0;
 
-    int n_filaments; /* filament pieces after pruning */
+    int n_filaments;    /* filament pieces after pruning */
 
     /* Statistics of generation, for reports and tests. */
-    int n_segments_built;   /* 3 W^2 */
+    int n_segments_built;  /* 3 W^2 */
     int n_segments_diluted; /* segments left after dilution, before pruning */
-    int n_segments;         /* after pruning */
+    int n_segments;        /* after pruning */
     int n_crosslinks;
-    int n_motor_candidates;     /* segments between two crosslinks */
-    int phantom_count[3];       /* vertices whose phantom is direction 0, 1, 2 */
-    int n_pieces_diluted;       /* filament pieces after dilution (before pruning) */
+    int n_motor_candidates; /* segments between two crosslinks */
+    int phantom_count[3];  /* vertices whose phantom is direction 0, 1, 2 */
+    int n_pieces_diluted;  /* filament pieces after dilution (before pruning) */
     double mean_length_diluted; /* mean piece length after dilution, in l0 (rings count W or 2W) */
 
     /* Seeded symmetry-breaking noise: 2 n_nodes unit Gaussians, drawn right after the network
@@ -101,10 +101,7 @@ net *net_build(const net_params *p, char *err, size_t errlen);
 int net_maxwell_count(const net *n, int with_bending);
 
 /* Area Lx * Ly. */
-static inline double net_area(const net *n)
-{
-    return n->Lx * n->Ly;
-}
+static inline double net_area(const net *n) { return n->Lx * n->Ly; }
 
 /* Writes into pos the built state moved affinely to gamma (x -> x + gamma y) plus
  * amp * noise. */

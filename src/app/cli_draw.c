@@ -298,13 +298,10 @@ int cmd_draw(int argc, char **argv)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)", NULL,
-         NULL},
+        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)", NULL, NULL},
         {"--arrow-scale", OPT_DOUBLE, &arrow_scale,
-         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)", NULL,
-         NULL},
-        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)", NULL,
-         NULL},
+         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)", NULL, NULL},
+        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)", NULL, NULL},
         {"--no-png", OPT_FLAG, &no_png, "do not convert the SVG to PNG", NULL, NULL},
         {"--xyz", OPT_TEXT, &xyz_path, "also write an extended-XYZ file (OVITO)", NULL, NULL},
         {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
