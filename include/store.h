@@ -66,6 +66,8 @@ typedef struct {
     int64_t campaign_id;
     int created; /* the campaign is new */
     int new_points, new_realizations;
+    int new_twins; /* new points with a stored twin: same parameters, other settings */
+    char twin_old[384], twin_new[384]; /* the settings of one such pair */
 } store_added;
 
 /* Adds the job's campaign, points and realizations (with their seeds) in one transaction;

@@ -2,7 +2,8 @@
 # check_summary.sh - what the store says about its points, with $MOTORNET: a realization
 # unstable to shear (G < 0, W = 16 dipole f0 = 0.02 seed 1 idx 4) is marked, counted in
 # n_unstable and left out of point_summary's means (equal to a direct average over the G >= 0
-# rows), and run, status and summary say so; the motor-free twin's G0 and Gamma0 equal the
+# rows), and run, status and summary say so; a rerun with another measure announces its twin
+# points and point_summary.settings tells them apart; the motor-free twin's G0 and Gamma0 equal the
 # passive point's G and Gamma on the same network; `summary` prints NULL standard errors as
 # '-', keeps its columns aligned for any value, and --csv gives the exact numbers. Run from the
 # repository root.
@@ -45,6 +46,15 @@ grep -q '^1 realization unstable to shear (G < 0, column n_unstable) is left out
 "$M" status --db "$D" | grep -q '^  1 done realizations are unstable to shear (G < 0): left out' &&
     ok "status says how many are left out" || bad "status: $("$M" status --db "$D")"
 
+# a rerun with another measure: twin points, announced before the run, told apart by settings
+sed 's/^measure: .*/measure: [linear, nonaffine]/; s/^realizations: .*/realizations: 1/' "$T/unstable.yaml" >"$T/twin_settings.yaml"
+"$M" run "$T/twin_settings.yaml" --db "$D" --threads 2 >/dev/null 2>"$T/tw.err" || bad "run twin_settings.yaml"
+grep -q "^1 of the new points are new only because their settings differ from points already stored under campaign 'unstable' .*stored {\"measure\":\"linear\",.*now {\"measure\":\"linear+nonaffine\"," "$T/tw.err" &&
+    [ "$(q "$D" "SELECT count(DISTINCT settings), count(*) FROM point_summary WHERE campaign = 'unstable'")" = "2|2" ] &&
+    ok "run announces 1 new point whose settings differ; point_summary.settings tells the twins apart" ||
+    { bad "twin settings:"; cat "$T/tw.err"; }
+q "$D" "SELECT n FROM point_summary WHERE campaign = 'unstable' AND settings LIKE '%nonaffine%'" | grep -qx 1 || bad "twin point n"
+
 # the motor-free twin: G0 and Gamma0 of the active point = G and Gamma of the passive point
 cat >"$T/twin.yaml" <<'YAML'
 name: twin
@@ -84,7 +94,7 @@ YAML
 "$M" run "$T/odd.yaml" --db "$D" --quiet || bad "run odd.yaml"
 "$M" summary --db "$D" >"$T/sum.txt" || bad "summary exits non-zero"
 lens=$(grep -v 'left out' "$T/sum.txt" | awk '{ print length($0) }' | sort -u | wc -l)
-[ "$lens" = 1 ] && [ "$(wc -l <"$T/sum.txt")" = 6 ] && ok "summary: 4 points + header + note, every line as wide" ||
+[ "$lens" = 1 ] && [ "$(wc -l <"$T/sum.txt")" = 7 ] && ok "summary: 5 points + header + note, every line as wide" ||
     { bad "summary not aligned:"; cat "$T/sum.txt"; }
 grep -q '^odd_values .* 0\.00234035 .*  -$' "$T/sum.txt" && ! grep -q '+-' "$T/sum.txt" &&
     ok "summary: f0 = 0.00234035 printed exactly, a NULL standard error as '-'" ||

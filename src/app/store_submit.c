@@ -165,6 +165,46 @@ static int add_submission(store *s, const job *j, const char *code_version, cons
     return rc;
 }
 
+static int max_point_id(store *s, int64_t *out)
+{
+    sqlite3_stmt *st;
+    int rc = prepare(s, &st, "SELECT coalesce(max(id), 0) FROM points");
+    if (rc)
+        return rc;
+    rc = sqlite3_step(st);
+    *out = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW ? 0 : rc;
+}
+
+/* The new points (id > max_id) that have a twin stored before them in the campaign: the same
+ * parameters, other settings (measurements, relaxer). Their number and one example pair. */
+static int count_twins(store *s, store_added *a, int64_t max_id)
+{
+    sqlite3_stmt *st;
+    int rc = prepare(s, &st,
+                     "SELECT count(*), min(o_s), min(n_s) FROM (SELECT n.id, n.settings AS n_s, "
+                     "(SELECT o.settings FROM points o WHERE o.campaign_id = n.campaign_id AND "
+                     "o.id <= ?2 AND o.W = n.W AND o.Q = n.Q AND o.kappa = n.kappa AND o.rho_m = "
+                     "n.rho_m AND o.f0 = n.f0 AND o.motor = n.motor AND o.n_sub = n.n_sub AND "
+                     "o.settings <> n.settings LIMIT 1) AS o_s FROM points n WHERE "
+                     "n.campaign_id = ?1 AND n.id > ?2) WHERE o_s IS NOT NULL");
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(st, 1, a->campaign_id);
+    sqlite3_bind_int64(st, 2, max_id);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        a->new_twins = sqlite3_column_int(st, 0);
+        if (a->new_twins > 0) {
+            snprintf(a->twin_old, sizeof a->twin_old, "%s", sqlite3_column_text(st, 1));
+            snprintf(a->twin_new, sizeof a->twin_new, "%s", sqlite3_column_text(st, 2));
+        }
+    }
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW ? 0 : rc;
+}
+
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen)
 {
@@ -176,8 +216,13 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
     rc = find_campaign(s, j, code_version, a, old_hash, err, errlen);
     if (rc == STORE_CONFLICT)
         return rc;
+    int64_t max_id = 0;
+    if (!rc)
+        rc = max_point_id(s, &max_id);
     if (!rc)
         rc = add_points(s, j, a, point_ids);
+    if (!rc && a->new_points > 0)
+        rc = count_twins(s, a, max_id);
     if (!rc && strcmp(old_hash, j->yaml_hash) != 0)
         rc = add_submission(s, j, code_version, a);
     if (rc) {
