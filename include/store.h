@@ -77,6 +77,10 @@ typedef struct {
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen);
 
+/* What store_add_campaign would add for j (new_points, new_realizations), without writing:
+ * for validate --db. */
+int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen);
+
 typedef struct {
     long long found; /* 1 if the campaign existed */
     long long points, realizations, results, curves;

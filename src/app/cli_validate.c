@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include <string.h>
+#include <unistd.h>
+
 #include "cli.h"
 #include "cli_opts.h"
 #include "job.h"
@@ -12,9 +15,10 @@
 #include "motor_check.h"
 #include "progress.h"
 #include "shard.h"
+#include "store.h"
 
 static const char VALIDATE_USAGE[] = "motornet validate JOB.yaml [--force] [--threads N] "
-                                     "[--shards N] [--max-memory GB]";
+                                     "[--shards N] [--max-memory GB] [--db FILE]";
 
 /* The estimated cost of each of nshards shards. Returns 0, or -1 out of memory. */
 static int print_shards(const job *j, int nshards, int threads)
@@ -39,10 +43,113 @@ static int print_shards(const job *j, int nshards, int threads)
     return 0;
 }
 
+/* s seconds as h:mm:ss, the form the estimate's label names. */
+static void hms(double s, char *buf, size_t len)
+{
+    if (!isfinite(s) || s < 0) {
+        snprintf(buf, len, "?");
+        return;
+    }
+    long t = (long)(s + 0.5);
+    snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+}
+
+/* The value of axis k of point i (the motor as 0/1). */
+static double axis_value(const job *j, int i, int k)
+{
+    const net_params *n = &j->points[i].p.net;
+    const double v[] = {n->W, n->Q, n->kappa, n->rho_m, n->f0, n->motor, n->n_sub};
+    return v[k];
+}
+
+/* The expanded values of every axis, in grid order (at most 12 each). */
+static void print_axes(const job *j)
+{
+    static const char *const names[] = {"W", "Q", "kappa", "rho_M", "f0", "motor", "n_sub"};
+    enum { MAX_SHOWN = 12 };
+    for (int k = 0; k < 7; k++) {
+        double seen[MAX_SHOWN];
+        int n = 0, more = 0;
+        for (int i = 0; i < j->n_points; i++) {
+            double x = axis_value(j, i, k);
+            int dup = 0;
+            for (int m = 0; m < n && !dup; m++)
+                dup = seen[m] == x;
+            if (dup)
+                continue;
+            if (n < MAX_SHOWN)
+                seen[n++] = x;
+            else
+                more = 1; /* values past the 12th may repeat: "..." only */
+        }
+        printf("  %-6s", names[k]);
+        for (int m = 0; m < n; m++) {
+            char b[32];
+            if (k == 5)
+                snprintf(b, sizeof b, "%s", job_motor_name((motor_model)(int)seen[m]));
+            else
+                job_format_double(seen[m], b, sizeof b);
+            printf("%s%s", m ? ", " : " ", b);
+        }
+        printf("%s\n", more ? ", ..." : "");
+    }
+}
+
+/* With --db: what a run of the job would add to that store. Returns 0, or 1 after the message. */
+static int print_new(const job *j, const char *db)
+{
+    if (access(db, F_OK) != 0) {
+        printf("%s does not exist: run would create it with all %d points and %lld "
+               "realizations\n",
+               db, j->n_points, job_total(j));
+        return 0;
+    }
+    char err[1024];
+    store *s = NULL;
+    store_added a;
+    if (store_open(db, STORE_READONLY, &s, err, sizeof err) ||
+        store_preview(s, j, &a, err, sizeof err)) {
+        fprintf(stderr, "motornet validate: %s\n", err);
+        store_close(s);
+        return 1;
+    }
+    store_close(s);
+    printf("in %s: %d of the %d points and %d of the %lld realizations would be new\n", db,
+           a.new_points, j->n_points, a.new_realizations, job_total(j));
+    return 0;
+}
+
+/* The report of a valid job: size, axes, cost and memory estimates, shards, --db. */
+static int report(const job *j, const char *path, int threads, int nshards, const char *db)
+{
+    double cpu = 0;
+    for (int i = 0; i < j->n_points; i++)
+        cpu += shard_cost_estimate(&j->points[i].p) * j->realizations;
+    char c1[32], c2[32];
+    hms(cpu, c1, sizeof c1);
+    hms(cpu / threads, c2, sizeof c2);
+    printf("%s: ok\ncampaign '%s', seed %llu\n%d points x %d realizations = %lld realizations\n"
+           "axes (the expanded values):\n",
+           path, j->name, (unsigned long long)j->seed, j->n_points, j->realizations,
+           job_total(j));
+    print_axes(j);
+    printf("estimated cost: %s CPU (h:mm:ss), about %s on %d threads (a rough model: the "
+           "first results give the real rate)\n",
+           c1, c2, threads);
+    double mem = 0;
+    for (int i = 0; i < j->n_points; i++)
+        mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));
+    printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d threads\n", mem / 1e6,
+           mem * threads / 1e6, threads);
+    if (nshards > 0 && print_shards(j, nshards, threads))
+        return 1;
+    return db ? print_new(j, db) : 0;
+}
+
 int cmd_validate(int argc, char **argv)
 {
     int force = 0, threads = 0, nshards = 0;
-    const char *max_mem = NULL;
+    const char *max_mem = NULL, *db = NULL;
     char thr_def[32];
     snprintf(thr_def, sizeof thr_def, "all cores, %d here", omp_get_num_procs());
     const opt o[] = {
@@ -53,6 +160,8 @@ int cmd_validate(int argc, char **argv)
          "also the estimated cost of each of N shards (run --shard)", "N", "none"},
         {"--max-memory", OPT_TEXT, &max_mem, "the memory limit per realization to check against",
          "GB", "as run"},
+        {"--db", OPT_TEXT, &db, "also say which points and realizations would be new in FILE",
+         "FILE", "none"},
     };
     const int n_o = (int)(sizeof o / sizeof o[0]);
     const char *pos[1];
@@ -60,8 +169,10 @@ int cmd_validate(int argc, char **argv)
     if (rc == 1) {
         opts_print_help(
             stdout, VALIDATE_USAGE,
-            "Checks a job file completely (every error as FILE:LINE:COL: message), then\n"
-            "prints the size of its grid and an estimate of its cost. Writes nothing.",
+            "Checks a job file completely (every error as FILE:LINE:COL: message; a rho_M\n"
+            "whose motors do not fit a realization's network is found by building the\n"
+            "networks, unrelaxed), then prints the size of its grid, the expanded axis values\n"
+            "and an estimate of its cost. Writes nothing.",
             o, n_o);
         return 0;
     }
@@ -78,35 +189,13 @@ int cmd_validate(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    if (mem_check_job(j, max_mem, threads, "validate")) {
-        job_free(j);
-        return 2;
-    }
-    int bad_motors = motor_check_job(j);
-    if (bad_motors) {
-        job_free(j);
-        return bad_motors < 0 ? 1 : 2;
-    }
-    double cpu = 0;
-    for (int i = 0; i < j->n_points; i++)
-        cpu += shard_cost_estimate(&j->points[i].p) * j->realizations;
-    char c1[32], c2[32];
-    progress_duration(cpu, c1, sizeof c1);
-    progress_duration(cpu / threads, c2, sizeof c2);
-    printf("%s: ok\ncampaign '%s', seed %llu\n%d points x %d realizations = %lld realizations\n"
-           "estimated cost: %s CPU (h:m:s), about %s on %d threads (a rough model: the first "
-           "results give the real rate)\n",
-           pos[0], j->name, (unsigned long long)j->seed, j->n_points, j->realizations, job_total(j),
-           c1, c2, threads);
-    double mem = 0;
-    for (int i = 0; i < j->n_points; i++)
-        mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));
-    printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d threads\n", mem / 1e6,
-           mem * threads / 1e6, threads);
-    if (nshards > 0 && print_shards(j, nshards, threads)) {
-        job_free(j);
-        return 1;
-    }
+    int status = 0;
+    if (mem_check_job(j, max_mem, threads, "validate"))
+        status = 2;
+    else if ((rc = motor_check_job(j)))
+        status = rc < 0 ? 1 : 2;
+    else
+        status = report(j, pos[0], threads, nshards, db);
     job_free(j);
-    return 0;
+    return status;
 }

@@ -60,11 +60,11 @@ double shard_cost_estimate(const realize_params *p)
     const double pi = 3.14159265358979323846;
     double nodes = (double)p->net.W * p->net.W * (0.5 + 0.75 * p->net.n_sub);
     double ref = 16.0 * 16 * (0.5 + 0.75 * 2);
-    double t = 0.15 * pow(nodes / ref, 1.5);
+    double t = 0.084 * pow(nodes / ref, 1.5);
     double ns = p->net.n_sub, sn = sin(pi / (2 * ns));
     double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
     if (p->net.rho_m > 0 && p->net.f0 > f_buckle)
-        t *= 15;
+        t *= 5.7;
     if (p->measure & MEASURE_RAMP)
         t *= 1 + p->ramp_steps;
     if (p->measure & MEASURE_NONAFFINE)

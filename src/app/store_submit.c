@@ -266,3 +266,40 @@ int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err,
     }
     return rc ? rc : store_exec(s, "COMMIT", "drop", err, errlen);
 }
+
+int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen)
+{
+    memset(a, 0, sizeof *a);
+    sqlite3_stmt *sel = NULL, *cnt = NULL;
+    int rc = prepare(s, &sel,
+                     "SELECT p.id FROM points p JOIN campaigns c ON c.id = p.campaign_id WHERE "
+                     "c.name = ?1 AND p.hash = ?2");
+    if (!rc)
+        rc = prepare(s, &cnt, "SELECT count(*) FROM realizations WHERE point_id = ?1 AND idx < ?2");
+    for (int i = 0; i < j->n_points && !rc; i++) {
+        sqlite3_reset(sel);
+        store_bind_text(sel, 1, j->name);
+        store_bind_text(sel, 2, j->points[i].hash);
+        int src = sqlite3_step(sel);
+        if (src == SQLITE_DONE) {
+            a->new_points++;
+            a->new_realizations += j->realizations;
+            continue;
+        }
+        if (src != SQLITE_ROW) {
+            rc = src;
+            break;
+        }
+        sqlite3_reset(cnt);
+        sqlite3_bind_int64(cnt, 1, sqlite3_column_int64(sel, 0));
+        sqlite3_bind_int(cnt, 2, j->realizations);
+        if ((src = sqlite3_step(cnt)) != SQLITE_ROW) {
+            rc = src;
+            break;
+        }
+        a->new_realizations += j->realizations - sqlite3_column_int(cnt, 0);
+    }
+    sqlite3_finalize(sel);
+    sqlite3_finalize(cnt);
+    return rc ? store_sql_fail(s, rc, "preview", err, errlen) : 0;
+}
