@@ -177,6 +177,23 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
 
 void store_rows_close(store_rows *q);
 
+/* A stored realization with what it takes to compute it again: its point's hash and the job
+ * files of its campaign (every submission, the latest first), whose expansion holds the point. */
+typedef struct {
+    long long realization_id, point_id;
+    int idx;
+    uint64_t seed;
+    char hash[17], campaign[128];
+    int n_yaml;
+    char **yaml;
+} store_realization;
+
+/* The realization with id rid (if rid >= 0), else that of point pid with index idx. 1 found
+ * (free with store_realization_free), 0 no such realization, STORE_ERROR with the message. */
+int store_find_realization(store *s, long long rid, long long pid, int idx, store_realization *out,
+                           char *err, size_t errlen);
+void store_realization_free(store_realization *r);
+
 /* ---- merging shards (store_merge.c) */
 
 /* A campaign as merge compares them. */

@@ -46,6 +46,35 @@ grep -q "^this run: 6 realizations (6 attempts)" "$T/r.err" && grep -q "^progres
     ok "run again: the parameter errors are not retried (nothing to run)" || { bad "rerun retried:"; cat "$T/r2.err"; }
 [ ! -e "$T/r.db.lock" ] && ok "no DB.lock left after the runner ended" || bad "DB.lock left behind"
 
+# draw --db: a stored realization with its own parameters and seed gives the stored G exactly
+(cd "$T" && "$M" draw --db r.db --realization 1 --out d1.svg >d1.json 2>d1.err) || bad "draw --realization 1"
+g=$(sed -n 's/.*"G": \([^,]*\),.*/\1/p' "$T/d1.json")
+[ -n "$g" ] && [ "$(q "$T/r.db" "SELECT G = $g FROM results WHERE realization_id = 1")" = 1 ] &&
+    grep -q "^motornet draw: realization 1 (point 1, idx 0, seed [0-9]*) of campaign 'rho'" "$T/d1.err" &&
+    ok "draw --db --realization 1: G = $g, the stored value to the last bit" || { bad "draw --db: '$g'"; cat "$T/d1.err"; }
+(cd "$T" && "$M" draw --db r.db --point 1 --idx 1 --out d2.svg --no-png >d2.json 2>/dev/null) || bad "draw --point --idx"
+g2=$(sed -n 's/.*"G": \([^,]*\),.*/\1/p' "$T/d2.json")
+[ -n "$g2" ] && [ "$(q "$T/r.db" "SELECT G = $g2 FROM results s JOIN realizations r ON r.id = s.realization_id WHERE r.point_id = 1 AND r.idx = 1")" = 1 ] &&
+    ok "draw --db --point 1 --idx 1: the stored G" || bad "draw --point 1 --idx 1: '$g2'"
+# every caption line fits the 792 px picture (at most 111 characters of 12 px sans-serif)
+long=$(sed -n 's/^<text[^>]*>\(.*\)<\/text>$/\1/p' "$T/d1.svg" | awk 'length($0) > 111' | wc -l)
+nt=$(grep -c '^<text' "$T/d1.svg")
+[ "$long" = 0 ] && [ "$nt" -ge 3 ] && ok "draw: the caption wraps ($nt lines, none over 111 characters)" ||
+    { bad "caption: $long long lines"; grep '^<text' "$T/d1.svg"; }
+(cd "$T" && PATH=/nonexistent "$M" draw --db r.db --realization 1 --out d3.svg >d3.json 2>d3.err)
+grep -q '^motornet draw: wrote no PNG: rsvg-convert is not installed' "$T/d3.err" && [ ! -e "$T/d3.png" ] &&
+    grep -q '"png": null' "$T/d3.json" && ok "draw without rsvg-convert: says on stderr that it wrote no PNG" ||
+    { bad "draw without rsvg-convert:"; cat "$T/d3.err"; }
+
+# validate: the expanded axes, the estimate as h:mm:ss, and with --db what would be new
+sed 's/^rho_M: .*/rho_M: [0.2, 0.3]/' "$T/rho.yaml" >"$T/ok.yaml"
+"$M" validate "$T/ok.yaml" --db "$T/r.db" >"$T/v2.out" 2>&1 || bad "validate ok.yaml"
+grep -qx "  rho_M  0.2, 0.3" "$T/v2.out" && grep -qx "  f0     0.01" "$T/v2.out" &&
+    grep -Eq "^estimated cost: [0-9]+:[0-5][0-9]:[0-5][0-9] CPU \(h:mm:ss\), about [0-9]+:[0-5][0-9]:[0-5][0-9] on" "$T/v2.out" &&
+    grep -qx "in $T/r.db: 1 of the 2 points and 2 of the 4 realizations would be new" "$T/v2.out" &&
+    ok "validate: axis values, h:mm:ss estimate, --db: 1 of 2 points (rho_M 0.3) and 2 of 4 realizations new" ||
+    { bad "validate report:"; cat "$T/v2.out"; }
+
 v=$("$M" --version)
 echo "$v" | grep -Eq '^motornet [0-9a-f]{7}' && ok "--version: $v" || bad "--version: '$v'"
 "$M" run --thread 2 "$T/rho.yaml" 2>"$T/e"; rc=$?

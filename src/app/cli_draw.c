@@ -11,10 +11,12 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "job.h"
 #include "json_out.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
+#include "store.h"
 
 /* The sheared periodic box: a = (Lx, 0), b = (gamma Ly, Ly). */
 typedef struct {
@@ -85,6 +87,58 @@ typedef struct {
     double arrow_scale; /* l0 of arrow per (l0 per unit strain) of non-affine displacement */
 } drawing;
 
+enum { CAPTION_MAX = 8, CAPTION_LEN = 200 };
+
+/* Appends text to the caption lines, wrapped at spaces to at most max_chars a line (12 px
+ * sans-serif: about 6.8 px a character at most). Returns the new number of lines. */
+static int wrap_into(char lines[][CAPTION_LEN], int n, const char *text, int max_chars)
+{
+    const char *t = text;
+    while (*t && n < CAPTION_MAX) {
+        int len = (int)strlen(t);
+        int cut = len;
+        if (len > max_chars) {
+            cut = max_chars;
+            while (cut > 0 && t[cut] != ' ')
+                cut--;
+            if (cut == 0)
+                cut = max_chars; /* one long word: cut it */
+        }
+        snprintf(lines[n++], CAPTION_LEN, "%.*s", cut < CAPTION_LEN - 1 ? cut : CAPTION_LEN - 1, t);
+        t += cut;
+        while (*t == ' ')
+            t++;
+    }
+    return n;
+}
+
+/* The caption under the picture: parameters, counts and (with --field) the arrows' key. */
+static int caption(const drawing *dw, double ref, int max_chars, char lines[][CAPTION_LEN])
+{
+    const net_params *np = &dw->p->net;
+    char t[512];
+    snprintf(t, sizeof t,
+             "W = %d, Q = %g, kappa = %g, rho_M = %g, f0 = %g, %s motors, n_sub = %d, seed = %llu, "
+             "gamma = %g",
+             np->W, np->Q, np->kappa, np->rho_m, np->f0,
+             np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", np->n_sub,
+             (unsigned long long)np->seed, dw->p->gamma);
+    int n = wrap_into(lines, 0, t, max_chars);
+    snprintf(t, sizeof t,
+             "%d crosslinks (black), %d motors (red, folded fraction %.2f); box %.4g x %.4g l0, "
+             "periodic",
+             dw->n->n_crosslinks, dw->n->n_motors, dw->r->folded_fraction, dw->n->Lx, dw->n->Ly);
+    n = wrap_into(lines, n, t, max_chars);
+    if (dw->field) {
+        snprintf(t, sizeof t,
+                 "non-affine displacement per unit strain, Gamma = %.4g; arrow = %.3g x "
+                 "|dr_NA/dgamma|; black &gt;= %.3g, light grey &lt;= %.3g",
+                 dw->r->Gamma, dw->arrow_scale, ref, ref / 10);
+        n = wrap_into(lines, n, t, max_chars);
+    }
+    return n;
+}
+
 static int write_svg(const char *path, const drawing *dw, char *err, size_t errlen)
 {
     const net *n = dw->n;
@@ -95,7 +149,12 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     double width_l0 = f.Lx + fabs(shear);
     f.sc = 760.0 / width_l0;
     f.h = f.Ly * f.sc + 2 * f.m;
-    double W_px = width_l0 * f.sc + 2 * f.m, H_px = f.h + (dw->field ? 52 : 36);
+    double W_px = width_l0 * f.sc + 2 * f.m;
+    char cap[CAPTION_MAX][CAPTION_LEN];
+    /* the magnitude drawn black: an arrow of 2 l0 */
+    double ref = dw->arrow_scale > 0 ? 2.0 / dw->arrow_scale : 0;
+    int n_cap = caption(dw, ref, (int)((W_px - 2 * f.m) / 6.8), cap);
+    double H_px = f.h + 16 * n_cap + 4;
     FILE *out = fopen(path, "w");
     if (!out) {
         snprintf(err, errlen, "cannot write '%s'", path);
@@ -157,7 +216,6 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     }
     fputs("</g>\n", out);
     /* the non-affine field: one arrow per crosslink */
-    double ref = dw->arrow_scale > 0 ? 2.0 / dw->arrow_scale : 0;
     if (dw->field && dw->r->na_field) {
         fputs("<g>\n", out);
         for (int k = 0; k < dw->r->n_na; k++) {
@@ -186,24 +244,10 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     for (int k = 0; k < 4; k++)
         fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(&f, bx[k]), py(&f, by[k]));
     fputs("\"/>\n", out);
-    /* caption */
-    const net_params *np = &dw->p->net;
-    fprintf(out,
-            "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"black\">\n"
-            "<text x=\"%.0f\" y=\"%.0f\">W = %d, Q = %g, kappa = %g, rho_M = %g, f0 = %g, "
-            "%s motors, n_sub = %d, seed = %llu, gamma = %g</text>\n"
-            "<text x=\"%.0f\" y=\"%.0f\">%d crosslinks (black), %d motors (red, folded "
-            "fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
-            f.m, f.h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
-            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", np->n_sub,
-            (unsigned long long)np->seed, dw->p->gamma, f.m, f.h + 28, n->n_crosslinks, n->n_motors,
-            dw->r->folded_fraction, f.Lx, f.Ly);
-    if (dw->field)
-        fprintf(out,
-                "<text x=\"%.0f\" y=\"%.0f\">non-affine displacement per unit strain, "
-                "Gamma = %.4g; arrow = %.3g x |dr_NA/dgamma|; black &gt;= %.3g, "
-                "light grey &lt;= %.3g</text>\n",
-                f.m, f.h + 44, dw->r->Gamma, dw->arrow_scale, ref, ref / 10);
+    /* caption, wrapped to the picture's width */
+    fputs("<g font-family=\"sans-serif\" font-size=\"12\" fill=\"black\">\n", out);
+    for (int k = 0; k < n_cap; k++)
+        fprintf(out, "<text x=\"%.0f\" y=\"%.0f\">%s</text>\n", f.m, f.h + 12 + 16 * k, cap[k]);
     fputs("</g>\n</svg>\n", out);
     if (fclose(out) != 0) {
         snprintf(err, errlen, "error writing '%s'", path);
@@ -270,8 +314,76 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
     return 0;
 }
 
-/* Runs `rsvg-convert -o png svg`; 1 if it made the PNG, 0 if no converter is installed or it
- * failed. */
+/* The parameters and seed of a stored realization (--db with --realization, or --point and
+ * --idx) into *p: its point re-expanded from the campaign's job files, found by its hash.
+ * Returns 0, or the exit status after the message. */
+static int stored_params(const char *db, long long rid, long long pid, int idx, realize_params *p)
+{
+    char err[1024];
+    store *s = NULL;
+    if (store_open(db, STORE_READONLY, &s, err, sizeof err)) {
+        fprintf(stderr, "motornet draw: %s\n", err);
+        return 1;
+    }
+    store_realization sr;
+    int rc = store_find_realization(s, rid, pid, idx, &sr, err, sizeof err);
+    store_close(s);
+    if (rc <= 0) {
+        if (rc == 0 && rid >= 0)
+            fprintf(stderr, "motornet draw: %s: no realization with id %lld\n", db, rid);
+        else if (rc == 0)
+            fprintf(stderr, "motornet draw: %s: point %lld has no realization %d\n", db, pid, idx);
+        else
+            fprintf(stderr, "motornet draw: %s: %s\n", db, err);
+        return rc == 0 ? 2 : 1;
+    }
+    int found = 0;
+    for (int k = 0; k < sr.n_yaml && !found; k++) {
+        job *j = NULL;
+        if (job_load_text(sr.yaml[k], strlen(sr.yaml[k]), "stored job", 1, &j, err, sizeof err))
+            continue; /* a job file this build no longer reads: try the older ones */
+        for (int i = 0; i < j->n_points && !found; i++)
+            if (!strcmp(j->points[i].hash, sr.hash)) {
+                *p = j->points[i].p;
+                p->net.seed = sr.seed;
+                found = 1;
+            }
+        job_free(j);
+    }
+    if (!found)
+        fprintf(stderr,
+                "motornet draw: %s: realization %lld: its point %s is in none of the job files "
+                "of campaign '%s' as this motornet expands them\n",
+                db, sr.realization_id, sr.hash, sr.campaign);
+    else
+        fprintf(
+            stderr,
+            "motornet draw: realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'\n",
+            sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
+    store_realization_free(&sr);
+    return found ? 0 : 1;
+}
+
+/* --db: the stored realization's parameters, measured as its point was (without a ramp; with
+ * the non-affinity for --field). Returns 0, or the exit status after the message. */
+static int from_store(const char *db, int rid, int pid, int idx, int field, realize_params *p)
+{
+    if ((rid >= 0) == (pid >= 0 || idx >= 0) || (pid >= 0) != (idx >= 0)) {
+        fprintf(stderr,
+                "motornet draw: --db needs either --realization ID or --point ID --idx I\n");
+        return 2;
+    }
+    int rc = stored_params(db, rid, pid, idx, p);
+    if (rc)
+        return rc;
+    p->measure &= ~(unsigned)MEASURE_RAMP;
+    if (field)
+        p->measure |= MEASURE_LINEAR | MEASURE_NONAFFINE;
+    return 0;
+}
+
+/* Runs `rsvg-convert -o png svg`; 1 if it made the PNG, 0 if it failed, -1 if rsvg-convert is
+ * not installed. */
 static int svg_to_png(const char *svg, const char *png)
 {
     fflush(NULL);
@@ -285,7 +397,49 @@ static int svg_to_png(const char *svg, const char *png)
     int status;
     if (waitpid(pid, &status, 0) != pid)
         return 0;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        return -1;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+/* The PNG beside the SVG svg (NAME.svg -> NAME.png), made by rsvg-convert: its name (free
+ * it), or NULL after saying on stderr why none was written. */
+static char *png_beside(const char *svg)
+{
+    size_t len = strlen(svg);
+    char *png = malloc(len + 1);
+    if (!png)
+        return NULL;
+    memcpy(png, svg, len - 4);
+    memcpy(png + len - 4, ".png", 5);
+    int made = svg_to_png(svg, png);
+    if (made > 0)
+        return png;
+    fprintf(stderr,
+            made < 0 ? "motornet draw: wrote no PNG: rsvg-convert is not installed (make deps "
+                       "installs librsvg2-bin); the SVG is %s\n"
+                     : "motornet draw: wrote no PNG: rsvg-convert failed; the SVG is %s\n",
+            svg);
+    free(png);
+    return NULL;
+}
+
+/* The one-line JSON summary of a drawing on stdout. */
+static void print_summary(const char *svg, const char *png, const char *xyz, const net *n,
+                          const realize_result *r, double arrow_scale)
+{
+    fputc('{', stdout);
+    json_str(stdout, "svg", svg);
+    json_str(stdout, "png", png);
+    json_str(stdout, "xyz", xyz);
+    printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ", n->n_nodes,
+           n->n_bonds, n->n_crosslinks, n->n_motors);
+    json_num(stdout, "folded_fraction", r->folded_fraction, 1);
+    json_num(stdout, "G", r->G, 1);
+    json_num(stdout, "G0", r->G0, 1);
+    json_num(stdout, "Gamma", r->Gamma, 1);
+    json_num(stdout, "arrow_scale", arrow_scale, 1);
+    printf("\"converged\": %s}\n", r->converged ? "true" : "false");
 }
 
 int cmd_draw(int argc, char **argv)
@@ -294,16 +448,27 @@ int cmd_draw(int argc, char **argv)
     realize_opts_init(&o);
     int field = 0, help = 0, no_png = 0;
     double arrow_scale = 0;
-    const char *out_path = "network.svg", *xyz_path = NULL;
+    const char *out_path = "network.svg", *xyz_path = NULL, *db = NULL;
+    int rid = -1, pid = -1, idx = -1;
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)", NULL, NULL},
+        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)", NULL,
+         NULL},
         {"--arrow-scale", OPT_DOUBLE, &arrow_scale,
-         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)", NULL, NULL},
-        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)", NULL, NULL},
+         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)", NULL,
+         NULL},
+        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)", NULL,
+         NULL},
         {"--no-png", OPT_FLAG, &no_png, "do not convert the SVG to PNG", NULL, NULL},
         {"--xyz", OPT_TEXT, &xyz_path, "also write an extended-XYZ file (OVITO)", NULL, NULL},
+        {"--db", OPT_TEXT, &db,
+         "draw a realization of this store, with its own parameters "
+         "and seed (the options above are then ignored)",
+         NULL, NULL},
+        {"--realization", OPT_INT, &rid, "with --db: the realization's id", NULL, NULL},
+        {"--point", OPT_INT, &pid, "with --db: the point's id (with --idx)", NULL, NULL},
+        {"--idx", OPT_INT, &idx, "with --db and --point: the realization's index", NULL, NULL},
         {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
@@ -321,8 +486,10 @@ int cmd_draw(int argc, char **argv)
     }
     if (field && !o.measure)
         o.measure = "linear,nonaffine";
-    if (realize_opts_finish(&o, "draw", "none") != 0)
-        return 2;
+    int rc =
+        db ? from_store(db, rid, pid, idx, field, &o.p) : realize_opts_finish(&o, "draw", "none");
+    if (rc)
+        return rc;
     if (field && !(o.p.measure & MEASURE_NONAFFINE)) {
         fprintf(stderr, "motornet draw: --field needs --measure to include nonaffine\n");
         return 2;
@@ -355,34 +522,16 @@ int cmd_draw(int argc, char **argv)
         arrow_scale = vmax > 0 ? 2.0 / vmax : 1.0;
     }
     drawing dw = {.n = n, .r = &r, .p = &o.p, .field = field, .arrow_scale = arrow_scale};
-    int rc = 0;
     char *png = NULL;
     if (write_svg(out_path, &dw, err, sizeof err) != 0 ||
         (xyz_path && write_xyz(xyz_path, &dw, err, sizeof err) != 0)) {
         fprintf(stderr, "motornet draw: %s\n", err);
         rc = 1;
-    } else if (!no_png && (png = malloc(len + 1))) {
-        memcpy(png, out_path, len - 4);
-        memcpy(png + len - 4, ".png", 5);
-        if (!svg_to_png(out_path, png)) {
-            free(png);
-            png = NULL;
-        }
+    } else if (!no_png) {
+        png = png_beside(out_path);
     }
-    if (rc == 0) {
-        fputc('{', stdout);
-        json_str(stdout, "svg", out_path);
-        json_str(stdout, "png", png);
-        json_str(stdout, "xyz", xyz_path);
-        printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ",
-               n->n_nodes, n->n_bonds, n->n_crosslinks, n->n_motors);
-        json_num(stdout, "folded_fraction", r.folded_fraction, 1);
-        json_num(stdout, "G", r.G, 1);
-        json_num(stdout, "G0", r.G0, 1);
-        json_num(stdout, "Gamma", r.Gamma, 1);
-        json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
-        printf("\"converged\": %s}\n", r.converged ? "true" : "false");
-    }
+    if (rc == 0)
+        print_summary(out_path, png, xyz_path, n, &r, field ? arrow_scale : NAN);
     free(png);
     net_free(n);
     realize_result_free(&r);

@@ -130,8 +130,7 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
     hms(cpu / threads, c2, sizeof c2);
     printf("%s: ok\ncampaign '%s', seed %llu\n%d points x %d realizations = %lld realizations\n"
            "axes (the expanded values):\n",
-           path, j->name, (unsigned long long)j->seed, j->n_points, j->realizations,
-           job_total(j));
+           path, j->name, (unsigned long long)j->seed, j->n_points, j->realizations, job_total(j));
     print_axes(j);
     printf("estimated cost: %s CPU (h:mm:ss), about %s on %d threads (a rough model: the "
            "first results give the real rate)\n",

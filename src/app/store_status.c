@@ -2,6 +2,7 @@
  * of a run and the per-point counts of the campaigns, read one row at a time. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "store.h"
 
@@ -143,4 +144,77 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
     r->wall = sqlite3_column_double(st, 15);
     r->unstable = sqlite3_column_int64(st, 16);
     return 1;
+}
+
+int store_find_realization(store *s, long long rid, long long pid, int idx, store_realization *out,
+                           char *err, size_t errlen)
+{
+    memset(out, 0, sizeof *out);
+    sqlite3 *db = store_db(s);
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT r.id, r.point_id, r.idx, r.seed, p.hash, c.name, c.id FROM "
+                           "realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON "
+                           "c.id = p.campaign_id WHERE CASE WHEN ?1 >= 0 THEN r.id = ?1 ELSE "
+                           "r.point_id = ?2 AND r.idx = ?3 END",
+                           -1, &st, NULL) != SQLITE_OK) {
+        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        return STORE_ERROR;
+    }
+    sqlite3_bind_int64(st, 1, rid);
+    sqlite3_bind_int64(st, 2, pid);
+    sqlite3_bind_int(st, 3, idx);
+    int rc = sqlite3_step(st);
+    long long cid = 0;
+    if (rc == SQLITE_ROW) {
+        out->realization_id = sqlite3_column_int64(st, 0);
+        out->point_id = sqlite3_column_int64(st, 1);
+        out->idx = sqlite3_column_int(st, 2);
+        out->seed = (uint64_t)sqlite3_column_int64(st, 3);
+        text(st, 4, out->hash, sizeof out->hash);
+        text(st, 5, out->campaign, sizeof out->campaign);
+        cid = sqlite3_column_int64(st, 6);
+    }
+    sqlite3_finalize(st);
+    if (rc != SQLITE_ROW) {
+        if (rc != SQLITE_DONE)
+            snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        return rc == SQLITE_DONE ? 0 : STORE_ERROR;
+    }
+    if (sqlite3_prepare_v2(db,
+                           "SELECT yaml FROM submissions WHERE campaign_id = ?1 ORDER BY id DESC",
+                           -1, &st, NULL) != SQLITE_OK) {
+        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        return STORE_ERROR;
+    }
+    sqlite3_bind_int64(st, 1, cid);
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        char **m = realloc(out->yaml, (size_t)(out->n_yaml + 1) * sizeof *m);
+        if (m)
+            out->yaml = m;
+        const char *y = (const char *)sqlite3_column_text(st, 0);
+        char *c = y ? strdup(y) : NULL;
+        if (!m || !c) {
+            free(c);
+            rc = SQLITE_NOMEM;
+            break;
+        }
+        out->yaml[out->n_yaml++] = c;
+    }
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) {
+        snprintf(err, errlen, "reading the campaign's job files: %s", sqlite3_errstr(rc));
+        store_realization_free(out);
+        return STORE_ERROR;
+    }
+    return 1;
+}
+
+void store_realization_free(store_realization *r)
+{
+    for (int i = 0; i < r->n_yaml; i++)
+        free(r->yaml[i]);
+    free(r->yaml);
+    r->yaml = NULL;
+    r->n_yaml = 0;
 }
