@@ -47,8 +47,9 @@ typedef struct {
 
 /* Reads, checks and expands the job file at path. force lifts the JOB_MAX_REALIZATIONS limit.
  * On success returns 0 and a job in *out (free with job_free). On any error returns -1, *out
- * is NULL and err holds one line "FILE:LINE:COL: message" (or "FILE: message" when there is
- * no position, e.g. an unreadable file). */
+ * is NULL and err holds one line "FILE:LINE:COL: message" per error found (or "FILE:
+ * message" when there is no position, e.g. an unreadable file): the keys are checked each on
+ * its own, so one pass reports the independent mistakes of a file. */
 int job_load(const char *path, int force, job **out, char *err, size_t errlen);
 
 /* As job_load, from text in memory (len bytes); fname is the name used in messages. */

@@ -13,9 +13,11 @@ typedef struct {
     const char *file;     /* the name used in messages */
     char *err;
     size_t errlen;
+    int n_errors; /* errors written into err so far, one line each */
 } yaml_ctx;
 
-/* Writes "FILE:LINE:COL: message" into c->err; returns -1. */
+/* Writes "FILE:LINE:COL: message" into c->err, on a new line after the earlier errors if
+ * any; returns -1. */
 __attribute__((format(printf, 4, 5))) int yc_fail_at(yaml_ctx *c, int line, int col,
                                                      const char *fmt, ...);
 
@@ -36,7 +38,9 @@ const char *yc_did_you_mean(const char *s, const char *const *names);
 /* "unknown WHAT 's' (did you mean 'y'?)", or with the list of the NULL-terminated names. */
 int yc_fail_unknown(yaml_ctx *c, yaml_node_t *at, const char *what, const char *s,
                     const char *const *names);
-/* A mapping's keys: plain scalars, no duplicates, each one of names. */
+/* A mapping's keys: plain scalars, no duplicates, each one of names. Every unknown or
+ * duplicate key is reported (-1); a key that is not a plain scalar stops the check (-2: the
+ * mapping cannot be looked into). */
 int yc_check_keys(yaml_ctx *c, yaml_node_t *map, const char *what, const char *const *names);
 /* The value of key in map (and its key node into *keynode if not NULL), or NULL. */
 yaml_node_t *yc_lookup(yaml_ctx *c, yaml_node_t *map, const char *key, yaml_node_t **keynode);

@@ -1,7 +1,7 @@
 #!/bin/sh
 # check_cli.sh - the command line around the store, with $MOTORNET: validate refuses a rho_M
 # whose motors do not fit the networks, at the value's FILE:LINE:COL, every such value in one
-# pass; run records such a parameter error failed once and never retries it, and counts
+# pass, and reports the independent mistakes of a file in one pass; run records such a parameter error failed once and never retries it, and counts
 # realizations, not attempts; --version; did-you-mean for unknown options and commands; a
 # clean end of a runner leaves no DB.lock; drop deletes a campaign and is refused while a
 # runner holds the store. Run from the repository root.
@@ -31,6 +31,18 @@ over=$(awk -v f="$fit" 'BEGIN { printf "%.4g", f * 1.03 }')
 sed "s/^rho_M: .*/rho_M: $over/" "$T/rho.yaml" >"$T/over.yaml"
 "$M" validate "$T/fit.yaml" >/dev/null 2>&1 && ! "$M" validate "$T/over.yaml" >/dev/null 2>&1 &&
     ok "validate: rho_M = $fit (the bound printed) fits, $over does not" || bad "the bound $fit / $over"
+
+# six independent mistakes: all six reported in one pass, in file order of the checks
+printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0\nmeasure: [linaer]\nperturb: -1\n' >"$T/multi.yaml"
+"$M" validate "$T/multi.yaml" 2>"$T/m.err" >/dev/null; rc=$?
+[ $rc = 2 ] && [ "$(wc -l <"$T/m.err")" = 6 ] &&
+    grep -qx "$T/multi.yaml:4:1: unknown key 'kapa' (did you mean 'kappa'?)" "$T/m.err" &&
+    grep -qx "$T/multi.yaml:3:4: Q: 1.5 is out of range (0 <= Q < 1)" "$T/m.err" &&
+    grep -qx "$T/multi.yaml:5:12: f0: expected a number, got 'abc'" "$T/m.err" &&
+    grep -qx "$T/multi.yaml:6:15: realizations: 0 is out of range (1 <= realizations <= 1000000)" "$T/m.err" &&
+    grep -qx "$T/multi.yaml:7:11: unknown measurement 'linaer' (did you mean 'linear'?)" "$T/m.err" &&
+    grep -q "^$T/multi.yaml:8:10: perturb: -1 is out of range" "$T/m.err" &&
+    ok "validate: 6 mistakes of one file reported in one pass" || { bad "multi: exit $rc"; cat "$T/m.err"; }
 
 "$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >"$T/r.out" 2>"$T/r.err"; rc=$?
 st=$(q "$T/r.db" "SELECT group_concat(p.rho_m || ':' || r.status || ':' || r.attempts, ' ') FROM realizations r

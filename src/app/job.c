@@ -160,74 +160,84 @@ static void basename_noext(const char *path, char *out, size_t len)
         *dot = 0;
 }
 
+/* The campaign's name from node v into j->name. */
+static int check_name(yaml_ctx *c, yaml_node_t *v, job *j)
+{
+    const char *s = NULL;
+    if (yc_get_string(c, v, "name", &s))
+        return -1;
+    if (!*s || strlen(s) >= sizeof j->name)
+        return YC_FAIL(c, v, "name: must be 1 to %d characters", (int)sizeof j->name - 1);
+    for (const char *q = s; *q; q++)
+        if (iscntrl((unsigned char)*q))
+            return YC_FAIL(c, v, "name: control characters are not allowed");
+    snprintf(j->name, sizeof j->name, "%s", s);
+    return 0;
+}
+
 /* The campaign's own keys: realizations, seed (and where it was given) and name. */
 static int walk_campaign(yaml_ctx *c, yaml_node_t *root, job *j)
 {
     yaml_node_t *v, *k;
+    long long r, sd;
+    int bad = 0; /* each key checked on its own, every error reported */
     j->realizations = 1;
     if ((v = yc_lookup(c, root, "realizations", NULL))) {
-        long long r;
         if (yc_get_int(c, v, "realizations", &r))
-            return -1;
-        if (r < 1 || r > 1000000)
-            return YC_FAIL(c, v,
-                           "realizations: %lld is out of range (1 <= realizations <= 1000000)", r);
-        j->realizations = (int)r;
+            bad = -1;
+        else if (r < 1 || r > 1000000)
+            bad = YC_FAIL(c, v, "realizations: %lld is out of range (1 <= realizations <= 1000000)",
+                          r);
+        else
+            j->realizations = (int)r;
     }
     j->seed = 1;
     if ((v = yc_lookup(c, root, "seed", &k))) {
-        long long s;
-        if (yc_get_int(c, v, "seed", &s))
-            return -1;
-        if (s < 0)
-            return YC_FAIL(c, v, "seed: %lld is out of range (seed >= 0)", s);
-        j->seed = (uint64_t)s;
-        j->seed_line = (int)k->start_mark.line + 1;
-        j->seed_col = (int)k->start_mark.column + 1;
+        if (yc_get_int(c, v, "seed", &sd))
+            bad = -1;
+        else if (sd < 0)
+            bad = YC_FAIL(c, v, "seed: %lld is out of range (seed >= 0)", sd);
+        else {
+            j->seed = (uint64_t)sd;
+            j->seed_line = (int)k->start_mark.line + 1;
+            j->seed_col = (int)k->start_mark.column + 1;
+        }
     }
     basename_noext(c->file, j->name, sizeof j->name);
-    if ((v = yc_lookup(c, root, "name", NULL))) {
-        const char *s = NULL;
-        if (yc_get_string(c, v, "name", &s))
-            return -1;
-        if (!*s || strlen(s) >= sizeof j->name)
-            return YC_FAIL(c, v, "name: must be 1 to %d characters", (int)sizeof j->name - 1);
-        for (const char *q = s; *q; q++)
-            if (iscntrl((unsigned char)*q))
-                return YC_FAIL(c, v, "name: control characters are not allowed");
-        snprintf(j->name, sizeof j->name, "%s", s);
-    }
-    return 0;
+    if ((v = yc_lookup(c, root, "name", NULL)) && check_name(c, v, j))
+        bad = -1;
+    return bad;
 }
 
 /* The settings every point shares: measure, ramp, preset, relax, max_memory, perturb. */
 static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, job *j)
 {
     yaml_node_t *v;
+    int bad = 0; /* each key checked on its own, every error reported */
     base->measure = MEASURE_LINEAR;
     if ((v = yc_lookup(c, root, "measure", NULL)) && parse_measure(c, v, &base->measure))
-        return -1;
+        bad = -1;
     if ((v = yc_lookup(c, root, "ramp", NULL)) && parse_ramp(c, v, base))
-        return -1;
+        bad = -1;
     /* the preset first, then explicit relax settings on top, whatever the key order */
     if ((v = yc_lookup(c, root, "preset", NULL)) && apply_preset(c, v, base))
-        return -1;
+        bad = -1;
     if ((v = yc_lookup(c, root, "relax", NULL)) && parse_relax(c, v, base))
-        return -1;
+        bad = -1;
     if ((v = yc_lookup(c, root, "max_memory", NULL))) { /* not part of any point's canonical text */
         if (yc_get_double(c, v, "max_memory", &j->max_memory_gb))
-            return -1;
-        if (!(j->max_memory_gb > 0))
-            return YC_FAIL(c, v, "max_memory: %s is out of range (> 0, in GB)", yc_stext(v));
+            bad = -1;
+        else if (!(j->max_memory_gb > 0))
+            bad = YC_FAIL(c, v, "max_memory: %s is out of range (> 0, in GB)", yc_stext(v));
     }
     if ((v = yc_lookup(c, root, "perturb", NULL))) {
         if (yc_get_double(c, v, "perturb", &base->perturb))
-            return -1;
-        if (!(base->perturb >= 0 && base->perturb <= REALIZE_MAX_PERTURB))
-            return YC_FAIL(c, v, "perturb: %s is out of range (0 <= perturb <= %g, in l0)",
-                           yc_stext(v), REALIZE_MAX_PERTURB);
+            bad = -1;
+        else if (!(base->perturb >= 0 && base->perturb <= REALIZE_MAX_PERTURB))
+            bad = YC_FAIL(c, v, "perturb: %s is out of range (0 <= perturb <= %g, in l0)",
+                          yc_stext(v), REALIZE_MAX_PERTURB);
     }
-    return 0;
+    return bad;
 }
 
 /* The grid's points in odometer order (the last dimension varies fastest), each checked. */
@@ -295,7 +305,8 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
     if (root->type != YAML_MAPPING_NODE)
         return YC_FAIL(c, root, "a job file is a mapping of keys (e.g. 'kappa: 1e-3'), not %s",
                        root->type == YAML_SEQUENCE_NODE ? "a list" : "a single value");
-    if (yc_check_keys(c, root, "key", top_names))
+    int rc = yc_check_keys(c, root, "key", top_names);
+    if (rc == -2)
         return -1;
     axis ax[N_AX];
     realize_params base;
@@ -303,11 +314,10 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
     base.gamma = 0;
     base.relax = 1;
     base.net.seed = 0;
-    int rc = job_axes_read(c, root, &base, ax);
-    if (!rc)
-        rc = walk_campaign(c, root, j);
-    if (!rc)
-        rc = walk_settings(c, root, &base, j);
+    /* every part checked, so that one pass reports the errors of all of them */
+    rc |= job_axes_read(c, root, &base, ax);
+    rc |= walk_campaign(c, root, j);
+    rc |= walk_settings(c, root, &base, j);
     if (!rc)
         rc = expand(c, root, ax, &base, force, j);
     job_axes_free(ax);
@@ -317,7 +327,7 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
 int job_load_text(const char *text, size_t len, const char *fname, int force, job **out, char *err,
                   size_t errlen)
 {
-    yaml_ctx c = {NULL, fname, err, errlen};
+    yaml_ctx c = {NULL, fname, err, errlen, 0};
     yaml_parser_t ps;
     yaml_document_t doc;
     *out = NULL;

@@ -315,14 +315,16 @@ int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, ax
     for (int a = 0; a < N_AX; a++)
         ax[a].group = -1;
     yaml_node_t *v, *k;
-    int n_groups = 0;
-    for (int a = 0; a < N_AX; a++)
+    int n_groups = 0, bad = 0;
+    for (int a = 0; a < N_AX; a++) /* every axis checked, each error reported */
         if ((v = yc_lookup(c, root, axis_def[a].key, &k))) {
             ax[a].node = v;
             ax[a].keynode = k;
             if (axis_parse(c, a, &ax[a], v))
-                return -1;
+                bad = -1;
         }
+    if (bad)
+        return -1;
     double def[N_AX] = {base->net.W,  base->net.Q,     base->net.kappa, base->net.rho_m,
                         base->net.f0, base->net.motor, base->net.n_sub};
     for (int a = 0; a < N_AX; a++)

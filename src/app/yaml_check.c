@@ -15,11 +15,20 @@
 
 int yc_fail_at(yaml_ctx *c, int line, int col, const char *fmt, ...)
 {
-    int n = snprintf(c->err, c->errlen, "%s:%d:%d: ", c->file, line, col);
-    if (n >= 0 && (size_t)n < c->errlen) {
+    /* a later error goes on a line of its own after the earlier ones (if it fits) */
+    size_t at = c->n_errors > 0 ? strlen(c->err) : 0;
+    if (at > 0 && at + 2 < c->errlen)
+        c->err[at++] = '\n';
+    else
+        at = 0;
+    c->n_errors++;
+    char *e = c->err + at;
+    size_t room = c->errlen - at;
+    int n = snprintf(e, room, "%s:%d:%d: ", c->file, line, col);
+    if (n >= 0 && (size_t)n < room) {
         va_list ap;
         va_start(ap, fmt);
-        err_vset(c->err + n, c->errlen - (size_t)n, fmt, ap);
+        err_vset(e + n, room - (size_t)n, fmt, ap);
         va_end(ap);
     }
     return -1;
@@ -110,21 +119,32 @@ int yc_check_keys(yaml_ctx *c, yaml_node_t *map, const char *what, const char *c
     for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
          p++) {
         yaml_node_t *k = yc_node(c, p->key);
-        if (k->type != YAML_SCALAR_NODE)
-            return YC_FAIL(c, k, "a key must be a plain name, not %s", yc_kind_name(k));
+        if (k->type != YAML_SCALAR_NODE) {
+            YC_FAIL(c, k, "a key must be a plain name, not %s", yc_kind_name(k));
+            return -2;
+        }
+    }
+    int bad = 0;
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
+         p++) {
+        yaml_node_t *k = yc_node(c, p->key);
         int known = 0;
         for (int i = 0; names[i]; i++)
             known |= !strcmp(yc_stext(k), names[i]);
-        if (!known)
-            return yc_fail_unknown(c, k, what, yc_stext(k), names);
+        if (!known) {
+            bad = yc_fail_unknown(c, k, what, yc_stext(k), names);
+            continue;
+        }
         for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < p; q++) {
             yaml_node_t *k0 = yc_node(c, q->key);
-            if (!strcmp(yc_stext(k0), yc_stext(k)))
-                return YC_FAIL(c, k, "duplicate key '%s' (first given at line %d)", yc_stext(k),
-                               (int)k0->start_mark.line + 1);
+            if (!strcmp(yc_stext(k0), yc_stext(k))) {
+                bad = YC_FAIL(c, k, "duplicate key '%s' (first given at line %d)", yc_stext(k),
+                              (int)k0->start_mark.line + 1);
+                break;
+            }
         }
     }
-    return 0;
+    return bad;
 }
 
 yaml_node_t *yc_lookup(yaml_ctx *c, yaml_node_t *map, const char *key, yaml_node_t **keynode)
