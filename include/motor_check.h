@@ -19,8 +19,9 @@ int motor_check(const realize_params *p, uint64_t seed, int *want, int *have, ch
                 size_t errlen);
 
 /* Checks every realization of every point of j, one network per (W, Q, n_sub, realization),
- * and prints one line "FILE:LINE:COL: ..." per point whose rho_M does not fit (at the rho_M
- * value) to stderr. Returns the number of such points, or -1 after printing a build error. */
+ * while the budget of 2e6 lattice vertices (about 4 CPU s) lasts (a note on stdout says when
+ * it ran out), and prints one line "FILE:LINE:COL: ..." per point whose rho_M does not fit (at the
+ * rho_M value) to stderr. Returns the number of such points, or -1 after printing a build error. */
 int motor_check_job(const job *j);
 
 /* Whether a failed realization of p with seed failed on its parameters, the same at every

@@ -32,13 +32,26 @@ int motor_check_deterministic(const realize_params *p, uint64_t seed)
     return motor_check(p, seed, &want, &have, err, sizeof err) == 1;
 }
 
+/* The lattice vertices validate builds at most (about 2 us each: 4 CPU s); past them the
+ * motors of the further realizations are left to run's first attempt. */
+#define CHECK_BUDGET 2e6
+
 /* The fewest candidates over the realizations of the points like j->points[i] (same W, Q,
- * n_sub), and the realization that has them. -1 after printing a build error. */
-static int fewest_candidates(const job *j, int i, int *have, int *at_idx, uint64_t *at_seed)
+ * n_sub), and the realization that has them; the first one always, the others while *budget
+ * (lattice vertices) lasts (*cut set if some were left out). -1 after printing a build
+ * error. */
+static int fewest_candidates(const job *j, int i, int *have, int *at_idx, uint64_t *at_seed,
+                             double *budget, int *cut)
 {
     const realize_params *p = &j->points[i].p;
+    double cost = (double)p->net.W * p->net.W;
     *have = -1;
     for (int idx = 0; idx < j->realizations; idx++) {
+        if (idx > 0 && *budget < cost) {
+            *cut = 1;
+            break;
+        }
+        *budget -= cost;
         uint64_t seed = job_seed(j->seed, p->net.W, p->net.Q, idx);
         int want, h;
         char err[512];
@@ -55,7 +68,8 @@ static int fewest_candidates(const job *j, int i, int *have, int *at_idx, uint64
 
 int motor_check_job(const job *j)
 {
-    int bad = 0;
+    int bad = 0, cut = 0;
+    double budget = CHECK_BUDGET;
     /* done[i]: point i's (W, Q, n_sub) already checked, as part of an earlier point's */
     char *done = calloc((size_t)j->n_points, 1);
     if (!done) {
@@ -68,7 +82,7 @@ int motor_check_job(const job *j)
             continue;
         int have, idx;
         uint64_t seed;
-        if (fewest_candidates(j, i, &have, &idx, &seed)) {
+        if (fewest_candidates(j, i, &have, &idx, &seed, &budget, &cut)) {
             bad = -1;
             break;
         }
@@ -99,5 +113,9 @@ int motor_check_job(const job *j)
         }
     }
     free(done);
+    if (cut && bad == 0)
+        printf("motors: checked on the first realizations of each network only (more than %.0f "
+               "lattice vertices to build); run fails any other misfit at its first attempt\n",
+               CHECK_BUDGET);
     return bad;
 }
