@@ -155,7 +155,8 @@ static void run_loop(run_state *st, int threads)
                 ; /* a budget or a transient failure: retried */
             else {
                 char m[sizeof rerr];
-                snprintf(m, sizeof m, STORE_PARAM_ERROR "%s", rerr);
+                snprintf(m, sizeof m, STORE_PARAM_ERROR "%.*s",
+                         (int)(sizeof m - sizeof STORE_PARAM_ERROR), rerr);
                 snprintf(rerr, sizeof rerr, "%s", m);
             }
 #pragma omp critical(motornet_store)

@@ -123,11 +123,12 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
 {
     for (int pass = 0; pass < 2; pass++) {
         sqlite3_stmt **st = pass ? &s->claim_failed : &s->claim_pending;
-        int rc = store_prep(s, st,
-                            pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
-                                             "r.error NOT LIKE '" STORE_PARAM_ERROR "%'")
-                                 : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
-                            err, errlen);
+        int rc =
+            store_prep(s, st,
+                       pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
+                                        "coalesce(r.error, '') NOT LIKE '" STORE_PARAM_ERROR "%'")
+                            : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
+                       err, errlen);
         if (rc)
             return rc;
         store_bind_text(*st, 1, runner);
