@@ -107,15 +107,16 @@ def load(db, cols, a):
         same_x = [g for g in at.values() if len(g) > 1]
         if same_x:
             # the parameters that differ between points at one x
-            vary = [p for i, p in enumerate(params) if p not in by and p != a.x and
-                    any(len({r[3 + nb + i] for r in g}) > 1 for g in same_x)]
+            # (settings alone differing: twin points, said below)
+            vary = [p for i, p in enumerate(params) if p not in by and p not in (a.x, "settings")
+                    and any(len({r[3 + nb + i] for r in g}) > 1 for g in same_x)]
             if "sigma_m" in vary and len(vary) > 1:
                 vary.remove("sigma_m")  # = rho_m f0: follows the others
             label = ", ".join("%s = %s" % (b, fmt(v)) for b, v in zip(by, key)) or "the campaign"
             if not vary:
                 raise Bad("%s has several points at one %s with the same parameters: twin points "
                           "of a job rerun with other settings (measure, relax, ...); keep one set "
-                          "with --where (on point_id or hash)" % (label, a.x))
+                          "with --where (on settings, point_id or hash)" % (label, a.x))
             one = len(vary) == 1
             raise Bad("%s has several points at one %s: %s %s too; add %s to --by or fix %s "
                       "with --where" % (label, a.x, ", ".join(vary), "varies" if one else "vary",
