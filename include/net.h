@@ -9,6 +9,11 @@
 
 typedef enum { MOTOR_DIPOLE = 0, MOTOR_RESTLENGTH = 1 } motor_model;
 
+/* Which two crosslinks a motor joins (MODEL.md "Motor span"): the two ends of one lattice
+ * segment, both crosslinks (span l0), or the two ends of a strand, the run of one filament
+ * between two consecutive crosslinks of it (m >= 1 segments). */
+typedef enum { MOTOR_SPAN_SEGMENT = 0, MOTOR_SPAN_STRAND = 1 } motor_span;
+
 /* Everything that defines one network realization. */
 typedef struct {
     int W;             /* lattice side, even, >= 8 */
@@ -17,13 +22,14 @@ typedef struct {
     double rho_m;      /* motors per unit area */
     double f0;         /* force per motor (mu), 0 <= f0 <= 1 */
     motor_model motor; /* dipole (default) or restlength */
+    motor_span span;   /* segment (default) or strand */
     int n_sub;         /* bonds per lattice segment, >= 1 (paper: 2) */
     double motor_eps;  /* regularization of |r_ij| for dipole motors (1e-4) */
     uint64_t seed;     /* seeds the realization's single RNG stream */
 } net_params;
 
 /* Fills p with the defaults of MODEL.md (W = 16, Q = 0.25, kappa = 1e-3, no motors,
- * dipole, n_sub = 2, eps = 1e-4, seed = 1). */
+ * dipole, segment span, n_sub = 2, eps = 1e-4, seed = 1). */
 void net_params_default(net_params *p);
 
 /* Checks p against the model's limits; on failure returns -1 and writes a message naming the
@@ -42,42 +48,52 @@ double net_memory_estimate(const net_params *p);
  * (undeformed, unperturbed) state. Bond b joins node bond_a[b] -> bond_c[b] with integer image
  * shifts (bond_nx, bond_ny): d = r_c - r_a + nx (Lx, 0) + ny (gamma Ly, Ly). Bonds of one
  * filament are oriented the same way, so triple t bends bond tri_b1[t] into tri_b2[t]
- * (tri_b1's c node is tri_b2's a node). Motor m acts between crosslink nodes motor_i -> motor_j
- * over the bonds motor_bond0[m] .. motor_bond0[m] + n_sub - 1 (one lattice segment), with
- * summed image shifts (motor_nx, motor_ny). */
+ * (tri_b1's c node is tri_b2's a node).
+ * Strand k (net_strands_find) is the chain of bonds strand_bonds[strand_ptr[k] ..
+ * strand_ptr[k + 1]) in filament order, from node strand_i to node strand_j with summed image
+ * shifts (strand_nx, strand_ny), strand_len lattice segments long; it starts and ends at a
+ * crosslink or a filament end and holds no crosslink inside. Strands are numbered in the order
+ * of their first bond. Motor m acts between nodes motor_i -> motor_j with summed shifts
+ * (motor_nx, motor_ny) over strand motor_strand[m] (-1 on hand-built motors without one),
+ * motor_len[m] segments (1 unless set). */
 typedef struct {
     int W, n_sub;
     double Lx, Ly;
     double mu, kappa, s; /* stretch modulus (1), bending rigidity, bond length l0/n_sub */
     double f0, motor_eps;
     motor_model motor;
+    motor_span span;
 
     int n_nodes;
-    double *pos0;       /* 2 n_nodes */
+    double *pos0;                /* 2 n_nodes */
     unsigned char *is_crosslink; /* n_nodes: 1 for crosslink vertex nodes */
-    int *node_fil;      /* n_nodes: filament piece id (crosslinks: of one of their filaments) */
+    int *node_fil; /* n_nodes: filament piece id (crosslinks: of one of their filaments) */
 
     int n_bonds;
     int *bond_a, *bond_c, *bond_nx, *bond_ny;
-    double *bond_rest;  /* rest length (s; shorter on restlength motor segments) */
-    int *bond_fil;      /* filament piece id of each bond */
+    double *bond_rest; /* rest length (s; shorter on restlength motor segments) */
+    int *bond_fil;     /* filament piece id of each bond */
 
     int n_tri;
     int *tri_b1, *tri_b2;
 
-    int n_motors;       /* dipole motors carry an energy term; restlength ones only change rests */
-    int *motor_i, *motor_j, *motor_nx, *motor_ny, *motor_bond0;
+    int n_strands; /* 0 (arrays NULL) until net_strands_find */
+    int *strand_ptr, *strand_bonds, *strand_i, *strand_j, *strand_nx, *strand_ny, *strand_len;
 
-    int n_filaments;    /* filament pieces after pruning */
+    int n_motors; /* dipole motors carry an energy term; restlength ones only change rests */
+    int *motor_i, *motor_j, *motor_nx, *motor_ny, *motor_strand, *motor_len;
+
+    int n_filaments; /* filament pieces after pruning */
 
     /* Statistics of generation, for reports and tests. */
-    int n_segments_built;  /* 3 W^2 */
+    int n_segments_built;   /* 3 W^2 */
     int n_segments_diluted; /* segments left after dilution, before pruning */
-    int n_segments;        /* after pruning */
+    int n_segments;         /* after pruning */
     int n_crosslinks;
-    int n_motor_candidates; /* segments between two crosslinks */
-    int phantom_count[3];  /* vertices whose phantom is direction 0, 1, 2 */
-    int n_pieces_diluted;  /* filament pieces after dilution (before pruning) */
+    int n_motor_candidates;     /* segment: segments between two crosslinks; strand: strands */
+    int n_strands_by_len[4];    /* strands of m = 1, 2, 3, >= 4 segments between two crosslinks */
+    int phantom_count[3];       /* vertices whose phantom is direction 0, 1, 2 */
+    int n_pieces_diluted;       /* filament pieces after dilution (before pruning) */
     double mean_length_diluted; /* mean piece length after dilution, in l0 (rings count W or 2W) */
 
     /* Seeded symmetry-breaking noise: 2 n_nodes unit Gaussians, drawn right after the network
@@ -85,13 +101,27 @@ typedef struct {
     double *noise;
 } net;
 
-/* Allocates an empty network with room for the given counts (all arrays zeroed);
- * returns NULL on allocation failure. Box and moduli are set by the caller. */
+/* Allocates an empty network with room for the given counts (all arrays zeroed, but
+ * motor_strand = -1 and motor_len = 1); returns NULL on allocation failure. Box, moduli and
+ * n_sub are set by the caller. */
 net *net_alloc(int n_nodes, int n_bonds, int n_tri, int n_motors);
 void net_free(net *n);
 
+/* Finds the strands of n from its bonds, triples (consecutive bonds of a filament) and
+ * crosslink flags: every bond in exactly one strand, a strand broken at every crosslink of
+ * its filament. Replaces any earlier strand table. 0, or -1 on allocation failure. */
+int net_strands_find(net *n);
+
+/* Is strand k a possible motor of span `span`: both ends crosslinks (distinct nodes), and one
+ * segment long for MOTOR_SPAN_SEGMENT. */
+int net_strand_is_candidate(const net *n, int k, motor_span span);
+
+/* Puts motor m on strand k: its ends, summed shift and length; restlength motors also set the
+ * strand's bond rest lengths to s - f0 s / mu. */
+void net_motor_place(net *n, int m, int k);
+
 /* Builds the realization of p: lattice, phantoms, dilution, mid-nodes, pruning to a fixpoint,
- * largest cluster, noise, motors. Returns NULL and a message in err on bad parameters,
+ * largest cluster, noise, strands, motors. Returns NULL and a message in err on bad parameters,
  * too few motor candidates or allocation failure. */
 net *net_build(const net_params *p, char *err, size_t errlen);
 
@@ -100,15 +130,40 @@ net *net_build(const net_params *p, char *err, size_t errlen);
  * so the network is floppy (at kappa = 0 when with_bending is 0). */
 int net_maxwell_count(const net *n, int with_bending);
 
+/* The sheared periodic vector r_c - r_a + nx (Lx, 0) + ny (gamma Ly, Ly) of a bond, strand or
+ * motor from node a to node c with image shifts (nx, ny): the one definition every module
+ * uses (energy, folded fraction, export, drawing). */
+static inline void net_image_vector(const net *n, const double *pos, double gamma, int a, int c,
+                                    int nx, int ny, double *dx, double *dy)
+{
+    *dx = pos[2 * c] - pos[2 * a] + nx * n->Lx + ny * gamma * n->Ly;
+    *dy = pos[2 * c + 1] - pos[2 * a + 1] + ny * n->Ly;
+}
+
 /* Area Lx * Ly. */
-static inline double net_area(const net *n) { return n->Lx * n->Ly; }
+static inline double net_area(const net *n)
+{
+    return n->Lx * n->Ly;
+}
 
 /* Writes into pos the built state moved affinely to gamma (x -> x + gamma y) plus
  * amp * noise. */
 void net_initial_state(const net *n, double gamma, double amp, double *pos);
 
-/* Fraction of motor segments whose end-to-end distance |r_ij| < 0.3 l0 at pos (0 without
- * motors). */
+/* Fraction of motors whose end-to-end distance |r_ij| < 0.3 m l0 at pos, m = motor_len
+ * (0 without motors). */
 double net_folded_fraction(const net *n, const double *pos, double gamma);
+
+/* The folded fraction among the motors of m = 1, 2, 3, >= 4 segments, in frac[0..3] (NAN
+ * where no motor has that length); count[0..3] (may be NULL) receives how many motors each. */
+void net_folded_by_length(const net *n, const double *pos, double gamma, double frac[4],
+                          int count[4]);
+
+/* Mean motor_len of the motors in l0 (NAN without motors; exactly 1 for the segment span). */
+double net_motor_length_mean(const net *n);
+
+/* "segment" / "strand", and back (-1 for an unknown name). */
+const char *net_span_name(motor_span span);
+int net_span_parse(const char *name, motor_span *span);
 
 #endif

@@ -23,7 +23,7 @@ typedef struct {
     realize_params p;
     int no_relax;
     char default_method[sizeof((realize_params *)0)->method];
-    const char *motor, *measure, *method, *ramp;
+    const char *motor, *motor_span, *measure, *method, *ramp;
 } realize_opts;
 
 /* The most rows a subcommand's table has (shared ones plus its own). */

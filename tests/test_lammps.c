@@ -276,10 +276,12 @@ static void test_folded_motor(void **state)
     }
     n->tri_b1[0] = 0;
     n->tri_b2[0] = 1;
-    n->motor_i[0] = 0;
-    n->motor_j[0] = 2;
-    n->motor_bond0[0] = 0;
     n->is_crosslink[0] = n->is_crosslink[2] = 1;
+    assert_int_equal(net_strands_find(n), 0);
+    assert_int_equal(n->n_strands, 1);
+    net_motor_place(n, 0, 0); /* the motor from node 0 to node 2 */
+    assert_int_equal(n->motor_i[0], 0);
+    assert_int_equal(n->motor_j[0], 2);
     const double rs[] = {0.0, 3e-5, 1e-4, 2.5e-4, 1e-3, 0.3, 0.9};
     double worst_e = 0, worst_s = 0;
     for (size_t k = 0; k < sizeof rs / sizeof rs[0]; k++) {

@@ -227,6 +227,12 @@ static void check_structure(const net *n)
     free(np);
 }
 
+/* The first bond of motor m's strand. */
+static int motor_bond0(const net *n, int m)
+{
+    return n->strand_bonds[n->strand_ptr[n->motor_strand[m]]];
+}
+
 /* ---- An independent model of the lattice, re-derived from the documented draw order ---- */
 
 typedef struct {
@@ -653,7 +659,7 @@ static void test_motors(void **state)
             assert_memory_equal(n->tri_b2, n0->tri_b2, T * sizeof(int));
             unsigned char *is_motor_bond = calloc(B, 1);
             for (int m = 0; m < n->n_motors; m++) {
-                int b0 = n->motor_bond0[m];
+                int b0 = motor_bond0(n, m);
                 assert_int_equal(b0 % ns, 0); /* starts a segment */
                 assert_int_equal(n->motor_i[m], n->bond_a[b0]);
                 assert_int_equal(n->motor_j[m], n->bond_c[b0 + ns - 1]);
@@ -699,9 +705,9 @@ static void test_motors(void **state)
     p.motor = MOTOR_RESTLENGTH;
     p.f0 = 1.0;
     net *b = build(&p);
-    assert_memory_equal(a->motor_bond0, b->motor_bond0, a->n_motors * sizeof(int));
+    assert_memory_equal(a->motor_strand, b->motor_strand, a->n_motors * sizeof(int));
     for (int m = 0; m < b->n_motors; m++)
-        assert_rel(b->bond_rest[b->motor_bond0[m]], 0.0, 0); /* f0 = mu: s - 1/n_sub = 0 */
+        assert_rel(b->bond_rest[motor_bond0(b, m)], 0.0, 0); /* f0 = mu: s - 1/n_sub = 0 */
     net_free(a);
     net_free(b);
 
@@ -756,7 +762,7 @@ static void test_stream_replay(void **state)
         int tmp = cand[m];
         cand[m] = cand[pick];
         cand[pick] = tmp;
-        assert_int_equal(segment_of_group(n, n->motor_bond0[m] / n->n_sub), cand[m]);
+        assert_int_equal(segment_of_group(n, motor_bond0(n, m) / n->n_sub), cand[m]);
     }
     gsl_rng_free(r);
     net_free(n);
@@ -926,7 +932,7 @@ static void test_determinism(void **state)
     assert_memory_equal(a->motor_j, b->motor_j, M * sizeof(int));
     assert_memory_equal(a->motor_nx, b->motor_nx, M * sizeof(int));
     assert_memory_equal(a->motor_ny, b->motor_ny, M * sizeof(int));
-    assert_memory_equal(a->motor_bond0, b->motor_bond0, M * sizeof(int));
+    assert_memory_equal(a->motor_strand, b->motor_strand, M * sizeof(int));
     /* A different seed gives a different network. */
     p.seed = 43;
     net *c = build(&p);

@@ -56,14 +56,6 @@ static void svg_segment(FILE *out, const frame *f, const double *ra, const doubl
                 py(f, cy - dy), px(f, cx), py(f, cy), attrs);
 }
 
-/* Bond or motor vector with its image shifts at strain g. */
-static void image_vector(const frame *f, const double *ra, const double *rc, int nx, int ny,
-                         double *dx, double *dy)
-{
-    *dx = rc[0] - ra[0] + nx * f->Lx + ny * f->g * f->Ly;
-    *dy = rc[1] - ra[1] + ny * f->Ly;
-}
-
 /* Greyscale of a non-affine magnitude: black at >= ref, light grey (0.8) at <= ref/10,
  * interpolated in log. */
 static int grey_level(double mag, double ref)
@@ -84,17 +76,162 @@ typedef struct {
     double arrow_scale; /* l0 of arrow per (l0 per unit strain) of non-affine displacement */
 } drawing;
 
-static int write_svg(const char *path, const drawing *dw, char *err, size_t errlen)
+/* The drawing's frame: the sheared box scaled to 760 px wide plus margins. */
+static frame svg_frame(const drawing *dw)
+{
+    frame f = {.Lx = dw->n->Lx, .Ly = dw->n->Ly, .g = dw->p->gamma, .m = 16};
+    double shear = f.g * f.Ly;
+    f.x0 = shear < 0 ? shear : 0;
+    f.sc = 760.0 / (f.Lx + fabs(shear));
+    f.h = f.Ly * f.sc + 2 * f.m;
+    return f;
+}
+
+/* The box's four corners, counter-clockwise from the origin. */
+static void box_corners(const frame *f, double bx[4], double by[4])
+{
+    double shear = f->g * f->Ly;
+    bx[0] = 0, bx[1] = f->Lx, bx[2] = f->Lx + shear, bx[3] = shear;
+    by[0] = by[1] = 0, by[2] = by[3] = f->Ly;
+}
+
+static void svg_polygon_points(FILE *out, const frame *f)
+{
+    double bx[4], by[4];
+    box_corners(f, bx, by);
+    for (int k = 0; k < 4; k++)
+        fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(f, bx[k]), py(f, by[k]));
+}
+
+/* Bond b drawn in the minimum image with the given attributes. */
+static void svg_bond(FILE *out, const frame *f, const net *n, const double *pos, int b,
+                     const char *attrs)
+{
+    double dx, dy;
+    net_image_vector(n, pos, f->g, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b], &dx,
+                     &dy);
+    svg_segment(out, f, pos + 2 * n->bond_a[b], pos + 2 * n->bond_c[b], dx, dy, attrs);
+}
+
+/* Filaments, bond by bond, coloured by piece; then the bonds of motor strands highlighted. */
+static void svg_filaments(FILE *out, const frame *f, const drawing *dw, double lw)
 {
     const net *n = dw->n;
     const double *pos = dw->r->pos;
-    frame f = {.Lx = n->Lx, .Ly = n->Ly, .g = dw->p->gamma, .m = 16};
-    double shear = f.g * f.Ly;
-    f.x0 = shear < 0 ? shear : 0;
-    double width_l0 = f.Lx + fabs(shear);
-    f.sc = 760.0 / width_l0;
-    f.h = f.Ly * f.sc + 2 * f.m;
-    double W_px = width_l0 * f.sc + 2 * f.m, H_px = f.h + (dw->field ? 52 : 36);
+    char attrs[160];
+    fprintf(out, "<g stroke-linecap=\"round\" stroke-width=\"%.2f\"%s>\n", lw,
+            dw->field ? " opacity=\"0.35\"" : "");
+    for (int b = 0; b < n->n_bonds; b++) {
+        int fil = n->bond_fil ? n->bond_fil[b] : 0;
+        snprintf(attrs, sizeof attrs, "stroke=\"%s\"",
+                 palette[(fil < 0 ? -fil : fil) % (int)(sizeof palette / sizeof palette[0])]);
+        svg_bond(out, f, n, pos, b, attrs);
+    }
+    fputs("</g>\n", out);
+    fprintf(out, "<g stroke=\"#f08a8a\" stroke-linecap=\"round\" stroke-width=\"%.2f\"%s>\n",
+            2.2 * lw, dw->field ? " opacity=\"0.35\"" : "");
+    for (int m = 0; m < n->n_motors; m++) {
+        int k = n->motor_strand[m];
+        if (k < 0 || k >= n->n_strands)
+            continue;
+        for (int q = n->strand_ptr[k]; q < n->strand_ptr[k + 1]; q++)
+            svg_bond(out, f, n, pos, n->strand_bonds[q], "");
+    }
+    fputs("</g>\n", out);
+}
+
+static void svg_crosslinks(FILE *out, const frame *f, const drawing *dw, double rdot)
+{
+    const net *n = dw->n;
+    const double *pos = dw->r->pos;
+    fputs("<g fill=\"black\">\n", out);
+    for (int i = 0; i < n->n_nodes; i++)
+        if (n->is_crosslink[i]) {
+            double x, y;
+            box_wrap(f, pos[2 * i], pos[2 * i + 1], &x, &y);
+            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(f, x), py(f, y),
+                    dw->field ? 0.6 * rdot : rdot);
+        }
+    fputs("</g>\n", out);
+}
+
+/* Motors: red dumbbells between their two crosslinks (the ends of the strand). */
+static void svg_motors(FILE *out, const frame *f, const drawing *dw, double lw, double rdot)
+{
+    const net *n = dw->n;
+    const double *pos = dw->r->pos;
+    fprintf(out, "<g stroke=\"#d01010\" fill=\"#d01010\" stroke-width=\"%.2f\">\n", 1.8 * lw);
+    for (int m = 0; m < n->n_motors; m++) {
+        const double *ri = pos + 2 * n->motor_i[m], *rj = pos + 2 * n->motor_j[m];
+        double dx, dy;
+        net_image_vector(n, pos, f->g, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m],
+                         &dx, &dy);
+        svg_segment(out, f, ri, rj, dx, dy, "");
+        for (int e = 0; e < 2; e++) {
+            double x, y;
+            const double *r = e ? rj : ri;
+            box_wrap(f, r[0], r[1], &x, &y);
+            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" stroke=\"none\"/>\n", px(f, x),
+                    py(f, y), 1.5 * rdot);
+        }
+    }
+    fputs("</g>\n", out);
+}
+
+/* The non-affine field: one arrow per crosslink, shaded by magnitude against ref. */
+static void svg_field(FILE *out, const frame *f, const drawing *dw, double lw, double ref)
+{
+    fputs("<g>\n", out);
+    for (int k = 0; k < dw->r->n_na; k++) {
+        const double *v = dw->r->na_field + 4 * k;
+        double mag = hypot(v[2], v[3]);
+        double len = mag * dw->arrow_scale;
+        if (!(len * f->sc > 0.5))
+            continue;
+        double x, y;
+        box_wrap(f, v[0], v[1], &x, &y);
+        double ux = v[2] / mag, uy = v[3] / mag, hl = fmin(0.35 * len, 0.6);
+        double tx = x + len * ux, ty = y + len * uy, bxh = tx - hl * ux, byh = ty - hl * uy;
+        int gl = grey_level(mag, ref);
+        fprintf(out,
+                "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
+                "stroke=\"rgb(%d,%d,%d)\" stroke-width=\"%.2f\"/>\n",
+                px(f, x), py(f, y), px(f, bxh), py(f, byh), gl, gl, gl, 1.2 * lw);
+        fprintf(out, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
+                px(f, tx), py(f, ty), px(f, bxh - 0.45 * hl * uy), py(f, byh + 0.45 * hl * ux),
+                px(f, bxh + 0.45 * hl * uy), py(f, byh - 0.45 * hl * ux), gl, gl, gl);
+    }
+    fputs("</g>\n", out);
+}
+
+static void svg_caption(FILE *out, const frame *f, const drawing *dw, double ref)
+{
+    const net *n = dw->n;
+    const net_params *np = &dw->p->net;
+    fprintf(out,
+            "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"black\">\n"
+            "<text x=\"%.0f\" y=\"%.0f\">W = %d, Q = %g, kappa = %g, rho_M = %g, f0 = %g, "
+            "%s motors on %ss, n_sub = %d, seed = %llu, gamma = %g</text>\n"
+            "<text x=\"%.0f\" y=\"%.0f\">%d crosslinks (black), %d motors (red, their strands "
+            "pink; mean span %.2f l0, folded fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
+            f->m, f->h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
+            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", net_span_name(np->span), np->n_sub,
+            (unsigned long long)np->seed, dw->p->gamma, f->m, f->h + 28, n->n_crosslinks,
+            n->n_motors, n->n_motors ? net_motor_length_mean(n) : 0.0, dw->r->folded_fraction,
+            f->Lx, f->Ly);
+    if (dw->field)
+        fprintf(out,
+                "<text x=\"%.0f\" y=\"%.0f\">non-affine displacement per unit strain, "
+                "Gamma = %.4g; arrow = %.3g x |dr_NA/dgamma|; black &gt;= %.3g, "
+                "light grey &lt;= %.3g</text>\n",
+                f->m, f->h + 44, dw->r->Gamma, dw->arrow_scale, ref, ref / 10);
+    fputs("</g>\n", out);
+}
+
+static int write_svg(const char *path, const drawing *dw, char *err, size_t errlen)
+{
+    frame f = svg_frame(dw);
+    double W_px = (f.Lx + fabs(f.g * f.Ly)) * f.sc + 2 * f.m, H_px = f.h + (dw->field ? 52 : 36);
     FILE *out = fopen(path, "w");
     if (!out) {
         snprintf(err, errlen, "cannot write '%s'", path);
@@ -106,104 +243,22 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
             "viewBox=\"0 0 %.0f %.0f\">\n"
             "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
             W_px, H_px, W_px, H_px);
-    /* the box: clip path and outline */
-    double bx[4] = {0, f.Lx, f.Lx + shear, shear}, by[4] = {0, 0, f.Ly, f.Ly};
+    /* the box: clip path, the drawing inside it, then the outline */
     fputs("<defs><clipPath id=\"box\"><polygon points=\"", out);
-    for (int k = 0; k < 4; k++)
-        fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(&f, bx[k]), py(&f, by[k]));
+    svg_polygon_points(out, &f);
     fputs("\"/></clipPath></defs>\n<g clip-path=\"url(#box)\">\n", out);
-
-    double lw = fmax(0.05 * f.sc, 0.6);
-    char attrs[160];
-    /* filaments, bond by bond in the minimum image */
-    fprintf(out, "<g stroke-linecap=\"round\" stroke-width=\"%.2f\"%s>\n", lw,
-            dw->field ? " opacity=\"0.35\"" : "");
-    for (int b = 0; b < n->n_bonds; b++) {
-        const double *ra = pos + 2 * n->bond_a[b], *rc = pos + 2 * n->bond_c[b];
-        double dx, dy;
-        image_vector(&f, ra, rc, n->bond_nx[b], n->bond_ny[b], &dx, &dy);
-        int fil = n->bond_fil ? n->bond_fil[b] : 0;
-        snprintf(attrs, sizeof attrs, "stroke=\"%s\"",
-                 palette[(fil < 0 ? -fil : fil) % (int)(sizeof palette / sizeof palette[0])]);
-        svg_segment(out, &f, ra, rc, dx, dy, attrs);
-    }
-    fputs("</g>\n", out);
-    /* crosslinks */
-    double rdot = fmax(0.11 * f.sc, 1.0);
-    fputs("<g fill=\"black\">\n", out);
-    for (int i = 0; i < n->n_nodes; i++)
-        if (n->is_crosslink[i]) {
-            double x, y;
-            box_wrap(&f, pos[2 * i], pos[2 * i + 1], &x, &y);
-            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(&f, x), py(&f, y),
-                    dw->field ? 0.6 * rdot : rdot);
-        }
-    fputs("</g>\n", out);
-    /* motors: red dumbbells between their two crosslinks */
-    fprintf(out, "<g stroke=\"#d01010\" fill=\"#d01010\" stroke-width=\"%.2f\">\n", 1.8 * lw);
-    for (int m = 0; m < n->n_motors; m++) {
-        const double *ri = pos + 2 * n->motor_i[m], *rj = pos + 2 * n->motor_j[m];
-        double dx, dy;
-        image_vector(&f, ri, rj, n->motor_nx[m], n->motor_ny[m], &dx, &dy);
-        svg_segment(out, &f, ri, rj, dx, dy, "");
-        for (int e = 0; e < 2; e++) {
-            double x, y;
-            const double *r = e ? rj : ri;
-            box_wrap(&f, r[0], r[1], &x, &y);
-            fprintf(out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" stroke=\"none\"/>\n",
-                    px(&f, x), py(&f, y), 1.5 * rdot);
-        }
-    }
-    fputs("</g>\n", out);
-    /* the non-affine field: one arrow per crosslink */
+    double lw = fmax(0.05 * f.sc, 0.6), rdot = fmax(0.11 * f.sc, 1.0);
     double ref = dw->arrow_scale > 0 ? 2.0 / dw->arrow_scale : 0;
-    if (dw->field && dw->r->na_field) {
-        fputs("<g>\n", out);
-        for (int k = 0; k < dw->r->n_na; k++) {
-            const double *v = dw->r->na_field + 4 * k;
-            double mag = hypot(v[2], v[3]);
-            double len = mag * dw->arrow_scale;
-            if (!(len * f.sc > 0.5))
-                continue;
-            double x, y;
-            box_wrap(&f, v[0], v[1], &x, &y);
-            double ux = v[2] / mag, uy = v[3] / mag, hl = fmin(0.35 * len, 0.6);
-            double tx = x + len * ux, ty = y + len * uy, bxh = tx - hl * ux, byh = ty - hl * uy;
-            int gl = grey_level(mag, ref);
-            fprintf(out,
-                    "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" "
-                    "stroke=\"rgb(%d,%d,%d)\" stroke-width=\"%.2f\"/>\n",
-                    px(&f, x), py(&f, y), px(&f, bxh), py(&f, byh), gl, gl, gl, 1.2 * lw);
-            fprintf(
-                out, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
-                px(&f, tx), py(&f, ty), px(&f, bxh - 0.45 * hl * uy), py(&f, byh + 0.45 * hl * ux),
-                px(&f, bxh + 0.45 * hl * uy), py(&f, byh - 0.45 * hl * ux), gl, gl, gl);
-        }
-        fputs("</g>\n", out);
-    }
+    svg_filaments(out, &f, dw, lw);
+    svg_crosslinks(out, &f, dw, rdot);
+    svg_motors(out, &f, dw, lw, rdot);
+    if (dw->field && dw->r->na_field)
+        svg_field(out, &f, dw, lw, ref);
     fputs("</g>\n<polygon fill=\"none\" stroke=\"black\" stroke-width=\"1.5\" points=\"", out);
-    for (int k = 0; k < 4; k++)
-        fprintf(out, "%s%.2f,%.2f", k ? " " : "", px(&f, bx[k]), py(&f, by[k]));
+    svg_polygon_points(out, &f);
     fputs("\"/>\n", out);
-    /* caption */
-    const net_params *np = &dw->p->net;
-    fprintf(out,
-            "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"black\">\n"
-            "<text x=\"%.0f\" y=\"%.0f\">W = %d, Q = %g, kappa = %g, rho_M = %g, f0 = %g, "
-            "%s motors, n_sub = %d, seed = %llu, gamma = %g</text>\n"
-            "<text x=\"%.0f\" y=\"%.0f\">%d crosslinks (black), %d motors (red, folded "
-            "fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
-            f.m, f.h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
-            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", np->n_sub,
-            (unsigned long long)np->seed, dw->p->gamma, f.m, f.h + 28, n->n_crosslinks, n->n_motors,
-            dw->r->folded_fraction, f.Lx, f.Ly);
-    if (dw->field)
-        fprintf(out,
-                "<text x=\"%.0f\" y=\"%.0f\">non-affine displacement per unit strain, "
-                "Gamma = %.4g; arrow = %.3g x |dr_NA/dgamma|; black &gt;= %.3g, "
-                "light grey &lt;= %.3g</text>\n",
-                f.m, f.h + 44, dw->r->Gamma, dw->arrow_scale, ref, ref / 10);
-    fputs("</g>\n</svg>\n", out);
+    svg_caption(out, &f, dw, ref);
+    fputs("</svg>\n", out);
     if (fclose(out) != 0) {
         snprintf(err, errlen, "error writing '%s'", path);
         return -1;
@@ -247,10 +302,11 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
             "Lattice=\"%.17g 0 0 %.17g %.17g 0 0 0 1\" Origin=\"0 0 -0.5\" "
             "Properties=species:S:1:pos:R:3:crosslink:I:1:filament:I:1:motor:I:1%s "
             "pbc=\"T T F\" gamma=%.17g W=%d Q=%.17g kappa=%.17g rho_m=%.17g f0=%.17g "
-            "motor=%s n_sub=%d seed=%llu folded_fraction=%.6g\n",
+            "motor=%s motor_span=%s n_sub=%d seed=%llu folded_fraction=%.6g\n",
             f.Lx, f.g * f.Ly, f.Ly, with_field ? ":nonaffine:R:3" : "", f.g, np->W, np->Q,
             np->kappa, np->rho_m, np->f0, np->motor == MOTOR_DIPOLE ? "dipole" : "restlength",
-            np->n_sub, (unsigned long long)np->seed, dw->r->folded_fraction);
+            net_span_name(np->span), np->n_sub, (unsigned long long)np->seed,
+            dw->r->folded_fraction);
     for (int i = 0; i < n->n_nodes; i++) {
         double x, y;
         box_wrap(&f, pos[2 * i], pos[2 * i + 1], &x, &y);

@@ -31,6 +31,7 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "rho_m", np->rho_m, 1);
     json_num(f, "f0", np->f0, 1);
     fprintf(f, "\"motor\": \"%s\", ", np->motor == MOTOR_DIPOLE ? "dipole" : "restlength");
+    fprintf(f, "\"motor_span\": \"%s\", ", net_span_name(np->span));
     json_num(f, "motor_eps", np->motor_eps, 1);
     fprintf(f, "\"n_sub\": %d, \"seed\": %llu, ", np->n_sub, (unsigned long long)np->seed);
     json_num(f, "gamma", p->gamma, 1);
@@ -47,6 +48,15 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "energy_motor", r->e.motor, 1);
     json_num(f, "sigma", r->e.sigma, 1);
     json_num(f, "folded_fraction", r->folded_fraction, 1);
+    json_num(f, "motor_length_mean", r->motor_length_mean, 1);
+    fputs("\"folded_by_length\": {", f);
+    static const char *const m_names[4] = {"1", "2", "3", ">=4"};
+    for (int g = 0; g < 4; g++) {
+        fprintf(f, "\"%s\": {\"motors\": %d, ", m_names[g], r->motors_by_length[g]);
+        json_num(f, "folded", r->folded_by_length[g], 0);
+        fputs(g < 3 ? "}, " : "}}, ", f);
+    }
+    fprintf(f, "\"n_strands\": %d, ", r->n_strands);
     json_num(f, "G", r->G, 1);
     json_num(f, "G_fd", r->G_fd, 1);
     json_num(f, "G0", r->G0, 1);
@@ -57,8 +67,8 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "ftol", p->ftol, 1);
     fprintf(f, "\"iterations\": %d, \"evaluations\": %d, ", r->iterations, r->evaluations);
     json_num(f, "max_force", r->max_force, 1);
-    fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ",
-            r->converged ? "true" : "false", r->stop_reason);
+    fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ", r->converged ? "true" : "false",
+            r->stop_reason);
     if (p->measure & MEASURE_RAMP) {
         fputs("\"curve\": [", f);
         for (int k = 0; k < r->n_curve; k++) {

@@ -124,6 +124,7 @@ void realize_opts_init(realize_opts *o)
     realize_params_default(&o->p);
     snprintf(o->default_method, sizeof o->default_method, "%s", o->p.method);
     o->motor = "dipole";
+    o->motor_span = "segment";
     o->method = o->default_method;
 }
 
@@ -138,6 +139,8 @@ int realize_opts_table(realize_opts *o, opt *tab)
         {"--rho-m", OPT_DOUBLE, &p->net.rho_m, "motors per unit area (l0^-2)"},
         {"--f0", OPT_DOUBLE, &p->net.f0, "force per motor (mu), 0 <= f0 <= 1"},
         {"--motor", OPT_TEXT, &o->motor, "motor model: dipole | restlength"},
+        {"--motor-span", OPT_TEXT, &o->motor_span,
+         "motor span: segment (one lattice segment) | strand (consecutive crosslinks)"},
         {"--motor-eps", OPT_DOUBLE, &p->net.motor_eps, "dipole regularization eps (l0)"},
         {"--subdiv", OPT_INT, &p->net.n_sub, "bonds per lattice segment (n_sub)"},
         {"--gamma", OPT_DOUBLE, &p->gamma, "shear strain of the state"},
@@ -201,6 +204,11 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     else {
         fprintf(stderr, "motornet %s: --motor must be dipole or restlength (got '%s')\n", cmd,
                 o->motor);
+        return 2;
+    }
+    if (net_span_parse(o->motor_span, &p->net.span) != 0) {
+        fprintf(stderr, "motornet %s: --motor-span must be segment or strand (got '%s')\n", cmd,
+                o->motor_span);
         return 2;
     }
     /* Measurements of an unrelaxed state mean nothing, so --no-relax measures none unless

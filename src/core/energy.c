@@ -9,14 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The bond vector of (a -> c, shift nx, ny) at shear gamma. */
-static inline void bond_vector(const net *n, const double *pos, double gamma, int a, int c,
-                               int nx, int ny, double *dx, double *dy)
-{
-    *dx = pos[2 * c] - pos[2 * a] + nx * n->Lx + ny * gamma * n->Ly;
-    *dy = pos[2 * c + 1] - pos[2 * a + 1] + ny * n->Ly;
-}
-
 int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, double *grad)
 {
     const int nb = n->n_bonds;
@@ -30,8 +22,8 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
 
     for (int b = 0; b < nb; b++) {
         double dx, dy;
-        bond_vector(n, pos, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b],
-                    &dx, &dy);
+        net_image_vector(n, pos, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b],
+                         &dx, &dy);
         double len = sqrt(dx * dx + dy * dy), il = 1.0 / len, ext = len - n->bond_rest[b];
         es += 0.5 * k * ext * ext;
         dxy[2 * b] = dx;
@@ -69,16 +61,17 @@ int energy_eval(const net *n, const double *pos, double gamma, energy_parts *e, 
             grad[2 * c + 1] += gd[2 * b + 1];
         }
     }
-    /* Dipole motors: E = f0 sqrt(r^2 + eps^2), r between the segment's two crosslinks with
-     * the segment's summed image shift (the same vector as the sum of its bond vectors, but
-     * without the rounding of that sum, which matters at a fold, r -> 0). Restlength motors
-     * live in the rest lengths. */
+    /* Dipole motors: E = f0 sqrt(r^2 + eps^2), r between the strand's two crosslinks (for
+     * the segment span: one segment's) with the strand's summed image shift (the same vector
+     * as the sum of its bond vectors, image shifts right through the box, but without the
+     * rounding of that sum, which matters at a fold, r -> 0). Restlength motors live in the
+     * rest lengths. */
     if (n->motor == MOTOR_DIPOLE) {
         const double eps2 = n->motor_eps * n->motor_eps;
         for (int m = 0; m < n->n_motors; m++) {
             int i = n->motor_i[m], j = n->motor_j[m];
             double rx, ry;
-            bond_vector(n, pos, gamma, i, j, n->motor_nx[m], n->motor_ny[m], &rx, &ry);
+            net_image_vector(n, pos, gamma, i, j, n->motor_nx[m], n->motor_ny[m], &rx, &ry);
             double rho = sqrt(rx * rx + ry * ry + eps2);
             em += n->f0 * rho;
             double gx = n->f0 * rx / rho, gy = n->f0 * ry / rho;
@@ -156,7 +149,10 @@ static int block_offset(const int *nb_ptr, const int *nb, const int *row_ptr, in
     return row_ptr[2 * p] + 2 * (lo - nb_ptr[p]);
 }
 
-static int n_motor_terms(const net *n) { return n->motor == MOTOR_DIPOLE ? n->n_motors : 0; }
+static int n_motor_terms(const net *n)
+{
+    return n->motor == MOTOR_DIPOLE ? n->n_motors : 0;
+}
 
 static term_nodes term_of(const net *n, int kind, int i)
 {
@@ -314,8 +310,8 @@ void energy_hessian_eval(const net *n, const double *pos, double gamma, energy_h
 
     for (int b = 0; b < n->n_bonds; b++) {
         double dx, dy, B[4];
-        bond_vector(n, pos, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b],
-                    &dx, &dy);
+        net_image_vector(n, pos, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b],
+                         &dx, &dy);
         stretch_block(k, n->bond_rest[b], dx, dy, B);
         term_nodes tn = pair_nodes(n->bond_a[b], n->bond_c[b]);
         add_term(h, &tn, h->off_bond + 4 * b, B, &n->bond_ny[b], Ly);
@@ -327,10 +323,10 @@ void energy_hessian_eval(const net *n, const double *pos, double gamma, energy_h
     for (int t = 0; t < n->n_tri; t++) {
         int b1 = n->tri_b1[t], b2 = n->tri_b2[t];
         double d1x, d1y, d2x, d2y;
-        bond_vector(n, pos, gamma, n->bond_a[b1], n->bond_c[b1], n->bond_nx[b1],
-                    n->bond_ny[b1], &d1x, &d1y);
-        bond_vector(n, pos, gamma, n->bond_a[b2], n->bond_c[b2], n->bond_nx[b2],
-                    n->bond_ny[b2], &d2x, &d2y);
+        net_image_vector(n, pos, gamma, n->bond_a[b1], n->bond_c[b1], n->bond_nx[b1],
+                         n->bond_ny[b1], &d1x, &d1y);
+        net_image_vector(n, pos, gamma, n->bond_a[b2], n->bond_c[b2], n->bond_nx[b2],
+                         n->bond_ny[b2], &d2x, &d2y);
         double l1 = sqrt(d1x * d1x + d1y * d1y), l2 = sqrt(d2x * d2x + d2y * d2y);
         double t1[2] = {d1x / l1, d1y / l1}, t2[2] = {d2x / l2, d2y / l2};
         double c = t1[0] * t2[0] + t1[1] * t2[1];
@@ -359,8 +355,8 @@ void energy_hessian_eval(const net *n, const double *pos, double gamma, energy_h
     const double eps2 = n->motor_eps * n->motor_eps;
     for (int m = 0; m < n_motor_terms(n); m++) {
         double rx, ry;
-        bond_vector(n, pos, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m],
-                    n->motor_ny[m], &rx, &ry);
+        net_image_vector(n, pos, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m],
+                         n->motor_ny[m], &rx, &ry);
         double rho = sqrt(rx * rx + ry * ry + eps2), r3 = rho * rho * rho;
         double B[4] = {n->f0 * (1 / rho - rx * rx / r3), -n->f0 * rx * ry / r3,
                        -n->f0 * rx * ry / r3, n->f0 * (1 / rho - ry * ry / r3)};

@@ -1,6 +1,6 @@
-/* net.c - builds the diluted phantom triangular network of MODEL.md: lattice, phantoms,
- * dilution, mid-nodes, image shifts, bending triples, pruning to a fixpoint, largest cluster,
- * symmetry-breaking noise and motors. No I/O and no globals: errors go out through err. */
+/* net.c - builds the diluted phantom triangular network of MODEL.md: phantoms, dilution,
+ * pruning (net_lattice.c), then nodes, bonds and bending triples, symmetry-breaking noise,
+ * strands (net_strand.c) and motors. No I/O and no globals: errors go out through err. */
 #include "net.h"
 
 #include <gsl/gsl_randist.h>
@@ -11,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "net_impl.h"
 
 /* Unit vectors of the three filament directions (0, 60, 120 deg). */
 static const double dir_x[3] = {1.0, 0.5, -0.5};
@@ -36,6 +38,7 @@ void net_params_default(net_params *p)
     p->rho_m = 0.0;
     p->f0 = 0.0;
     p->motor = MOTOR_DIPOLE;
+    p->span = MOTOR_SPAN_SEGMENT;
     p->n_sub = 2;
     p->motor_eps = 1e-4;
     p->seed = 1;
@@ -91,9 +94,40 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
         set_err(err, errlen, "motor must be dipole (0) or restlength (1) (got %d)", (int)p->motor);
         return -1;
     }
+    if (p->span != MOTOR_SPAN_SEGMENT && p->span != MOTOR_SPAN_STRAND) {
+        set_err(err, errlen, "motor_span must be segment (0) or strand (1) (got %d)", (int)p->span);
+        return -1;
+    }
     if (!(p->motor_eps > 0.0 && isfinite(p->motor_eps))) {
         set_err(err, errlen, "motor_eps must be finite and > 0 (got %g)", p->motor_eps);
         return -1;
+    }
+    return 0;
+}
+
+/* (Re)allocates the n_motors motor arrays: zeroed, no strand, one segment long. */
+static int motors_alloc(net *n, int n_motors)
+{
+    free(n->motor_i);
+    free(n->motor_j);
+    free(n->motor_nx);
+    free(n->motor_ny);
+    free(n->motor_strand);
+    free(n->motor_len);
+    size_t nm = (size_t)n_motors + 1;
+    n->n_motors = n_motors;
+    n->motor_i = calloc(nm, sizeof *n->motor_i);
+    n->motor_j = calloc(nm, sizeof *n->motor_j);
+    n->motor_nx = calloc(nm, sizeof *n->motor_nx);
+    n->motor_ny = calloc(nm, sizeof *n->motor_ny);
+    n->motor_strand = malloc(nm * sizeof *n->motor_strand);
+    n->motor_len = malloc(nm * sizeof *n->motor_len);
+    if (!n->motor_i || !n->motor_j || !n->motor_nx || !n->motor_ny || !n->motor_strand ||
+        !n->motor_len)
+        return -1;
+    for (size_t m = 0; m < nm; m++) {
+        n->motor_strand[m] = -1;
+        n->motor_len[m] = 1;
     }
     return 0;
 }
@@ -108,12 +142,10 @@ net *net_alloc(int n_nodes, int n_bonds, int n_tri, int n_motors)
     n->n_nodes = n_nodes;
     n->n_bonds = n_bonds;
     n->n_tri = n_tri;
-    n->n_motors = n_motors;
     n->mu = 1.0;
     /* At least one element each, so that a NULL always means allocation failure (calloc(0)
      * may legally return NULL) and an empty network is still a valid struct. */
-    size_t nn = (size_t)n_nodes + 1, nb = (size_t)n_bonds + 1, nt = (size_t)n_tri + 1,
-           nm = (size_t)n_motors + 1;
+    size_t nn = (size_t)n_nodes + 1, nb = (size_t)n_bonds + 1, nt = (size_t)n_tri + 1;
     n->pos0 = calloc(2 * nn, sizeof *n->pos0);
     n->noise = calloc(2 * nn, sizeof *n->noise);
     n->is_crosslink = calloc(nn, sizeof *n->is_crosslink);
@@ -126,14 +158,9 @@ net *net_alloc(int n_nodes, int n_bonds, int n_tri, int n_motors)
     n->bond_fil = calloc(nb, sizeof *n->bond_fil);
     n->tri_b1 = calloc(nt, sizeof *n->tri_b1);
     n->tri_b2 = calloc(nt, sizeof *n->tri_b2);
-    n->motor_i = calloc(nm, sizeof *n->motor_i);
-    n->motor_j = calloc(nm, sizeof *n->motor_j);
-    n->motor_nx = calloc(nm, sizeof *n->motor_nx);
-    n->motor_ny = calloc(nm, sizeof *n->motor_ny);
-    n->motor_bond0 = calloc(nm, sizeof *n->motor_bond0);
-    if (!n->pos0 || !n->noise || !n->is_crosslink || !n->node_fil || !n->bond_a || !n->bond_c ||
-        !n->bond_nx || !n->bond_ny || !n->bond_rest || !n->bond_fil || !n->tri_b1 || !n->tri_b2 ||
-        !n->motor_i || !n->motor_j || !n->motor_nx || !n->motor_ny || !n->motor_bond0) {
+    if (motors_alloc(n, n_motors) != 0 || !n->pos0 || !n->noise || !n->is_crosslink ||
+        !n->node_fil || !n->bond_a || !n->bond_c || !n->bond_nx || !n->bond_ny || !n->bond_rest ||
+        !n->bond_fil || !n->tri_b1 || !n->tri_b2) {
         net_free(n);
         return NULL;
     }
@@ -160,7 +187,15 @@ void net_free(net *n)
     free(n->motor_j);
     free(n->motor_nx);
     free(n->motor_ny);
-    free(n->motor_bond0);
+    free(n->motor_strand);
+    free(n->motor_len);
+    free(n->strand_ptr);
+    free(n->strand_bonds);
+    free(n->strand_i);
+    free(n->strand_j);
+    free(n->strand_nx);
+    free(n->strand_ny);
+    free(n->strand_len);
     free(n);
 }
 
@@ -178,299 +213,6 @@ void net_initial_state(const net *n, double gamma, double amp, double *pos)
     }
 }
 
-double net_folded_fraction(const net *n, const double *pos, double gamma)
-{
-    if (n->n_motors == 0)
-        return 0.0;
-    int folded = 0;
-    for (int m = 0; m < n->n_motors; m++) {
-        int i = n->motor_i[m], j = n->motor_j[m];
-        double rx =
-            pos[2 * j] - pos[2 * i] + n->motor_nx[m] * n->Lx + n->motor_ny[m] * gamma * n->Ly;
-        double ry = pos[2 * j + 1] - pos[2 * i + 1] + n->motor_ny[m] * n->Ly;
-        if (rx * rx + ry * ry < 0.3 * 0.3)
-            folded++;
-    }
-    return (double)folded / n->n_motors;
-}
-
-/* ---- Generation ------------------------------------------------------------------------ */
-
-/* The lattice during generation. Vertex v = j W + i; segment 3 v + d runs from v to
- * nb[3 v + d]. Each vertex has two node "keys": 2 v is its crosslink node (shared by the two
- * non-phantom directions), 2 v + 1 its phantom node. */
-typedef struct {
-    int W, V;
-    int *nb;                /* 3 V: neighbour of v along d */
-    int *pv;                /* 3 V: the vertex whose neighbour along d is v */
-    unsigned char *phantom; /* V: the phantom direction of v */
-    unsigned char *present; /* 3 V: segment still there */
-    /* Scratch for walking lines (a line has at most 2 W vertices). */
-    int *line, *run_start, *run_len;
-    unsigned char *visited; /* V */
-} lattice;
-
-static void lattice_free(lattice *L)
-{
-    free(L->nb);
-    free(L->pv);
-    free(L->phantom);
-    free(L->present);
-    free(L->line);
-    free(L->run_start);
-    free(L->run_len);
-    free(L->visited);
-}
-
-static int lattice_alloc(lattice *L, int W)
-{
-    memset(L, 0, sizeof *L);
-    L->W = W;
-    L->V = W * W;
-    size_t V = (size_t)L->V;
-    L->nb = malloc(3 * V * sizeof *L->nb);
-    L->pv = malloc(3 * V * sizeof *L->pv);
-    L->phantom = calloc(V, 1);
-    L->present = calloc(3 * V, 1);
-    L->line = malloc(2 * (size_t)W * sizeof *L->line);
-    L->run_start = malloc(2 * (size_t)W * sizeof *L->run_start);
-    L->run_len = malloc(2 * (size_t)W * sizeof *L->run_len);
-    L->visited = calloc(V, 1);
-    if (!L->nb || !L->pv || !L->phantom || !L->present || !L->line || !L->run_start ||
-        !L->run_len || !L->visited) {
-        lattice_free(L);
-        return -1;
-    }
-    for (int j = 0; j < W; j++) {
-        for (int i = 0; i < W; i++) {
-            int v = j * W + i, odd = j % 2;
-            int to[3][2] = {{i + 1, j}, {i + odd, j + 1}, {i - 1 + odd, j + 1}};
-            for (int d = 0; d < 3; d++) {
-                int u = ((to[d][1] + W) % W) * W + (to[d][0] + W) % W;
-                L->nb[3 * v + d] = u;
-                L->pv[3 * u + d] = v;
-            }
-        }
-    }
-    return 0;
-}
-
-/* The node key a segment of direction d uses at vertex v. */
-static int node_key(const lattice *L, int v, int d)
-{
-    return 2 * v + (L->phantom[v] == d);
-}
-
-/* Does some present segment of direction d start or end at v? */
-static int touches(const lattice *L, int v, int d)
-{
-    return L->present[3 * v + d] || L->present[3 * L->pv[3 * v + d] + d];
-}
-
-/* A vertex is a crosslink while both its non-phantom directions still touch it. */
-static int vertex_is_crosslink(const lattice *L, int v)
-{
-    for (int d = 0; d < 3; d++)
-        if (d != L->phantom[v] && !touches(L, v, d))
-            return 0;
-    return 1;
-}
-
-/* Is v a crosslink of the filament of direction d through it? (Not if d is its phantom.) */
-static int crosslink_on(const lattice *L, int v, int d)
-{
-    return L->phantom[v] != d && vertex_is_crosslink(L, v);
-}
-
-/* Collects into L->line the vertices of the line of direction d through start in walking
- * order (segment k of the line runs from line[k] to line[k + 1 mod len]); marks them
- * visited. Returns the length (W for d0, 2 W for d1 and d2). */
-static int line_collect(lattice *L, int d, int start)
-{
-    int len = 0, v = start;
-    do {
-        L->line[len++] = v;
-        L->visited[v] = 1;
-        v = L->nb[3 * v + d];
-    } while (v != start);
-    return len;
-}
-
-/* Splits the collected line (length len) into its pieces: maximal runs of present segments,
- * run r being segments run_start[r] .. run_start[r] + run_len[r] - 1 (mod len). Sets *ring
- * when the whole line is intact (one run of length len, closed on itself). */
-static int line_runs(lattice *L, int d, int len, int *ring)
-{
-    int k0 = -1;
-    for (int k = 0; k < len; k++)
-        if (!L->present[3 * L->line[k] + d]) {
-            k0 = k;
-            break;
-        }
-    *ring = (k0 < 0);
-    if (*ring) {
-        L->run_start[0] = 0;
-        L->run_len[0] = len;
-        return 1;
-    }
-    /* Start right after a gap so that no run is split by the wrap of the index. */
-    int nr = 0, cur = 0;
-    for (int t = 1; t <= len; t++) {
-        int k = (k0 + t) % len;
-        if (L->present[3 * L->line[k] + d]) {
-            if (cur == 0)
-                L->run_start[nr] = k;
-            cur++;
-        } else if (cur > 0) {
-            L->run_len[nr++] = cur;
-            cur = 0;
-        }
-    }
-    return nr; /* the last step is the gap k0 itself, so no run is left open */
-}
-
-/* One pass of MODEL.md's pruning over every line: segments beyond a piece's first and last
- * crosslink go, pieces (and intact rings) with fewer than two crosslinks go. Returns how many
- * segments were removed; the caller repeats until 0, because removals change crosslinks. */
-static int prune_sweep(lattice *L)
-{
-    int removed = 0;
-    for (int d = 0; d < 3; d++) {
-        memset(L->visited, 0, (size_t)L->V);
-        for (int start = 0; start < L->V; start++) {
-            if (L->visited[start])
-                continue;
-            int len = line_collect(L, d, start), ring;
-            int nr = line_runs(L, d, len, &ring);
-            for (int r = 0; r < nr; r++) {
-                int s0 = L->run_start[r], rl = L->run_len[r];
-                /* Vertex t of the run (t = 0..rl) is line[s0 + t]; a ring has rl vertices. */
-                int nvert = ring ? rl : rl + 1, first = -1, last = -1, nxl = 0;
-                for (int t = 0; t < nvert; t++)
-                    if (crosslink_on(L, L->line[(s0 + t) % len], d)) {
-                        if (first < 0)
-                            first = t;
-                        last = t;
-                        nxl++;
-                    }
-                if (ring && nxl >= 2)
-                    continue; /* a closed ring has no ends to trim */
-                for (int t = 0; t < rl; t++) {
-                    /* Segment t joins vertices t and t + 1: kept only between two crosslinks. */
-                    int keep = nxl >= 2 && t >= first && t < last;
-                    int seg = 3 * L->line[(s0 + t) % len] + d;
-                    if (!keep && L->present[seg]) {
-                        L->present[seg] = 0;
-                        removed++;
-                    }
-                }
-            }
-        }
-    }
-    return removed;
-}
-
-/* Number of filament pieces (maximal runs of present segments, intact rings included). */
-static int piece_count(lattice *L)
-{
-    int n_pieces = 0;
-    for (int d = 0; d < 3; d++) {
-        memset(L->visited, 0, (size_t)L->V);
-        for (int start = 0; start < L->V; start++) {
-            if (L->visited[start])
-                continue;
-            int len = line_collect(L, d, start), ring;
-            int nr = line_runs(L, d, len, &ring);
-            n_pieces += nr;
-        }
-    }
-    return n_pieces;
-}
-
-/* Numbers the pieces (seg_fil[seg] = piece id, -1 for absent segments); returns their count. */
-static int piece_ids(lattice *L, int *seg_fil)
-{
-    int id = 0;
-    for (int k = 0; k < 3 * L->V; k++)
-        seg_fil[k] = -1;
-    for (int d = 0; d < 3; d++) {
-        memset(L->visited, 0, (size_t)L->V);
-        for (int start = 0; start < L->V; start++) {
-            if (L->visited[start])
-                continue;
-            int len = line_collect(L, d, start), ring;
-            int nr = line_runs(L, d, len, &ring);
-            for (int r = 0; r < nr; r++, id++)
-                for (int t = 0; t < L->run_len[r]; t++)
-                    seg_fil[3 * L->line[(L->run_start[r] + t) % len] + d] = id;
-        }
-    }
-    return id;
-}
-
-static int uf_find(int *parent, int x)
-{
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]]; /* path halving */
-        x = parent[x];
-    }
-    return x;
-}
-
-/* Keeps only the largest connected cluster (by node count, mid-nodes included; ties go to
- * the cluster holding the lowest node key, so the choice is deterministic). Crosslinks are
- * unaffected: every segment at a node is in that node's cluster. */
-static int keep_largest_cluster(lattice *L, int n_sub)
-{
-    int K = 2 * L->V;
-    int *parent = malloc((size_t)K * sizeof *parent);
-    long *size = calloc((size_t)K, sizeof *size);
-    unsigned char *used = calloc((size_t)K, 1);
-    if (!parent || !size || !used) {
-        free(parent);
-        free(size);
-        free(used);
-        return -1;
-    }
-    for (int k = 0; k < K; k++)
-        parent[k] = k;
-    for (int v = 0; v < L->V; v++)
-        for (int d = 0; d < 3; d++) {
-            if (!L->present[3 * v + d])
-                continue;
-            int a = node_key(L, v, d), c = node_key(L, L->nb[3 * v + d], d);
-            used[a] = used[c] = 1;
-            int ra = uf_find(parent, a), rc = uf_find(parent, c);
-            if (ra < rc)
-                parent[rc] = ra;
-            else if (rc < ra)
-                parent[ra] = rc;
-        }
-    for (int v = 0; v < L->V; v++)
-        for (int d = 0; d < 3; d++)
-            if (L->present[3 * v + d])
-                size[uf_find(parent, node_key(L, v, d))] += n_sub - 1;
-    for (int k = 0; k < K; k++)
-        if (used[k])
-            size[uf_find(parent, k)]++;
-    int best = -1;
-    for (int k = 0; k < K; k++) {
-        if (!used[k])
-            continue;
-        int r = uf_find(parent, k);
-        if (best < 0 || size[r] > size[best])
-            best = r;
-    }
-    for (int v = 0; v < L->V; v++)
-        for (int d = 0; d < 3; d++)
-            if (L->present[3 * v + d] && uf_find(parent, node_key(L, v, d)) != best)
-                L->present[3 * v + d] = 0;
-    free(parent);
-    free(size);
-    free(used);
-    return 0;
-}
-
 /* Wraps x into [0, len); the second test catches x = -tiny, which rounds to len. */
 static double wrap(double x, double len)
 {
@@ -480,225 +222,277 @@ static double wrap(double x, double len)
     return x;
 }
 
-net *net_build(const net_params *p, char *err, size_t errlen)
-{
-    if (net_params_check(p, err, errlen) != 0)
-        return NULL;
+/* ---- Generation ------------------------------------------------------------------------
+ * net_build's steps share one build_ctx: the lattice and the maps from lattice segments and
+ * node keys to the network's nodes and bonds. */
 
-    const int W = p->W, V = W * W, n_sub = p->n_sub;
-    const double s = 1.0 / n_sub, Lx = W, Ly = W * HALF_SQRT3;
+typedef struct {
     lattice L;
-    net *n = NULL;
-    gsl_rng *r = NULL;
-    int *node_of_key = NULL, *mid0 = NULL, *seg_fil = NULL, *seg_bond0 = NULL, *cand = NULL;
+    int *node_of_key; /* 2 V: node id of each node key, -1 unused */
+    int *mid0;        /* 3 V: first mid-node of each present segment */
+    int *seg_fil;     /* 3 V: piece id */
+    int *seg_bond0;   /* 3 V: first bond */
+    int n_nodes, n_seg, n_tri, n_fil;
+    int phantom_count[3], n_diluted, n_pieces_diluted;
+} build_ctx;
 
-    if (lattice_alloc(&L, W) != 0) {
-        set_err(err, errlen, "out of memory building the lattice (W = %d)", W);
-        return NULL;
+static void ctx_free(build_ctx *c)
+{
+    free(c->node_of_key);
+    free(c->mid0);
+    free(c->seg_fil);
+    free(c->seg_bond0);
+    lattice_free(&c->L);
+}
+
+/* (1) Phantoms and (2) dilution: the draw order is part of the design, so that a seed gives
+ * the same network everywhere. */
+static void draw_lattice(build_ctx *c, const net_params *p, gsl_rng *r)
+{
+    lattice *L = &c->L;
+    for (int v = 0; v < L->V; v++) {
+        L->phantom[v] = (unsigned char)gsl_rng_uniform_int(r, 3);
+        c->phantom_count[L->phantom[v]]++;
     }
-    node_of_key = malloc(2 * (size_t)V * sizeof *node_of_key);
-    mid0 = malloc(3 * (size_t)V * sizeof *mid0);
-    seg_fil = malloc(3 * (size_t)V * sizeof *seg_fil);
-    seg_bond0 = malloc(3 * (size_t)V * sizeof *seg_bond0);
-    cand = malloc(3 * (size_t)V * sizeof *cand);
-    r = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!node_of_key || !mid0 || !seg_fil || !seg_bond0 || !cand || !r)
-        goto oom;
-    gsl_rng_set(r, (unsigned long)p->seed);
-
-    /* (1) Phantoms and (2) dilution: the draw order is part of the design, so that a seed
-     * gives the same network everywhere. */
-    int phantom_count[3] = {0, 0, 0};
-    for (int v = 0; v < V; v++) {
-        L.phantom[v] = (unsigned char)gsl_rng_uniform_int(r, 3);
-        phantom_count[L.phantom[v]]++;
+    for (int seg = 0; seg < 3 * L->V; seg++) {
+        L->present[seg] = !(gsl_rng_uniform(r) < p->Q);
+        c->n_diluted += L->present[seg];
     }
-    int n_diluted = 0;
-    for (int seg = 0; seg < 3 * V; seg++) {
-        L.present[seg] = !(gsl_rng_uniform(r) < p->Q);
-        n_diluted += L.present[seg];
-    }
-    int n_pieces_diluted = piece_count(&L);
+    c->n_pieces_diluted = lattice_piece_count(L);
+}
 
-    /* (3) Pruning to a fixpoint, then the largest cluster (no RNG). */
-    while (prune_sweep(&L) > 0)
-        ;
-    if (keep_largest_cluster(&L, n_sub) != 0)
-        goto oom;
-    int n_fil = piece_ids(&L, seg_fil);
-
-    /* Number the nodes vertex by vertex (crosslink node, phantom node, then the mid-nodes of
-     * the segments starting there), so that neighbours in space are close in memory. */
-    int n_nodes = 0, n_seg = 0, n_tri = 0;
+/* Numbers the nodes vertex by vertex (crosslink node, phantom node, then the mid-nodes of
+ * the segments starting there), so that neighbours in space are close in memory; counts
+ * segments and bending triples. */
+static void number_nodes(build_ctx *c, int n_sub)
+{
+    const lattice *L = &c->L;
+    const int V = L->V;
     for (int k = 0; k < 2 * V; k++)
-        node_of_key[k] = -1;
+        c->node_of_key[k] = -1;
     for (int v = 0; v < V; v++)
         for (int d = 0; d < 3; d++)
-            if (touches(&L, v, d))
-                node_of_key[node_key(&L, v, d)] = -2; /* used; numbered below */
+            if (lattice_touches(L, v, d))
+                c->node_of_key[lattice_node_key(L, v, d)] = -2; /* used; numbered below */
     for (int v = 0; v < V; v++) {
         for (int k = 2 * v; k <= 2 * v + 1; k++)
-            if (node_of_key[k] == -2)
-                node_of_key[k] = n_nodes++;
+            if (c->node_of_key[k] == -2)
+                c->node_of_key[k] = c->n_nodes++;
         for (int d = 0; d < 3; d++) {
             int seg = 3 * v + d;
-            mid0[seg] = -1;
-            if (!L.present[seg])
+            c->mid0[seg] = -1;
+            if (!L->present[seg])
                 continue;
-            mid0[seg] = n_nodes;
-            n_nodes += n_sub - 1;
-            n_seg++;
+            c->mid0[seg] = c->n_nodes;
+            c->n_nodes += n_sub - 1;
+            c->n_seg++;
             /* Internal triples plus one across the vertex into the next segment of the line. */
-            n_tri += n_sub - 1 + L.present[3 * L.nb[seg] + d];
+            c->n_tri += n_sub - 1 + L->present[3 * L->nb[seg] + d];
         }
     }
+}
 
-    /* Motor candidates: segments whose two end nodes are crosslinks, in segment-id order. */
-    int n_cand = 0;
-    for (int seg = 0; seg < 3 * V; seg++) {
-        int v = seg / 3, d = seg % 3, u = L.nb[seg];
-        if (L.present[seg] && crosslink_on(&L, v, d) && crosslink_on(&L, u, d))
-            cand[n_cand++] = seg;
-    }
-    double want = round(p->rho_m * Lx * Ly);
-    if (want > n_cand) {
-        set_err(err, errlen,
-                "rho_m = %g asks for %.0f motors but only %d segments lie between two "
-                "crosslinks (W = %d, Q = %g, seed = %llu)",
-                p->rho_m, want, n_cand, W, p->Q, (unsigned long long)p->seed);
-        goto fail;
-    }
-    int n_motors = (int)lround(p->rho_m * Lx * Ly);
-
-    n = net_alloc(n_nodes, n_seg * n_sub, n_tri, n_motors);
-    if (!n)
-        goto oom;
-    n->W = W;
-    n->n_sub = n_sub;
-    n->Lx = Lx;
-    n->Ly = Ly;
-    n->mu = 1.0;
-    n->kappa = p->kappa;
-    n->s = s;
-    n->f0 = p->f0;
-    n->motor_eps = p->motor_eps;
-    n->motor = p->motor;
-    n->n_filaments = n_fil;
-    n->n_segments_built = 3 * V;
-    n->n_segments_diluted = n_diluted;
-    n->n_segments = n_seg;
-    n->n_motor_candidates = n_cand;
-    for (int d = 0; d < 3; d++)
-        n->phantom_count[d] = phantom_count[d];
-    n->n_pieces_diluted = n_pieces_diluted;
-    n->mean_length_diluted = n_pieces_diluted > 0 ? (double)n_diluted / n_pieces_diluted : 0.0;
-
-    /* Nodes: positions wrapped into the primary box, crosslink flags, piece ids. */
-    for (int v = 0; v < V; v++) {
+/* Node positions wrapped into the primary box, crosslink flags, piece ids. */
+static void place_nodes(const build_ctx *c, net *n)
+{
+    const lattice *L = &c->L;
+    const int W = L->W, n_sub = n->n_sub;
+    for (int v = 0; v < L->V; v++) {
         int i = v % W, j = v / W;
         double xv = i + 0.5 * (j % 2), yv = j * HALF_SQRT3;
         for (int ph = 0; ph <= 1; ph++) {
-            int id = node_of_key[2 * v + ph];
+            int id = c->node_of_key[2 * v + ph];
             if (id < 0)
                 continue;
             n->pos0[2 * id] = xv;
             n->pos0[2 * id + 1] = yv;
-            n->is_crosslink[id] = !ph && vertex_is_crosslink(&L, v);
+            n->is_crosslink[id] = !ph && lattice_is_crosslink(L, v);
             /* The piece of the lowest direction using this node that touches it. */
             for (int d = 0; d < 3; d++) {
-                if ((L.phantom[v] == d) != ph || !touches(&L, v, d))
+                if ((L->phantom[v] == d) != ph || !lattice_touches(L, v, d))
                     continue;
-                int seg = L.present[3 * v + d] ? 3 * v + d : 3 * L.pv[3 * v + d] + d;
-                n->node_fil[id] = seg_fil[seg];
+                int seg = L->present[3 * v + d] ? 3 * v + d : 3 * L->pv[3 * v + d] + d;
+                n->node_fil[id] = c->seg_fil[seg];
                 break;
             }
         }
         for (int d = 0; d < 3; d++) {
             int seg = 3 * v + d;
-            for (int k = 1; k < n_sub && L.present[seg]; k++) {
-                int id = mid0[seg] + k - 1;
-                n->pos0[2 * id] = wrap(xv + k * s * dir_x[d], Lx);
-                n->pos0[2 * id + 1] = wrap(yv + k * s * dir_y[d], Ly);
-                n->node_fil[id] = seg_fil[seg];
+            for (int k = 1; k < n_sub && L->present[seg]; k++) {
+                int id = c->mid0[seg] + k - 1;
+                n->pos0[2 * id] = wrap(xv + k * n->s * dir_x[d], n->Lx);
+                n->pos0[2 * id + 1] = wrap(yv + k * n->s * dir_y[d], n->Ly);
+                n->node_fil[id] = c->seg_fil[seg];
             }
         }
     }
-    for (int id = 0; id < n_nodes; id++)
+    for (int id = 0; id < n->n_nodes; id++)
         n->n_crosslinks += n->is_crosslink[id];
+}
 
-    /* Bonds, segment by segment, oriented a -> c along the filament direction. The image
-     * shift makes d = r_c - r_a + nx (Lx, 0) + ny (0, Ly) the intended lattice bond vector. */
+/* Bonds, segment by segment, oriented a -> c along the filament direction. The image shift
+ * makes d = r_c - r_a + nx (Lx, 0) + ny (0, Ly) the intended lattice bond vector. */
+static void place_bonds(build_ctx *c, net *n)
+{
+    const lattice *L = &c->L;
+    const int n_sub = n->n_sub;
+    const double s = n->s;
     int b = 0;
-    for (int seg = 0; seg < 3 * V; seg++) {
-        seg_bond0[seg] = -1;
-        if (!L.present[seg])
+    for (int seg = 0; seg < 3 * L->V; seg++) {
+        c->seg_bond0[seg] = -1;
+        if (!L->present[seg])
             continue;
-        int v = seg / 3, d = seg % 3, u = L.nb[seg];
-        int first = node_of_key[node_key(&L, v, d)], last = node_of_key[node_key(&L, u, d)];
+        int v = seg / 3, d = seg % 3, u = L->nb[seg];
+        int first = c->node_of_key[lattice_node_key(L, v, d)];
+        int last = c->node_of_key[lattice_node_key(L, u, d)];
         double dx = s * dir_x[d], dy = s * dir_y[d];
-        seg_bond0[seg] = b;
+        c->seg_bond0[seg] = b;
         for (int k = 0; k < n_sub; k++, b++) {
-            int a = k == 0 ? first : mid0[seg] + k - 1;
-            int c = k == n_sub - 1 ? last : mid0[seg] + k;
+            int a = k == 0 ? first : c->mid0[seg] + k - 1;
+            int cc = k == n_sub - 1 ? last : c->mid0[seg] + k;
             double xa = n->pos0[2 * a], ya = n->pos0[2 * a + 1];
-            double xc = n->pos0[2 * c], yc = n->pos0[2 * c + 1];
+            double xc = n->pos0[2 * cc], yc = n->pos0[2 * cc + 1];
             n->bond_a[b] = a;
-            n->bond_c[b] = c;
-            n->bond_ny[b] = (int)lround((ya + dy - yc) / Ly);
-            n->bond_nx[b] = (int)lround((xa + dx - xc) / Lx);
+            n->bond_c[b] = cc;
+            n->bond_ny[b] = (int)lround((ya + dy - yc) / n->Ly);
+            n->bond_nx[b] = (int)lround((xa + dx - xc) / n->Lx);
             n->bond_rest[b] = s;
-            n->bond_fil[b] = seg_fil[seg];
+            n->bond_fil[b] = c->seg_fil[seg];
         }
     }
+}
 
-    /* Bending triples: consecutive bonds inside a segment, then across the vertex into the
-     * next segment of the same line if it is there (never across a crosslink's filaments). */
+/* Bending triples: consecutive bonds inside a segment, then across the vertex into the next
+ * segment of the same line if it is there (never across a crosslink's filaments). */
+static void place_triples(const build_ctx *c, net *n)
+{
+    const lattice *L = &c->L;
+    const int n_sub = n->n_sub;
     int t = 0;
-    for (int seg = 0; seg < 3 * V; seg++) {
-        if (!L.present[seg])
+    for (int seg = 0; seg < 3 * L->V; seg++) {
+        if (!L->present[seg])
             continue;
-        int b0 = seg_bond0[seg], next = 3 * L.nb[seg] + seg % 3;
+        int b0 = c->seg_bond0[seg], next = 3 * L->nb[seg] + seg % 3;
         for (int k = 0; k < n_sub - 1; k++, t++) {
             n->tri_b1[t] = b0 + k;
             n->tri_b2[t] = b0 + k + 1;
         }
-        if (L.present[next]) {
+        if (L->present[next]) {
             n->tri_b1[t] = b0 + n_sub - 1;
-            n->tri_b2[t] = seg_bond0[next];
+            n->tri_b2[t] = c->seg_bond0[next];
             t++;
         }
     }
+}
 
-    /* (4) Noise, drawn before the motors so it does not depend on rho_m or f0. */
-    for (int k = 0; k < 2 * n_nodes; k++)
-        n->noise[k] = gsl_ran_gaussian_ziggurat(r, 1.0);
+/* The network's header: box, moduli, motor settings, generation statistics. */
+static void set_header(net *n, const net_params *p, const build_ctx *c)
+{
+    n->W = p->W;
+    n->n_sub = p->n_sub;
+    n->Lx = p->W;
+    n->Ly = p->W * HALF_SQRT3;
+    n->mu = 1.0;
+    n->kappa = p->kappa;
+    n->s = 1.0 / p->n_sub;
+    n->f0 = p->f0;
+    n->motor_eps = p->motor_eps;
+    n->motor = p->motor;
+    n->span = p->span;
+    n->n_filaments = c->n_fil;
+    n->n_segments_built = 3 * c->L.V;
+    n->n_segments_diluted = c->n_diluted;
+    n->n_segments = c->n_seg;
+    for (int d = 0; d < 3; d++)
+        n->phantom_count[d] = c->phantom_count[d];
+    n->n_pieces_diluted = c->n_pieces_diluted;
+    n->mean_length_diluted =
+        c->n_pieces_diluted > 0 ? (double)c->n_diluted / c->n_pieces_diluted : 0.0;
+}
 
-    /* (5) Motors: a partial Fisher-Yates shuffle picks n_motors distinct candidates. */
-    for (int m = 0; m < n_motors; m++) {
+/* (5) Motors, drawn last: a partial Fisher-Yates shuffle picks n_motors distinct candidate
+ * strands, listed in strand order (for the segment span: segment-id order). */
+static int draw_motors(net *n, const net_params *p, double want, gsl_rng *r, char *err,
+                       size_t errlen)
+{
+    int *cand = malloc(sizeof(int) * (size_t)(n->n_strands + 1)), n_cand = 0;
+    if (!cand) {
+        set_err(err, errlen, "out of memory placing motors (W = %d)", p->W);
+        return -1;
+    }
+    for (int k = 0; k < n->n_strands; k++)
+        if (net_strand_is_candidate(n, k, p->span))
+            cand[n_cand++] = k;
+    n->n_motor_candidates = n_cand;
+    if (want > n_cand || motors_alloc(n, (int)want) != 0) {
+        if (want > n_cand)
+            set_err(err, errlen,
+                    "rho_m = %g asks for %.0f motors but only %d %s lie between two crosslinks "
+                    "(W = %d, Q = %g, seed = %llu)",
+                    p->rho_m, want, n_cand, p->span == MOTOR_SPAN_STRAND ? "strands" : "segments",
+                    p->W, p->Q, (unsigned long long)p->seed);
+        else
+            set_err(err, errlen, "out of memory for %.0f motors", want);
+        free(cand);
+        return -1;
+    }
+    for (int m = 0; m < n->n_motors; m++) {
         int pick = m + (int)gsl_rng_uniform_int(r, (unsigned long)(n_cand - m));
         int tmp = cand[m];
         cand[m] = cand[pick];
         cand[pick] = tmp;
-        int b0 = seg_bond0[cand[m]];
-        n->motor_bond0[m] = b0;
-        n->motor_i[m] = n->bond_a[b0];
-        n->motor_j[m] = n->bond_c[b0 + n_sub - 1];
-        for (int k = 0; k < n_sub; k++) {
-            n->motor_nx[m] += n->bond_nx[b0 + k];
-            n->motor_ny[m] += n->bond_ny[b0 + k];
-            /* Restlength model: delta = f0 l0 / mu shared over the segment's bonds. */
-            if (p->motor == MOTOR_RESTLENGTH)
-                n->bond_rest[b0 + k] = s - p->f0 / n_sub;
-        }
+        net_motor_place(n, m, cand[m]);
     }
-
-    gsl_rng_free(r);
-    free(node_of_key);
-    free(mid0);
-    free(seg_fil);
-    free(seg_bond0);
     free(cand);
-    lattice_free(&L);
+    return 0;
+}
+
+net *net_build(const net_params *p, char *err, size_t errlen)
+{
+    if (net_params_check(p, err, errlen) != 0)
+        return NULL;
+    const int W = p->W, V = W * W, n_sub = p->n_sub;
+    const double want = round(p->rho_m * W * (W * HALF_SQRT3));
+    build_ctx c;
+    memset(&c, 0, sizeof c);
+    net *n = NULL;
+    gsl_rng *r = NULL;
+    if (lattice_alloc(&c.L, W) != 0) {
+        set_err(err, errlen, "out of memory building the lattice (W = %d)", W);
+        return NULL;
+    }
+    c.node_of_key = malloc(2 * (size_t)V * sizeof *c.node_of_key);
+    c.mid0 = malloc(3 * (size_t)V * sizeof *c.mid0);
+    c.seg_fil = malloc(3 * (size_t)V * sizeof *c.seg_fil);
+    c.seg_bond0 = malloc(3 * (size_t)V * sizeof *c.seg_bond0);
+    r = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!c.node_of_key || !c.mid0 || !c.seg_fil || !c.seg_bond0 || !r)
+        goto oom;
+    gsl_rng_set(r, (unsigned long)p->seed);
+
+    draw_lattice(&c, p, r);
+    /* (3) Pruning to a fixpoint, then the largest cluster (no RNG). */
+    if (lattice_prune(&c.L, n_sub) != 0)
+        goto oom;
+    c.n_fil = lattice_piece_ids(&c.L, c.seg_fil);
+    number_nodes(&c, n_sub);
+
+    n = net_alloc(c.n_nodes, c.n_seg * n_sub, c.n_tri, 0);
+    if (!n)
+        goto oom;
+    set_header(n, p, &c);
+    place_nodes(&c, n);
+    place_bonds(&c, n);
+    place_triples(&c, n);
+    /* (4) Noise, drawn before the motors so it does not depend on rho_m, f0 or the span. */
+    for (int k = 0; k < 2 * c.n_nodes; k++)
+        n->noise[k] = gsl_ran_gaussian_ziggurat(r, 1.0);
+    if (net_strands_find(n) != 0)
+        goto oom;
+    if (draw_motors(n, p, want, r, err, errlen) != 0)
+        goto fail;
+    gsl_rng_free(r);
+    ctx_free(&c);
     return n;
 
 oom:
@@ -707,11 +501,6 @@ fail:
     net_free(n);
     if (r)
         gsl_rng_free(r);
-    free(node_of_key);
-    free(mid0);
-    free(seg_fil);
-    free(seg_bond0);
-    free(cand);
-    lattice_free(&L);
+    ctx_free(&c);
     return NULL;
 }

@@ -21,7 +21,7 @@ void realize_params_default(realize_params *p)
     p->perturb = 1e-3;
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
-    p->ftol = 1e-9; /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
+    p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
     p->ramp_min = 1e-3;
@@ -68,8 +68,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     objective o;
     relax_problem prob = objective_init(&o, n, gamma);
     int is_newton = !strcmp(p->method, "newton");
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
-                        0};
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000), 0};
     if (p->max_seconds > 0) {
         s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
         if (s.max_seconds <= 0) {
@@ -152,8 +151,8 @@ static double stress_at(const net *n, const double *pos, double gamma)
 }
 
 /* The differential modulus K at a relaxed state (and du/dgamma if du is not NULL). */
-static int linear_modulus(const net *n, const double *pos, double gamma, double *K,
-                          double *du, char *err, size_t errlen)
+static int linear_modulus(const net *n, const double *pos, double gamma, double *K, double *du,
+                          char *err, size_t errlen)
 {
     measure_linear_info li;
     if (measure_linear(n, pos, gamma, &li, du, err, errlen) != 0)
@@ -162,8 +161,8 @@ static int linear_modulus(const net *n, const double *pos, double gamma, double 
     return 0;
 }
 
-static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0,
-                    char *err, size_t errlen)
+static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0, char *err,
+                    size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
@@ -223,8 +222,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         snprintf(err, errlen, "%s", !(p->ftol > 0) ? "ftol must be > 0" : "perturb must be >= 0");
         return -1;
     }
-    if ((p->measure & MEASURE_RAMP) &&
-        (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) || !(p->ramp_min > 0 || !p->ramp_log))) {
+    if ((p->measure & MEASURE_RAMP) && (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) ||
+                                        !(p->ramp_min > 0 || !p->ramp_log))) {
         snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
         return -1;
     }
@@ -247,6 +246,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     r->n_crosslinks = n->n_crosslinks;
     r->n_motors = n->n_motors;
     r->n_filaments = n->n_filaments;
+    for (int g = 0; g < 4; g++)
+        r->n_strands += n->n_strands_by_len[g];
     r->maxwell = net_maxwell_count(n, 0);
     r->area = net_area(n);
 
@@ -255,6 +256,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         relax_at(&rs, n, pos, p->gamma);
     energy_eval(n, pos, p->gamma, &r->e, NULL);
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
+    r->motor_length_mean = net_motor_length_mean(n);
+    net_folded_by_length(n, pos, p->gamma, r->folded_by_length, r->motors_by_length);
 
     /* Past the time budget every further number would come from an unrelaxed state: the
      * measurements stay NAN and stop_reason says "timeout". */

@@ -1,0 +1,60 @@
+#!/bin/sh
+# check_span.sh - the motor span axis at the CLI: `--motor-span segment` (and the default)
+# reproduce, key by key and to the last bit, the JSON that motornet printed before the span
+# existed (tests/golden/span_segment/N.json, written by commit e5e4788 from the arguments on
+# line N of args.txt: both motor models, n_sub 2..4, ramps, sheared states); bad spans fail.
+check_name=span
+. tests/lib.sh
+G=tests/golden/span_segment
+i=0
+while read -r args; do
+    i=$((i + 1))
+    for span in default segment; do
+        extra=""
+        [ $span = segment ] && extra="--motor-span segment"
+        # shellcheck disable=SC2086
+        if ! "$M" realize $args $extra >"$T/$i.$span.json" 2>"$T/err"; then
+            bad "realize $args $extra: $(cat "$T/err")"
+            continue
+        fi
+        if python3 - "$G/$i.json" "$T/$i.$span.json" <<'PY'; then
+import json, sys
+old, new = (json.load(open(p)) for p in sys.argv[1:3])
+bad = []
+def cmp(a, b, path):
+    if isinstance(a, dict):
+        for k in a:
+            if k == "wall_s":
+                continue
+            if k not in b:
+                bad.append(path + k + " missing")
+            else:
+                cmp(a[k], b[k], path + k + ".")
+    elif isinstance(a, list):
+        if len(a) != len(b):
+            bad.append(path + " length")
+        for k, (x, y) in enumerate(zip(a, b)):
+            cmp(x, y, path + str(k) + ".")
+    elif a != b or type(a) != type(b):
+        bad.append("%s %r != %r" % (path, a, b))
+if new.get("motor_span") != "segment" or new.get("motor_length_mean") not in (1, None):
+    bad.append("motor_span %r motor_length_mean %r" % (new.get("motor_span"), new.get("motor_length_mean")))
+if bad:
+    print("; ".join(bad[:5]))
+sys.exit(1 if bad else 0)
+PY
+            ok "set $i ($span): every key of the golden JSON identical"
+        else
+            bad "set $i ($span) differs from $G/$i.json"
+        fi
+    done
+done <"$G/args.txt"
+
+if "$M" realize --motor-span rope >/dev/null 2>"$T/err"; then
+    bad "--motor-span rope accepted"
+elif grep -q "motor-span must be segment or strand (got 'rope')" "$T/err"; then
+    ok "--motor-span rope is refused with a message"
+else
+    bad "--motor-span rope: unexpected message: $(cat "$T/err")"
+fi
+[ "$fails" -eq 0 ]
