@@ -9,6 +9,10 @@
 #include "energy.h"
 #include "net.h"
 
+/* The motor span of the networks build() makes; the tests that take derivatives run once per
+ * span (strand motors join crosslinks m >= 1 segments apart). */
+static motor_span g_span = MOTOR_SPAN_SEGMENT;
+
 static net *build(int W, double Q, double kappa, double rho_m, double f0, motor_model motor,
                   int n_sub, uint64_t seed)
 {
@@ -22,11 +26,15 @@ static net *build(int W, double Q, double kappa, double rho_m, double f0, motor_
     p.motor = motor;
     p.n_sub = n_sub;
     p.seed = seed;
+    p.span = g_span;
     char err[256];
     net *n = net_build(&p, err, sizeof err);
     if (!n)
         print_error("net_build: %s\n", err);
     assert_non_null(n);
+    /* A strand network worth testing has motors across more than one segment. */
+    if (g_span == MOTOR_SPAN_STRAND && n->n_motors > 0)
+        assert_true(net_motor_length_mean(n) > 1.2);
     return n;
 }
 
@@ -103,7 +111,10 @@ static double affine_energy(double dg)
     free(p);
     return e;
 }
-static double affine_slope(double h) { return (affine_energy(h) - affine_energy(-h)) / (2 * h); }
+static double affine_slope(double h)
+{
+    return (affine_energy(h) - affine_energy(-h)) / (2 * h);
+}
 
 static void test_sigma_is_affine_derivative(void **st)
 {
@@ -192,6 +203,27 @@ static void test_hessian_fd(void **st)
         energy_hessian_free(h);
         net_free(n);
     }
+}
+
+/* The same checks with strand motors (dipole: one term between crosslinks m segments apart;
+ * restlength: every bond of the strand shortened). */
+static void test_strand_gradient_fd(void **st)
+{
+    g_span = MOTOR_SPAN_STRAND;
+    test_gradient_fd(st);
+    g_span = MOTOR_SPAN_SEGMENT;
+}
+static void test_strand_sigma_is_affine_derivative(void **st)
+{
+    g_span = MOTOR_SPAN_STRAND;
+    test_sigma_is_affine_derivative(st);
+    g_span = MOTOR_SPAN_SEGMENT;
+}
+static void test_strand_hessian_fd(void **st)
+{
+    g_span = MOTOR_SPAN_STRAND;
+    test_hessian_fd(st);
+    g_span = MOTOR_SPAN_SEGMENT;
 }
 
 /* ---- exact affine state at Q = 0 ------------------------------------------------------ */
@@ -376,6 +408,9 @@ int main(void)
         cmocka_unit_test(test_gradient_fd),
         cmocka_unit_test(test_sigma_is_affine_derivative),
         cmocka_unit_test(test_hessian_fd),
+        cmocka_unit_test(test_strand_gradient_fd),
+        cmocka_unit_test(test_strand_sigma_is_affine_derivative),
+        cmocka_unit_test(test_strand_hessian_fd),
         cmocka_unit_test(test_affine_equilibrium_q0),
         cmocka_unit_test(test_translation_and_wrap_invariance),
         cmocka_unit_test(test_dipole_motor_term),

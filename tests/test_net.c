@@ -729,6 +729,166 @@ static void test_motors(void **state)
     net_free(c);
 }
 
+/* A hand-built filament of two segments (n_sub = 2) through vertex node 2: nodes 0 - 1 - 2 -
+ * 3 - 4 with mid-nodes 1 and 3; the last bond crosses the box (image shift nx = 1). */
+static net *two_segments(int middle_is_crosslink)
+{
+    net *n = net_alloc(5, 4, 3, 0);
+    assert_non_null(n);
+    n->n_sub = 2;
+    n->s = 0.5;
+    n->Lx = n->Ly = 10;
+    for (int b = 0; b < 4; b++) {
+        n->bond_a[b] = b;
+        n->bond_c[b] = b + 1;
+        n->bond_rest[b] = 0.5;
+        n->pos0[2 * b] = 8 + 0.5 * b;
+    }
+    n->pos0[8] = 0.0; /* node 4 at x = 10 - 10 */
+    n->bond_nx[3] = 1;
+    for (int t = 0; t < 3; t++) {
+        n->tri_b1[t] = t;
+        n->tri_b2[t] = t + 1;
+    }
+    n->is_crosslink[0] = n->is_crosslink[4] = 1;
+    n->is_crosslink[2] = (unsigned char)middle_is_crosslink;
+    assert_int_equal(net_strands_find(n), 0);
+    return n;
+}
+
+static void test_strands_hand_built(void **state)
+{
+    (void)state;
+    /* Through a phantom (non-crosslink) vertex: one strand, m = 2, all four bonds in order. */
+    net *n = two_segments(0);
+    assert_int_equal(n->n_strands, 1);
+    assert_int_equal(n->strand_len[0], 2);
+    assert_int_equal(n->strand_i[0], 0);
+    assert_int_equal(n->strand_j[0], 4);
+    assert_int_equal(n->strand_nx[0], 1);
+    assert_int_equal(n->strand_ny[0], 0);
+    assert_int_equal(n->strand_ptr[1] - n->strand_ptr[0], 4);
+    for (int q = 0; q < 4; q++)
+        assert_int_equal(n->strand_bonds[q], q);
+    assert_int_equal(n->n_strands_by_len[1], 1);
+    assert_true(net_strand_is_candidate(n, 0, MOTOR_SPAN_STRAND));
+    assert_false(net_strand_is_candidate(n, 0, MOTOR_SPAN_SEGMENT));
+    /* r_ij of the strand is the sum of its bond vectors: length 2 l0 across the box. */
+    double r[2];
+    net_image_vector(n, n->pos0, 0.0, n->strand_i[0], n->strand_j[0], n->strand_nx[0],
+                     n->strand_ny[0], &r[0], &r[1]);
+    assert_rel(r[0], 2.0, 1e-15);
+    net_free(n);
+
+    /* A crosslink between the two segments: two strands of m = 1, split at node 2. */
+    n = two_segments(1);
+    assert_int_equal(n->n_strands, 2);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(n->strand_len[k], 1);
+        assert_int_equal(n->strand_i[k], 2 * k);
+        assert_int_equal(n->strand_j[k], 2 * k + 2);
+        assert_int_equal(n->strand_nx[k], k);
+        assert_true(net_strand_is_candidate(n, k, MOTOR_SPAN_SEGMENT));
+    }
+    assert_int_equal(n->n_strands_by_len[0], 2);
+    /* A restlength motor on the second strand shortens exactly its two bonds. */
+    assert_int_equal(n->n_motors, 0);
+    net *m = net_alloc(5, 4, 3, 1);
+    memcpy(m->bond_a, n->bond_a, 4 * sizeof(int));
+    memcpy(m->bond_c, n->bond_c, 4 * sizeof(int));
+    memcpy(m->bond_nx, n->bond_nx, 4 * sizeof(int));
+    memcpy(m->tri_b1, n->tri_b1, 3 * sizeof(int));
+    memcpy(m->tri_b2, n->tri_b2, 3 * sizeof(int));
+    memcpy(m->is_crosslink, n->is_crosslink, 5);
+    m->n_sub = 2;
+    m->s = 0.5;
+    m->f0 = 0.2;
+    m->motor = MOTOR_RESTLENGTH;
+    for (int b = 0; b < 4; b++)
+        m->bond_rest[b] = 0.5;
+    assert_int_equal(net_strands_find(m), 0);
+    net_motor_place(m, 0, 1);
+    assert_int_equal(m->motor_strand[0], 1);
+    assert_int_equal(m->motor_len[0], 1);
+    const double want[4] = {0.5, 0.5, 0.4, 0.4};
+    for (int b = 0; b < 4; b++)
+        assert_rel(m->bond_rest[b], want[b], 1e-15);
+    net_free(m);
+    net_free(n);
+}
+
+/* Strand counts by m on W = 16 lattices against a count done here by walking the reference
+ * lattice's filaments from crosslink to crosslink; strand motors on distinct strands, the same
+ * network and noise for both spans. */
+static void test_strand_counts(void **state)
+{
+    (void)state;
+    static ref_lattice R;
+    for (uint64_t seed = 1; seed <= 4; seed++) {
+        net_params p = params(16, 0.25, 2, seed);
+        net *n = build(&p);
+        ref_dilute(&R, p.W, p.Q, p.seed);
+        ref_prune(&R);
+        ref_largest_cluster(&R, p.n_sub);
+        int want[4] = {0, 0, 0, 0}, total = 0, segs = 0;
+        for (int seg = 0; seg < 3 * R.V; seg++) {
+            int v = seg / 3, d = seg % 3;
+            if (!R.present[seg] || !ref_xl_on(&R, v, d))
+                continue;
+            int m = 0, w = v;
+            do {
+                assert_true(R.present[3 * w + d]);
+                w = R.nb[d][w];
+                m++;
+            } while (!ref_xl_on(&R, w, d));
+            want[m < 4 ? m - 1 : 3]++;
+            total++;
+            segs += m;
+        }
+        int n_seg = 0;
+        for (int k = 0; k < 3 * R.V; k++)
+            n_seg += R.present[k];
+        assert_int_equal(segs, n_seg); /* every segment in exactly one strand */
+        assert_int_equal(n->n_strands, total);
+        for (int g = 0; g < 4; g++)
+            assert_int_equal(n->n_strands_by_len[g], want[g]);
+        assert_true(want[1] > 0 && want[3] > 0); /* strands longer than a segment do occur */
+        /* every bond exactly once */
+        unsigned char *seen = calloc(n->n_bonds, 1);
+        for (int q = 0; q < n->strand_ptr[n->n_strands]; q++)
+            assert_int_equal(seen[n->strand_bonds[q]]++, 0);
+        assert_int_equal(n->strand_ptr[n->n_strands], n->n_bonds);
+        free(seen);
+
+        p.rho_m = 0.2;
+        p.span = MOTOR_SPAN_STRAND;
+        net *s = build(&p);
+        assert_int_equal(s->n_motor_candidates, total);
+        assert_memory_equal(s->pos0, n->pos0, 2 * sizeof(double) * n->n_nodes);
+        assert_memory_equal(s->noise, n->noise, 2 * sizeof(double) * n->n_nodes);
+        unsigned char *used = calloc(s->n_strands, 1);
+        long len_sum = 0;
+        for (int m = 0; m < s->n_motors; m++) {
+            int k = s->motor_strand[m];
+            assert_int_equal(used[k]++, 0);
+            assert_int_equal(s->motor_len[m], s->strand_len[k]);
+            assert_int_equal(s->motor_i[m], s->strand_i[k]);
+            assert_int_equal(s->motor_j[m], s->strand_j[k]);
+            assert_true(s->is_crosslink[s->motor_i[m]] && s->is_crosslink[s->motor_j[m]]);
+            /* at the built state the strand is straight: |r_ij| = m l0 */
+            double rx, ry;
+            net_image_vector(s, s->pos0, 0.0, s->motor_i[m], s->motor_j[m], s->motor_nx[m],
+                             s->motor_ny[m], &rx, &ry);
+            assert_rel(hypot(rx, ry), s->motor_len[m], 1e-13);
+            len_sum += s->motor_len[m];
+        }
+        assert_rel(net_motor_length_mean(s), (double)len_sum / s->n_motors, 1e-15);
+        free(used);
+        net_free(s);
+        net_free(n);
+    }
+}
+
 /* The documented stream, replayed: phantoms, dilution, then 2 n_nodes ziggurat Gaussians in
  * node order, then a partial Fisher-Yates over the candidates in segment-id order. This pins
  * the realization of a seed on every machine. */
@@ -945,11 +1105,18 @@ static void test_determinism(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_intact_lattice), cmocka_unit_test(test_diluted_small),
-        cmocka_unit_test(test_empty),          cmocka_unit_test(test_statistics),
-        cmocka_unit_test(test_motors),         cmocka_unit_test(test_stream_replay),
-        cmocka_unit_test(test_folded_shear),   cmocka_unit_test(test_initial_state_and_noise),
-        cmocka_unit_test(test_bad_params),     cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_intact_lattice),
+        cmocka_unit_test(test_diluted_small),
+        cmocka_unit_test(test_empty),
+        cmocka_unit_test(test_statistics),
+        cmocka_unit_test(test_motors),
+        cmocka_unit_test(test_stream_replay),
+        cmocka_unit_test(test_strands_hand_built),
+        cmocka_unit_test(test_strand_counts),
+        cmocka_unit_test(test_folded_shear),
+        cmocka_unit_test(test_initial_state_and_noise),
+        cmocka_unit_test(test_bad_params),
+        cmocka_unit_test(test_determinism),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
