@@ -36,11 +36,12 @@ static int teardown(void **state)
     return system(cmd) == 0 ? 0 : -1;
 }
 
-static net *build(double rho_m, double f0, motor_model motor)
+static net *build_span(int W, double rho_m, double f0, motor_model motor, motor_span span)
 {
     net_params p;
     net_params_default(&p);
-    p.W = 16;
+    p.W = W;
+    p.span = span;
     p.Q = 0.25;
     p.kappa = 1e-3;
     p.rho_m = rho_m;
@@ -53,6 +54,11 @@ static net *build(double rho_m, double f0, motor_model motor)
         print_error("net_build: %s\n", err);
     assert_non_null(n);
     return n;
+}
+
+static net *build(double rho_m, double f0, motor_model motor)
+{
+    return build_span(16, rho_m, f0, motor, MOTOR_SPAN_SEGMENT);
 }
 
 typedef struct {
@@ -160,6 +166,32 @@ static void test_restlength(void **state)
     assert_true(n->n_motors > 0);
     two_states(n, "restlength");
     net_free(n);
+}
+
+/* Strand motors (W = 24, so that every strand is shorter than half the box and its motor
+ * bond is LAMMPS's closest image): a dipole strand is one table bond between its two
+ * crosslinks, a restlength strand's bonds are type 2; seeded, perturbed and strongly sheared
+ * (tilt reduced). */
+static void test_strands(void **state)
+{
+    (void)state;
+    for (int model = 0; model < 2; model++) {
+        motor_model mm = model ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
+        net *n = build_span(24, 0.1, 0.02, mm, MOTOR_SPAN_STRAND);
+        int longer = 0;
+        for (int m = 0; m < n->n_motors; m++)
+            longer += n->motor_len[m] > 1;
+        print_message("%s strands: %d motors, %d longer than one segment, mean %.3f l0\n",
+                      model ? "restlength" : "dipole", n->n_motors, longer,
+                      net_motor_length_mean(n));
+        assert_true(longer >= 5);
+        two_states(n, model ? "restlength_strand" : "dipole_strand");
+        double *pos = malloc(sizeof(double) * 2 * n->n_nodes);
+        net_initial_state(n, 0.6, 1e-3, pos);
+        peer_check(n, pos, 0.6, model ? "restlength_strand_g0.6" : "dipole_strand_g0.6", PEER_TOL);
+        free(pos);
+        net_free(n);
+    }
 }
 
 /* gamma Ly > Lx/2: LAMMPS refuses the tilt, the export reduces it by Lx (the same lattice of
@@ -378,6 +410,7 @@ int main(void)
         cmocka_unit_test(test_restlength),  cmocka_unit_test(test_large_tilt),
         cmocka_unit_test(test_image_flags), cmocka_unit_test(test_folded_motor),
         cmocka_unit_test(test_errors),      cmocka_unit_test(test_realization),
+        cmocka_unit_test(test_strands),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
