@@ -238,8 +238,7 @@ static void test_q0_ramp_affine(void **state)
         worst_s = fmax(worst_s, fabs(c->sigma / s - 1));
         worst_k = fmax(worst_k, fabs(c->K / K - 1));
     }
-    print_message("Q=0 kappa=1 ramp to 0.1: max rel dev sigma %.1e, K %.1e\n", worst_s,
-                  worst_k);
+    print_message("Q=0 kappa=1 ramp to 0.1: max rel dev sigma %.1e, K %.1e\n", worst_s, worst_k);
     realize_result_free(&r);
 }
 
@@ -331,6 +330,54 @@ static void test_linear_vs_fd(void **state)
     print_message("linear response vs G_fd: worst %.2e\n", worst);
 }
 
+/* Strand motors below their folding threshold (the longest strands buckle first, near
+ * pi^2 kappa / (m l0)^2: f0 = 2e-4 at kappa = 1e-3 is below it up to m = 7): linear response
+ * against G_fd to 1e-5, nothing folded, the span reported. Segment motors: mean span exactly
+ * 1, every motor of m = 1. */
+static void test_strand_linear_vs_fd(void **state)
+{
+    (void)state;
+    const double kappas[] = {1e-3, 1e-1}, f0s[] = {2e-4, 0.01};
+    for (int m = 0; m < 2; m++)
+        for (int k = 0; k < 2; k++) {
+            realize_params p = params(16, 0.25, kappas[k], 3);
+            with_motors(&p, m ? MOTOR_RESTLENGTH : MOTOR_DIPOLE, 0.1, f0s[k]);
+            p.net.span = MOTOR_SPAN_STRAND;
+            p.ftol = 1e-12;
+            p.fd_dgamma = 1e-5;
+            realize_result r;
+            run(&p, &r);
+            assert_sane(&p, &r);
+            assert_true(r.converged);
+            double d = r.G_fd / r.G - 1;
+            print_message("strand %-10s kappa=%g f0=%g: G = %.6e, G_fd/G - 1 = %+.2e, G0 = %.3e, "
+                          "mean span %.3f, folded %.2f\n",
+                          m ? "restlength" : "dipole", kappas[k], f0s[k], r.G, d, r.G0,
+                          r.motor_length_mean, r.folded_fraction);
+            assert_true(r.G > 0);
+            assert_rel(r.G_fd, r.G, 1e-5);
+            assert_true(r.motor_length_mean > 1.2);
+            assert_rel(r.folded_fraction, 0.0, 0);
+            int total = 0;
+            for (int g = 0; g < 4; g++) {
+                total += r.motors_by_length[g];
+                assert_true(r.motors_by_length[g] == 0 || r.folded_by_length[g] == 0.0);
+            }
+            assert_int_equal(total, r.n_motors);
+            realize_result_free(&r);
+        }
+    realize_params p = params(12, 0.25, 1e-3, 5);
+    with_motors(&p, MOTOR_DIPOLE, 0.061, 0.01);
+    p.fd_dgamma = 0;
+    realize_result r;
+    run(&p, &r);
+    assert_true(r.motor_length_mean == 1.0);
+    assert_int_equal(r.motors_by_length[0], r.n_motors);
+    assert_true(r.folded_by_length[0] == r.folded_fraction);
+    assert_true(isnan(r.folded_by_length[1]) && isnan(r.folded_by_length[3]));
+    realize_result_free(&r);
+}
+
 /* ---- the two regimes ----------------------------------------------------------------------- */
 
 static double modulus(int W, double Q, double kappa, uint64_t seed)
@@ -359,8 +406,8 @@ static void test_stretching_dominated(void **state)
     (void)state;
     double g1 = modulus(24, 0.25, 1.0, 1), g10 = modulus(24, 0.25, 10.0, 1), G_aff;
     measure_affine(0.25, 0, NULL, NULL, &G_aff);
-    print_message("W=24 Q=0.25: G(1) = %.4e, G(10) = %.4e, G_aff = %.4e, G(10)/G(1) = %.3f\n",
-                  g1, g10, G_aff, g10 / g1);
+    print_message("W=24 Q=0.25: G(1) = %.4e, G(10) = %.4e, G_aff = %.4e, G(10)/G(1) = %.3f\n", g1,
+                  g10, G_aff, g10 / g1);
     assert_true(g1 < G_aff);
     assert_true(g10 < G_aff);
     assert_true(g10 >= g1);
@@ -399,8 +446,7 @@ static void test_sigma_is_dE(void **state)
         }
         double fd = (E[0] - E[1]) / (2 * h * net_area(n));
         print_message("%s gamma=%g: sigma = %.10e, dE/dgamma/A = %.10e (rel %.1e)\n",
-                      m ? "dipole f0=0.02" : "passive", gamma, r.e.sigma, fd,
-                      fd / r.e.sigma - 1);
+                      m ? "dipole f0=0.02" : "passive", gamma, r.e.sigma, fd, fd / r.e.sigma - 1);
         assert_rel(fd, r.e.sigma, 1e-6);
         free(x);
         net_free(n);
@@ -488,8 +534,8 @@ static void extreme(realize_params *p, const char *what, realize_result *r)
     assert_sane(p, r);
     print_message("%-26s W=%-3d: converged %d (%s), %d iterations, max force %.1e, G = %.4e, "
                   "G_fd = %.4e, folded %.2f, %.2f s\n",
-                  what, p->net.W, r->converged, r->stop_reason, r->iterations, r->max_force,
-                  r->G, r->G_fd, r->folded_fraction, r->wall_s);
+                  what, p->net.W, r->converged, r->stop_reason, r->iterations, r->max_force, r->G,
+                  r->G_fd, r->folded_fraction, r->wall_s);
 }
 
 static void test_extreme_kappa(void **state)
@@ -654,21 +700,14 @@ static void test_time_budget(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_q0_modulus),
-        cmocka_unit_test(test_q0_ramp_affine),
-        cmocka_unit_test(test_q0_ramp_buckles),
-        cmocka_unit_test(test_linear_vs_fd),
-        cmocka_unit_test(test_bending_dominated),
-        cmocka_unit_test(test_stretching_dominated),
-        cmocka_unit_test(test_sigma_is_dE),
-        cmocka_unit_test(test_minima_passive),
-        cmocka_unit_test(test_minima_active),
-        cmocka_unit_test(test_extreme_kappa),
-        cmocka_unit_test(test_extreme_sparse),
-        cmocka_unit_test(test_extreme_motor_force),
-        cmocka_unit_test(test_extreme_ramp),
-        cmocka_unit_test(test_extreme_size),
-        cmocka_unit_test(test_methods_agree),
+        cmocka_unit_test(test_q0_modulus),           cmocka_unit_test(test_q0_ramp_affine),
+        cmocka_unit_test(test_q0_ramp_buckles),      cmocka_unit_test(test_linear_vs_fd),
+        cmocka_unit_test(test_strand_linear_vs_fd),  cmocka_unit_test(test_bending_dominated),
+        cmocka_unit_test(test_stretching_dominated), cmocka_unit_test(test_sigma_is_dE),
+        cmocka_unit_test(test_minima_passive),       cmocka_unit_test(test_minima_active),
+        cmocka_unit_test(test_extreme_kappa),        cmocka_unit_test(test_extreme_sparse),
+        cmocka_unit_test(test_extreme_motor_force),  cmocka_unit_test(test_extreme_ramp),
+        cmocka_unit_test(test_extreme_size),         cmocka_unit_test(test_methods_agree),
         cmocka_unit_test(test_time_budget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
