@@ -40,8 +40,10 @@ int net_params_check(const net_params *p, char *err, size_t errlen);
  * response), before building it: 8 MiB + 1.1 KiB per expected node (W^2 crosslink vertices
  * plus 3 W^2 (1 - Q) (n_sub - 1) mid-nodes) + the sparse Cholesky factor's fill per lattice
  * vertex, 2.5 KiB at Q >= 0.25 rising to 15 KiB at Q = 0 (the full lattice), growing as
- * log2(W) / 6. Calibrated on the peak RSS of `motornet realize` (docs/RELIABILITY.md);
- * 10-30 % above the measurements. */
+ * log2(W) / 6, + 36 bytes per expected bond for the strand table. Calibrated on the peak RSS
+ * of `motornet realize` (docs/RELIABILITY.md); 10-30 % above the measurements. Strand motors
+ * couple crosslinks m segments apart, but add no measurable Cholesky fill (W = 32,
+ * rho_M = 0.3: 11.0 MB strand, 11.2 MB segment). */
 double net_memory_estimate(const net_params *p);
 
 /* A network. Positions are interleaved (x0, y0, x1, y1, ...) in `pos0`, the built

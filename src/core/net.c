@@ -51,7 +51,10 @@ double net_memory_estimate(const net_params *p)
     double nodes = w2 + 3.0 * w2 * (1.0 - q) * (p->n_sub > 1 ? p->n_sub - 1 : 0);
     double fill = 2.5 * KiB + 12.5 * KiB * fmax(0.0, 1.0 - q / 0.25);
     double grow = p->W > 8 ? log2((double)p->W) / 6.0 : 0.5;
-    return 8.0 * KiB * KiB + 1.1 * KiB * nodes + fill * w2 * grow;
+    /* The strand table (net_strands_find: seven ints per bond, room for as many strands as
+     * bonds, plus its scratch), for either span: motors are drawn from it. */
+    double strands = 36.0 * 3.0 * w2 * (1.0 - q) * p->n_sub;
+    return 8.0 * KiB * KiB + 1.1 * KiB * nodes + fill * w2 * grow + strands;
 }
 
 int net_params_check(const net_params *p, char *err, size_t errlen)
