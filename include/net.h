@@ -164,8 +164,4 @@ void net_folded_by_length(const net *n, const double *pos, double gamma, double 
 /* Mean motor_len of the motors in l0 (NAN without motors; exactly 1 for the segment span). */
 double net_motor_length_mean(const net *n);
 
-/* "segment" / "strand", and back (-1 for an unknown name). */
-const char *net_span_name(motor_span span);
-int net_span_parse(const char *name, motor_span *span);
-
 #endif

@@ -3,8 +3,11 @@
 #ifndef MOTORNET_REALIZE_H
 #define MOTORNET_REALIZE_H
 
+#include <math.h>
+
 #include "energy.h"
 #include "net.h"
+#include "relax.h"
 
 enum {
     MEASURE_LINEAR = 1u << 0,    /* G by linear response, G_fd, G0, G_aff */
@@ -17,10 +20,10 @@ typedef struct {
     double gamma;       /* strain of the relaxed state (realize --gamma), 0 for campaigns */
     double perturb;     /* symmetry-breaking amplitude (1e-3 l0) */
     int relax;          /* 0: evaluate the perturbed affine state only (--no-relax) */
-    char method[16];    /* relaxer name ("cg") */
+    char method[16];    /* relaxer name (relax.h: "newton", "cg", ...) */
     double ftol;        /* max force tolerance (mu) */
     int max_iter;       /* per relaxation */
-    double max_seconds; /* per realization, <= 0: none */
+    double max_seconds; /* per realization, 0: none */
     unsigned measure;   /* MEASURE_* flags */
     double ramp_min, ramp_max;
     int ramp_steps, ramp_log;
@@ -30,10 +33,33 @@ typedef struct {
 
 void realize_params_default(realize_params *p);
 
+/* The limits every caller shares (job files, realize, draw). */
+#define REALIZE_MAX_PERTURB 0.1  /* l0: a symmetry breaking, not a disorder */
+#define REALIZE_RAMP_MIN_STEPS 2 /* a ramp has a start and an end */
+#define REALIZE_RAMP_MAX_STEPS 100000
+
+/* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
+ * ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB, a finite
+ * gamma, fd_dgamma >= 0 and, with MEASURE_RAMP, REALIZE_RAMP_MIN_STEPS <= steps <=
+ * REALIZE_RAMP_MAX_STEPS, 0 <= min < max (min > 0 with log spacing) and sigma_c_factor > 1.
+ * Returns 0, or -1 with one line naming the parameter in err. */
+int realize_params_check(const realize_params *p, char *err, size_t errlen);
+
 /* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (newton,
  * ftol 1e-8, no G_fd) or "accurate" (newton, ftol 1e-10, G_fd at dgamma 1e-4), both with the
  * method's own iteration cap. Returns 0, or -1 for an unknown name. */
 int realize_params_preset(realize_params *p, const char *name);
+
+/* The bending share of the elastic energy, e_bend / (e_stretch + e_bend); NAN when there is
+ * no elastic energy. The one definition, for the results and the curves alike: not over
+ * e_total, which holds the motors' potential (negative where they do work), so that with
+ * motors e_bend / e_total is no fraction at all (it can exceed 1 or change sign). Without
+ * motors the two agree to the bit (e_total = e_stretch + e_bend + 0). */
+static inline double realize_bend_fraction(const energy_parts *e)
+{
+    double elastic = e->stretch + e->bend;
+    return elastic > 0 ? e->bend / elastic : NAN;
+}
 
 typedef struct {
     double gamma, sigma, K, energy, bend_fraction;
@@ -53,7 +79,9 @@ typedef struct {
     /* relaxation (summed over every relaxation of the realization) */
     int iterations, evaluations, converged;
     double max_force, wall_s;
-    char stop_reason[24]; /* a relax_status_name, or "saddle" (no minimum found) */
+    int stop;             /* why it stopped: a relax_status (RELAX_CONVERGED, or the first
+                             failure) or REALIZE_SADDLE, REALIZE_NOT_RELAXED */
+    char stop_reason[24]; /* realize_stop_name(stop) */
     int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
@@ -65,6 +93,15 @@ typedef struct {
     int n_na;
     double *na_field;
 } realize_result;
+
+/* The stop reasons of a realization beyond relax_status's (relax.h). */
+enum {
+    REALIZE_SADDLE = 64, /* every relaxation ended on a saddle: no minimum found */
+    REALIZE_NOT_RELAXED  /* --no-relax: the perturbed affine state as it is */
+};
+
+/* The stable name of a stop reason: relax_status_name, "saddle" or "not_relaxed". */
+const char *realize_stop_name(int stop);
 
 /* Runs the realization. 0 on success (also when a relaxation did not converge: see
  * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation

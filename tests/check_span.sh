@@ -37,6 +37,7 @@ def cmp(a, b, path):
             cmp(x, y, path + str(k) + ".")
     elif a != b or type(a) != type(b):
         bad.append("%s %r != %r" % (path, a, b))
+cmp(old, new, "")
 if new.get("motor_span") != "segment" or new.get("motor_length_mean") not in (1, None):
     bad.append("motor_span %r motor_length_mean %r" % (new.get("motor_span"), new.get("motor_length_mean")))
 if bad:

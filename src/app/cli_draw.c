@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "names.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -215,7 +216,7 @@ static void svg_caption(FILE *out, const frame *f, const drawing *dw, double ref
             "<text x=\"%.0f\" y=\"%.0f\">%d crosslinks (black), %d motors (red, their strands "
             "pink; mean span %.2f l0, folded fraction %.2f); box %.4g x %.4g l0, periodic</text>\n",
             f->m, f->h + 12, np->W, np->Q, np->kappa, np->rho_m, np->f0,
-            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", net_span_name(np->span), np->n_sub,
+            np->motor == MOTOR_DIPOLE ? "dipole" : "restlength", span_name(np->span), np->n_sub,
             (unsigned long long)np->seed, dw->p->gamma, f->m, f->h + 28, n->n_crosslinks,
             n->n_motors, n->n_motors ? net_motor_length_mean(n) : 0.0, dw->r->folded_fraction,
             f->Lx, f->Ly);
@@ -305,8 +306,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
             "motor=%s motor_span=%s n_sub=%d seed=%llu folded_fraction=%.6g\n",
             f.Lx, f.g * f.Ly, f.Ly, with_field ? ":nonaffine:R:3" : "", f.g, np->W, np->Q,
             np->kappa, np->rho_m, np->f0, np->motor == MOTOR_DIPOLE ? "dipole" : "restlength",
-            net_span_name(np->span), np->n_sub, (unsigned long long)np->seed,
-            dw->r->folded_fraction);
+            span_name(np->span), np->n_sub, (unsigned long long)np->seed, dw->r->folded_fraction);
     for (int i = 0; i < n->n_nodes; i++) {
         double x, y;
         box_wrap(&f, pos[2 * i], pos[2 * i + 1], &x, &y);
@@ -369,13 +369,16 @@ int cmd_draw(int argc, char **argv)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)"},
+        {"--field", OPT_FLAG, &field, "draw the non-affine displacement field (Fig. 7)", NULL,
+         NULL},
         {"--arrow-scale", OPT_DOUBLE, &arrow_scale,
-         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)"},
-        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)"},
-        {"--no-png", OPT_FLAG, &no_png, "do not convert the SVG to PNG"},
-        {"--xyz", OPT_TEXT, &xyz_path, "also write an extended-XYZ file (OVITO)"},
-        {"--help", OPT_FLAG, &help, "this text"},
+         "arrow length per unit non-affine displacement per strain (0: longest = 2 l0)", NULL,
+         NULL},
+        {"--out", OPT_TEXT, &out_path, "the SVG file (PNG beside it if rsvg-convert exists)", NULL,
+         NULL},
+        {"--no-png", OPT_FLAG, &no_png, "do not convert the SVG to PNG", NULL, NULL},
+        {"--xyz", OPT_TEXT, &xyz_path, "also write an extended-XYZ file (OVITO)", NULL, NULL},
+        {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
         opts[n_opts++] = own[k];

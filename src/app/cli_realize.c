@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "export.h"
 #include "mem_limit.h"
+#include "names.h"
 #include "realize.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -30,8 +31,8 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "kappa", np->kappa, 1);
     json_num(f, "rho_m", np->rho_m, 1);
     json_num(f, "f0", np->f0, 1);
-    fprintf(f, "\"motor\": \"%s\", ", np->motor == MOTOR_DIPOLE ? "dipole" : "restlength");
-    fprintf(f, "\"motor_span\": \"%s\", ", net_span_name(np->span));
+    fprintf(f, "\"motor\": \"%s\", ", motor_name(np->motor));
+    fprintf(f, "\"motor_span\": \"%s\", ", span_name(np->span));
     json_num(f, "motor_eps", np->motor_eps, 1);
     fprintf(f, "\"n_sub\": %d, \"seed\": %llu, ", np->n_sub, (unsigned long long)np->seed);
     json_num(f, "gamma", p->gamma, 1);
@@ -104,12 +105,13 @@ int cmd_realize(int argc, char **argv)
     opt opts[REALIZE_OPTS_MAX];
     int n_opts = realize_opts_table(&o, opts);
     const opt own[] = {
-        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)"},
-        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON"},
-        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)"},
+        {"--export-lammps", OPT_TEXT, &export_path, "write FILE, FILE.in (and FILE.table)", NULL,
+         NULL},
+        {"--field", OPT_FLAG, &field, "include the non-affine field in the JSON", NULL, NULL},
+        {"--json", OPT_FLAG, &json, "JSON on stdout (the only output format)", NULL, NULL},
         {"--max-memory", OPT_DOUBLE, &max_memory_gb,
-         "refuse a network estimated above GB (0: half of the machine's memory)"},
-        {"--help", OPT_FLAG, &help, "this text"},
+         "refuse a network estimated above GB (0: half of the machine's memory)", NULL, NULL},
+        {"--help", OPT_FLAG, &help, "this text", NULL, NULL},
     };
     for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
         opts[n_opts++] = own[k];

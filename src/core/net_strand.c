@@ -164,19 +164,3 @@ double net_motor_length_mean(const net *n)
         sum += n->motor_len[m];
     return (double)sum / n->n_motors;
 }
-
-const char *net_span_name(motor_span span)
-{
-    return span == MOTOR_SPAN_STRAND ? "strand" : "segment";
-}
-
-int net_span_parse(const char *name, motor_span *span)
-{
-    if (!strcmp(name, "segment"))
-        *span = MOTOR_SPAN_SEGMENT;
-    else if (!strcmp(name, "strand"))
-        *span = MOTOR_SPAN_STRAND;
-    else
-        return -1;
-    return 0;
-}

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "measure.h"
 #include "objective.h"
 #include "relax.h"
@@ -44,13 +45,6 @@ int realize_params_preset(realize_params *p, const char *name)
     return 0;
 }
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* State of one realize_run: its settings, clock and accumulated relaxation report. */
 typedef struct {
     const realize_params *p;
@@ -70,7 +64,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     int is_newton = !strcmp(p->method, "newton");
     relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000), 0};
     if (p->max_seconds > 0) {
-        s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
+        s.max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
         if (s.max_seconds <= 0) {
             rs->out_of_time = 1;
             return RELAX_TIMEOUT;
@@ -87,12 +81,25 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     return st;
 }
 
-static void record_failure(run_state *rs, const char *reason)
+const char *realize_stop_name(int stop)
+{
+    return stop == REALIZE_SADDLE        ? "saddle"
+           : stop == REALIZE_NOT_RELAXED ? "not_relaxed"
+                                         : relax_status_name((relax_status)stop);
+}
+
+static void set_stop(realize_result *r, int stop)
+{
+    r->stop = stop;
+    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", realize_stop_name(stop));
+}
+
+static void record_failure(run_state *rs, int stop)
 {
     if (rs->first_failure_recorded)
         return;
     rs->r->converged = 0;
-    snprintf(rs->r->stop_reason, sizeof rs->r->stop_reason, "%s", reason);
+    set_stop(rs->r, stop);
     rs->first_failure_recorded = 1;
 }
 
@@ -122,11 +129,11 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
         if (m == 1)
             return;
         if (m < 0) {
-            record_failure(rs, "no_memory");
+            record_failure(rs, RELAX_NO_MEMORY);
             return;
         }
         if (k == MAX_ESCAPES || !(p->perturb > 0)) {
-            record_failure(rs, "saddle");
+            record_failure(rs, REALIZE_SADDLE);
             return;
         }
         rs->r->saddle_escapes++;
@@ -134,7 +141,7 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
             pos[i] += p->perturb * n->noise[i];
         st = relax_once(rs, n, pos, gamma);
     }
-    record_failure(rs, relax_status_name(st));
+    record_failure(rs, st);
 }
 
 static void shear_affinely(const net *n, double *pos, double dgamma)
@@ -191,7 +198,7 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         c->gamma = g;
         c->sigma = e.sigma;
         c->energy = e.total;
-        c->bend_fraction = e.total > 0 ? e.bend / e.total : 0;
+        c->bend_fraction = realize_bend_fraction(&e);
         if (linear_modulus(n, pos, g, &c->K, NULL, err, errlen) != 0) {
             free(sig);
             free(K);
@@ -212,22 +219,10 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     memset(r, 0, sizeof *r);
     r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
     r->converged = 1;
-    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", p->relax ? "converged" : "not_relaxed");
-    if (p->relax && !relax_method_find(p->method)) {
-        snprintf(err, errlen, "method must be one of %s (got '%s')", relax_method_names(),
-                 p->method);
+    set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
+    if (realize_params_check(p, err, errlen) != 0)
         return -1;
-    }
-    if (!(p->ftol > 0) || !isfinite(p->perturb) || p->perturb < 0) {
-        snprintf(err, errlen, "%s", !(p->ftol > 0) ? "ftol must be > 0" : "perturb must be >= 0");
-        return -1;
-    }
-    if ((p->measure & MEASURE_RAMP) && (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) ||
-                                        !(p->ramp_min > 0 || !p->ramp_log))) {
-        snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
-        return -1;
-    }
-    run_state rs = {p, r, now_seconds(), 0, 0};
+    run_state rs = {p, r, clock_now_s(), 0, 0};
     net *n = net_build(&p->net, err, errlen);
     if (!n)
         return -1;
@@ -312,7 +307,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     pos = NULL;
     rc = 0;
 done:
-    r->wall_s = now_seconds() - rs.t0;
+    r->wall_s = clock_now_s() - rs.t0;
     net_free(passive);
     net_free(n);
     free(pos);
