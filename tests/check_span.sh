@@ -1,7 +1,7 @@
 #!/bin/sh
 # check_span.sh - the motor span axis at the CLI: `--motor-span segment` (and the default)
 # reproduce, key by key and to the last bit, the JSON that motornet printed before the span
-# existed (tests/golden/span_segment/N.json, written by commit e5e4788 from the arguments on
+# existed (tests/golden/span_segment/N.json, written by commit 667e59e (main + structure, before the span) from the arguments on
 # line N of args.txt: both motor models, n_sub 2..4, ramps, sheared states); bad spans fail.
 check_name=span
 . tests/lib.sh
