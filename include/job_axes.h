@@ -1,4 +1,5 @@
-/* job_axes.h - the seven grid axes of a job file (W, Q, kappa, rho_M, f0, motor, n_sub):
+/* job_axes.h - the eight grid axes of a job file (W, Q, kappa, rho_M, f0, motor, n_sub,
+ * motor_span):
  * read and checked from the document, defaulted when absent, grouped by zip, and the
  * dimensions of their product. Used by the job grammar (job.c). */
 #ifndef MOTORNET_JOB_AXES_H
@@ -7,11 +8,11 @@
 #include "job.h"
 #include "yaml_check.h"
 
-enum { AX_W, AX_Q, AX_KAPPA, AX_RHO, AX_F0, AX_MOTOR, AX_NSUB, N_AX };
+enum { AX_W, AX_Q, AX_KAPPA, AX_RHO, AX_F0, AX_MOTOR, AX_NSUB, AX_SPAN, N_AX };
 
 typedef struct {
     int n, cap;
-    double *v;        /* the values in order (a motor as its motor_model) */
+    double *v;        /* the values in order (a motor as its motor_model, a span as motor_span) */
     yaml_node_t **at; /* the node each value came from (a range's node for generated values) */
     yaml_node_t *node, *keynode; /* NULL when the axis is defaulted */
     int group;                   /* zip group, -1 if none */

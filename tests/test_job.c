@@ -112,8 +112,9 @@ static void test_zip(void **state)
 static void test_settings(void **state)
 {
     (void)state;
-    job *j = load("measure: [sigma_c, nonaffine]\nramp: {min: 0.01, max: 2, steps: 30, spacing: lin}\n"
-                  "preset: fast\nrelax: {ftol: 1e-9, max_iter: 500}\nperturb: 0.002\n");
+    job *j =
+        load("measure: [sigma_c, nonaffine]\nramp: {min: 0.01, max: 2, steps: 30, spacing: lin}\n"
+             "preset: fast\nrelax: {ftol: 1e-9, max_iter: 500}\nperturb: 0.002\n");
     const realize_params *p = &j->points[0].p;
     assert_int_equal(p->measure, MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE);
     assert_true(p->ramp_min == 0.01 && p->ramp_max == 2 && p->ramp_steps == 30 && !p->ramp_log);
@@ -159,6 +160,39 @@ static void test_canonical_hash_stable(void **state)
     job_free(r3);
     job_free(a);
     job_free(b);
+}
+
+/* The motor span axis: a list varies it like motor; a point without it (the default segment)
+ * keeps the hash it had before the span existed (pinned: written by commit 667e59e into a
+ * store), a strand point hashes differently and names its span. */
+static void test_motor_span_axis(void **state)
+{
+    (void)state;
+    job *a = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n");
+    job *b = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
+                  "motor_span: [segment, strand]\n");
+    assert_int_equal(a->n_points, 2);
+    assert_int_equal(b->n_points, 4);
+    assert_string_equal(a->points[0].hash, "8eecc8f5cae4c9bf");
+    assert_string_equal(a->points[1].hash, "7a8fd90c2dc27d0c");
+    for (int i = 0; i < 4; i++) {
+        const job_point *pt = &b->points[i];
+        assert_int_equal(pt->p.net.motor, i / 2 ? MOTOR_RESTLENGTH : MOTOR_DIPOLE);
+        assert_int_equal(pt->p.net.span, i % 2 ? MOTOR_SPAN_STRAND : MOTOR_SPAN_SEGMENT);
+        if (i % 2 == 0) {
+            assert_string_equal(pt->hash, a->points[i / 2].hash);
+            assert_null(strstr(pt->canon, "motor_span"));
+        } else {
+            assert_string_not_equal(pt->hash, a->points[i / 2].hash);
+            assert_non_null(strstr(pt->canon, "motor_span=strand;"));
+        }
+    }
+    assert_int_equal(a->points[0].p.net.span, MOTOR_SPAN_SEGMENT);
+    job *c = load("motor_span: strand\n");
+    assert_int_equal(c->points[0].p.net.span, MOTOR_SPAN_STRAND);
+    job_free(a);
+    job_free(b);
+    job_free(c);
 }
 
 static void test_hash_functions_pinned(void **state)
@@ -274,7 +308,8 @@ static void test_shipped_jobs_load(void **state)
     job *j = NULL;
     char err[512];
     assert_int_equal(job_load("tests/bad_jobs/no_such_file.yaml", 0, &j, err, sizeof err), -1);
-    assert_string_equal(err, "tests/bad_jobs/no_such_file.yaml: cannot open: No such file or directory");
+    assert_string_equal(err,
+                        "tests/bad_jobs/no_such_file.yaml: cannot open: No such file or directory");
 }
 
 int main(void)
@@ -287,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_canonical_hash_stable),
         cmocka_unit_test(test_hash_functions_pinned),
+        cmocka_unit_test(test_motor_span_axis),
         cmocka_unit_test(test_seeds_common_random_numbers),
         cmocka_unit_test(test_force),
         cmocka_unit_test(test_bad_jobs),

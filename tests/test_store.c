@@ -109,13 +109,15 @@ static void test_fresh(void **state)
     assert_int_equal(q1(s, "PRAGMA foreign_keys"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM sqlite_schema WHERE name IN ('campaigns', "
                            "'points', 'realizations', 'results', 'curves', 'point_summary', "
-                           "'curve_summary')"), 7);
+                           "'curve_summary')"),
+                     7);
     /* the columns users' scripts rely on */
     assert_int_equal(q1(s, "SELECT count(*) FROM (SELECT id, hash, W, Q, kappa, rho_m, f0, motor "
                            "FROM points UNION ALL SELECT id, point_id, seed, status, 0, 0, 0, 0 "
                            "FROM realizations UNION ALL SELECT realization_id, G, G0, Gamma, "
                            "sigma_c, folded_fraction, 0, 0 FROM results UNION ALL SELECT "
-                           "realization_id, gamma, sigma, K, 0, 0, 0, 0 FROM curves)"), 0);
+                           "realization_id, gamma, sigma, K, 0, 0, 0, 0 FROM curves)"),
+                     0);
     store_close(s);
     /* read-only open of the same file works */
     char err[512];
@@ -135,8 +137,11 @@ static void test_migrate_older(void **state)
     snprintf(pr, sizeof pr, "PRAGMA application_id = %d; PRAGMA user_version = 1;",
              STORE_APPLICATION_ID);
     assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
-    assert_int_equal(sqlite3_exec(db, "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, "
-                                      "'v', 'now')", NULL, NULL, NULL), SQLITE_OK);
+    assert_int_equal(sqlite3_exec(db,
+                                  "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, "
+                                  "'v', 'now')",
+                                  NULL, NULL, NULL),
+                     SQLITE_OK);
     sqlite3_close(db);
     store *s = open_rw(p);
     assert_int_equal(store_version(s), store_n_migrations);
@@ -144,6 +149,56 @@ static void test_migrate_older(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM campaigns WHERE name = 'old'"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM sqlite_schema WHERE name = 'curve_summary'"), 1);
     store_close(s);
+}
+
+/* A version-2 store (before the motor span) with a point, a done realization and its result
+ * opens as version 3: the point is a 'segment' point with its hash, the result keeps its
+ * values and has NULL span columns, point_summary shows the span. */
+static void test_migrate_span(void **state)
+{
+    (void)state;
+    char p[300];
+    path_of(p, sizeof p, "v2.db");
+    sqlite3 *db;
+    assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(sqlite3_exec(db, store_migrations[i].sql, NULL, NULL, NULL), SQLITE_OK);
+    char pr[128];
+    snprintf(pr, sizeof pr, "PRAGMA application_id = %d; PRAGMA user_version = 2;",
+             STORE_APPLICATION_ID);
+    assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
+    assert_int_equal(
+        sqlite3_exec(db,
+                     "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, 'v', 'now');"
+                     "INSERT INTO points (id, campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
+                     "motor, n_sub, settings, canonical) VALUES (1, 1, '8eecc8f5cae4c9bf', 16, "
+                     "0.25, 0.001, 0.061, 0.01, 0.00061, 'dipole', 2, '{}', 'c');"
+                     "INSERT INTO realizations (id, point_id, idx, seed, status) VALUES (1, 1, "
+                     "0, 7, 'done');"
+                     "INSERT INTO results (realization_id, G, G0, converged, folded_fraction) "
+                     "VALUES (1, 0.5, 0.25, 1, 0.125);",
+                     NULL, NULL, NULL),
+        SQLITE_OK);
+    sqlite3_close(db);
+    store *s = open_rw(p);
+    assert_int_equal(store_version(s), store_n_migrations);
+    assert_true(store_n_migrations >= 3);
+    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "
+                           "'8eecc8f5cae4c9bf'"),
+                     1);
+    assert_int_equal(q1(s, "SELECT count(*) FROM results WHERE G = 0.5 AND folded_fraction = "
+                           "0.125 AND motor_length_mean IS NULL AND folded_m1 IS NULL AND "
+                           "folded_m4 IS NULL"),
+                     1);
+    assert_int_equal(q1(s, "SELECT count(*) FROM point_summary WHERE motor_span = 'segment' AND "
+                           "n = 1 AND G_G0 = 2"),
+                     1);
+    store_close(s);
+    /* the column refuses an unknown span */
+    assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
+    assert_int_equal(sqlite3_exec(db, "UPDATE points SET motor_span = 'rope'", NULL, NULL, NULL),
+                     SQLITE_CONSTRAINT);
+    sqlite3_close(db);
 }
 
 /* Opening must fail with STORE_REFUSED and leave the file as it was. */
@@ -176,23 +231,27 @@ static void test_refuse(void **state)
     /* newer schema */
     path_of(p, sizeof p, "newer.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
-    snprintf(pr, sizeof pr, "CREATE TABLE campaigns (id INTEGER); PRAGMA application_id = %d; "
-                            "PRAGMA user_version = 99;", STORE_APPLICATION_ID);
+    snprintf(pr, sizeof pr,
+             "CREATE TABLE campaigns (id INTEGER); PRAGMA application_id = %d; "
+             "PRAGMA user_version = 99;",
+             STORE_APPLICATION_ID);
     assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "schema version 99 is newer than this motornet's");
     /* another application's database: tables without our application_id */
     path_of(p, sizeof p, "foreign.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
-    assert_int_equal(sqlite3_exec(db, "CREATE TABLE t (x); INSERT INTO t VALUES (1);", NULL,
-                                  NULL, NULL), SQLITE_OK);
+    assert_int_equal(
+        sqlite3_exec(db, "CREATE TABLE t (x); INSERT INTO t VALUES (1);", NULL, NULL, NULL),
+        SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "not a motornet store");
     /* another application's id, even without tables */
     path_of(p, sizeof p, "foreign_id.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
     assert_int_equal(sqlite3_exec(db, "PRAGMA application_id = 1234; PRAGMA user_version = 1;",
-                                  NULL, NULL, NULL), SQLITE_OK);
+                                  NULL, NULL, NULL),
+                     SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "application_id 0x000004d2");
     /* not SQLite at all */
@@ -253,8 +312,10 @@ static void test_resubmit(void **state)
     j = load("name: c\nkappa: 1e-3\nseed: 6\n");
     assert_int_equal(store_add_campaign(s, j, "test", &a, NULL, err, sizeof err), STORE_CONFLICT);
     char want[600];
-    snprintf(want, sizeof want, "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c' "
-             "already in %s: give this job another name", p);
+    snprintf(want, sizeof want,
+             "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c' "
+             "already in %s: give this job another name",
+             p);
     assert_string_equal(err, want);
     assert_non_null(strstr(err, "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c'"));
     assert_int_equal(q1(s, "SELECT count(*) FROM points"), 6);
@@ -359,7 +420,8 @@ static void test_claim_retry_reclaim(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM results"), 11);
     assert_int_equal(q1(s, "SELECT count(*) FROM realizations r LEFT JOIN results s ON "
                            "s.realization_id = r.id WHERE (r.status = 'done') != "
-                           "(s.realization_id IS NOT NULL)"), 0);
+                           "(s.realization_id IS NOT NULL)"),
+                     0);
     realize_result_free(&r);
     job_free(j);
     store_close(s);
@@ -470,6 +532,7 @@ int main(void)
         cmocka_unit_test(test_schema_files_match),
         cmocka_unit_test(test_fresh),
         cmocka_unit_test(test_migrate_older),
+        cmocka_unit_test(test_migrate_span),
         cmocka_unit_test(test_refuse),
         cmocka_unit_test(test_resubmit),
         cmocka_unit_test(test_claim_retry_reclaim),

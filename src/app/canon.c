@@ -94,6 +94,10 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
     KV_D("f0", p->net.f0);
     KV_S("motor", job_motor_name(p->net.motor));
     KV_I("n_sub", p->net.n_sub);
+    /* The span joins the canonical text only when it is not the span every point had before
+     * it existed, so existing stores' point hashes stay what they were. */
+    if (p->net.span != MOTOR_SPAN_SEGMENT)
+        KV_S("motor_span", span_name(p->net.span));
     KV_D("motor_eps", p->net.motor_eps);
     KV_D("perturb", p->perturb);
     KV_S("method", p->method);

@@ -18,8 +18,9 @@
 /* ---------------------------------------------------------------- settings */
 
 static const char *const top_names[] = {
-    "W",    "Q",    "kappa",   "rho_M", "f0",    "motor",  "n_sub",   "zip",        "realizations",
-    "seed", "name", "measure", "ramp",  "relax", "preset", "perturb", "max_memory", NULL};
+    "W",     "Q",      "kappa",        "rho_M",      "f0",   "motor",   "motor_span",
+    "n_sub", "zip",    "realizations", "seed",       "name", "measure", "ramp",
+    "relax", "preset", "perturb",      "max_memory", NULL};
 
 static int parse_measure(yaml_ctx *c, yaml_node_t *n, unsigned *out)
 {
@@ -268,6 +269,7 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         pt->p.net.f0 = ax[AX_F0].v[val[AX_F0]];
         pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
         pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
+        pt->p.net.span = ax[AX_SPAN].v[val[AX_SPAN]] ? MOTOR_SPAN_STRAND : MOTOR_SPAN_SEGMENT;
         char perr[200];
         if (realize_params_check(&pt->p, perr, sizeof perr))
             return YC_FAIL(c, root, "%s", perr);

@@ -9,13 +9,14 @@
 #include "job_axes.h"
 #include "names.h"
 
-enum { K_INT, K_REAL, K_MOTOR };
+enum { K_INT, K_REAL, K_MOTOR, K_SPAN };
 static const struct {
     const char *key;
     int kind;
 } axis_def[N_AX] = {{"W", K_INT},   {"Q", K_REAL},      {"kappa", K_REAL}, {"rho_M", K_REAL},
-                    {"f0", K_REAL}, {"motor", K_MOTOR}, {"n_sub", K_INT}};
-static const char *const axis_names[] = {"W", "Q", "kappa", "rho_M", "f0", "motor", "n_sub", NULL};
+                    {"f0", K_REAL}, {"motor", K_MOTOR}, {"n_sub", K_INT},  {"motor_span", K_SPAN}};
+static const char *const axis_names[] = {"W",     "Q",     "kappa",      "rho_M", "f0",
+                                         "motor", "n_sub", "motor_span", NULL};
 
 static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
 {
@@ -77,9 +78,9 @@ static int axis_push(axis *ax, double v, yaml_node_t *at)
 /* One written value of axis a (a scalar node). */
 static int axis_scalar(yaml_ctx *c, int a, yaml_node_t *n, double *v)
 {
-    if (axis_def[a].kind == K_MOTOR) {
-        int i;
-        if (yc_get_choice(c, n, "motor", motor_names, &i))
+    if (axis_def[a].kind == K_MOTOR || axis_def[a].kind == K_SPAN) {
+        int i, motor = axis_def[a].kind == K_MOTOR;
+        if (yc_get_choice(c, n, axis_def[a].key, motor ? motor_names : span_names, &i))
             return -1;
         *v = i;
         return 0;
@@ -115,6 +116,9 @@ static int axis_range(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
     if (axis_def[a].kind == K_MOTOR)
         return YC_FAIL(c, map,
                        "motor: expected dipole, restlength or a list of them, got a mapping");
+    if (axis_def[a].kind == K_SPAN)
+        return YC_FAIL(c, map,
+                       "motor_span: expected segment, strand or a list of them, got a mapping");
     if (yc_check_keys(c, map, "range key", range_names))
         return -1;
     int npairs = (int)(map->data.mapping.pairs.top - map->data.mapping.pairs.start);
@@ -324,7 +328,7 @@ int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, ax
                 return -1;
         }
     double def[N_AX] = {base->net.W,  base->net.Q,     base->net.kappa, base->net.rho_m,
-                        base->net.f0, base->net.motor, base->net.n_sub};
+                        base->net.f0, base->net.motor, base->net.n_sub, base->net.span};
     for (int a = 0; a < N_AX; a++)
         if (!ax[a].node && axis_push(&ax[a], def[a], NULL))
             return yc_fail_at(c, 1, 1, "out of memory");

@@ -96,8 +96,9 @@ static const struct {
            "shard.campaigns sc ON sc.id = ss.campaign_id JOIN main.campaigns mc ON mc.name = "
            "sc.name WHERE true ON CONFLICT (campaign_id, yaml_hash) DO NOTHING"},
     {"points", "INSERT INTO main.points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
-               "motor, n_sub, settings, canonical) SELECT mc.id, sp.hash, sp.W, sp.Q, sp.kappa, "
-               "sp.rho_m, sp.f0, sp.sigma_m, sp.motor, sp.n_sub, sp.settings, sp.canonical FROM "
+               "motor, n_sub, settings, canonical, motor_span) SELECT mc.id, sp.hash, sp.W, sp.Q, "
+               "sp.kappa, sp.rho_m, sp.f0, sp.sigma_m, sp.motor, sp.n_sub, sp.settings, "
+               "sp.canonical, sp.motor_span FROM "
                "shard.points sp JOIN shard.campaigns sc ON sc.id = sp.campaign_id JOIN "
                "main.campaigns mc ON mc.name = sc.name WHERE true ON CONFLICT (campaign_id, hash) "
                "DO NOTHING"},
@@ -132,10 +133,12 @@ static const struct {
     {"results",
      "INSERT INTO main.results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, energy, "
      "e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, converged, folded_fraction, "
-     "n_crosslinks, n_motors, n_filaments, maxwell, evaluations) SELECT m.mid, s.G, s.G_fd, "
+     "n_crosslinks, n_motors, n_filaments, maxwell, evaluations, motor_length_mean, "
+     "folded_m1, folded_m2, folded_m3, folded_m4) SELECT m.mid, s.G, s.G_fd, "
      "s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.e_stretch, s.e_bend, s.e_motor, "
      "s.bend_fraction, s.sigma0, s.max_force, s.converged, s.folded_fraction, s.n_crosslinks, "
-     "s.n_motors, s.n_filaments, s.maxwell, s.evaluations FROM temp.merge_map m JOIN "
+     "s.n_motors, s.n_filaments, s.maxwell, s.evaluations, s.motor_length_mean, s.folded_m1, "
+     "s.folded_m2, s.folded_m3, s.folded_m4 FROM temp.merge_map m JOIN "
      "shard.results s ON s.realization_id = m.sid WHERE m.srank = 3 AND m.mrank < 3 ORDER BY "
      "m.mid ON CONFLICT (realization_id) DO NOTHING"},
     {"curves", "INSERT INTO main.curves (realization_id, step, gamma, sigma, K, energy, "

@@ -175,8 +175,9 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
              "INSERT INTO results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, "
              "energy, e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, "
              "converged, folded_fraction, n_crosslinks, n_motors, n_filaments, maxwell, "
-             "evaluations) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-             "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)",
+             "evaluations, motor_length_mean, folded_m1, folded_m2, folded_m3, folded_m4) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
+             "?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26)",
              err, errlen)) ||
         (rc = store_prep(s, &s->ins_curve,
                          "INSERT INTO curves (realization_id, step, gamma, sigma, K, energy, "
@@ -216,6 +217,9 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     sqlite3_bind_int(st, 19, r->n_filaments);
     sqlite3_bind_int(st, 20, r->maxwell);
     sqlite3_bind_int(st, 21, r->evaluations);
+    store_bind_real(st, 22, r->motor_length_mean); /* NAN (NULL) without motors */
+    for (int g = 0; g < 4; g++)
+        store_bind_real(st, 23 + g, r->folded_by_length[g]);
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     for (int i = 0; i < r->n_curve; i++) {

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "names.h"
 #include "store_impl.h"
 
 /* A failed step returns the SQLite code (never 0) for store_sql_fail. */
@@ -85,6 +86,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
     sqlite3_bind_int(ins_p, 10, np->n_sub);
     store_bind_text(ins_p, 11, pt->settings);
     store_bind_text(ins_p, 12, pt->canon);
+    store_bind_text(ins_p, 13, span_name(np->span));
     if ((rc = step_done(ins_p)))
         return rc;
     if (sqlite3_changes(s->db) == 1) {
@@ -117,8 +119,9 @@ static int add_points(store *s, const job *j, store_added *a, int64_t *point_ids
     int rc;
     if (!(rc = prepare(s, &ins_p,
                        "INSERT INTO points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
-                       "motor, n_sub, settings, canonical) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
-                       "?8, ?9, ?10, ?11, ?12) ON CONFLICT (campaign_id, hash) DO NOTHING")) &&
+                       "motor, n_sub, settings, canonical, motor_span) VALUES (?1, ?2, ?3, ?4, "
+                       "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13) ON CONFLICT (campaign_id, hash) "
+                       "DO NOTHING")) &&
         !(rc = prepare(s, &sel_p, "SELECT id FROM points WHERE campaign_id = ?1 AND hash = ?2")) &&
         !(rc = prepare(s, &ins_r,
                        "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, "

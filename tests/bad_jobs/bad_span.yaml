@@ -1,0 +1,2 @@
+W: 16
+motor_span: [segment, rope]

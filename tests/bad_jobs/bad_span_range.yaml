@@ -1,0 +1,1 @@
+motor_span: {linspace: [0, 1, 2]}
