@@ -435,6 +435,8 @@ int cmd_draw(int argc, char **argv)
         json_str(stdout, "xyz", xyz_path);
         printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ",
                n->n_nodes, n->n_bonds, n->n_crosslinks, n->n_motors);
+        json_str(stdout, "motor_span", span_name(n->span));
+        json_num(stdout, "motor_length_mean", r.motor_length_mean, 1);
         json_num(stdout, "folded_fraction", r.folded_fraction, 1);
         json_num(stdout, "G", r.G, 1);
         json_num(stdout, "G0", r.G0, 1);
