@@ -122,7 +122,7 @@ typedef struct store_rows store_rows;
 typedef struct {
     int W, n_sub, n;
     double Q, kappa, rho_m, f0;
-    char motor[16];
+    char motor[24];      /* the model, with "/strand" for a strand-span point */
     int has_G, has_G_G0; /* 0 where the view has NULL */
     double G, G_se, G_G0, G_G0_se;
 } store_point_row;
@@ -138,7 +138,7 @@ typedef struct {
     char name[128], created[40];
     int W, n_sub;
     double Q, kappa, rho_m, f0;
-    char motor[16];
+    char motor[24];     /* the model, with "/strand" for a strand-span point */
     long long count[5]; /* realizations: total, done, failed, pending, running */
     int has_wall;       /* a done realization exists: wall is their mean wall time */
     double wall;

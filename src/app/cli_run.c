@@ -89,7 +89,7 @@ static void print_table(store *s, FILE *f)
         fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
         return;
     }
-    fprintf(f, "\n%4s %5s %9s %7s %7s %-10s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
+    fprintf(f, "\n%4s %5s %9s %7s %7s %-17s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
             "motor", "n_sub", "n", "G +- stderr", "G/G0 +- stderr");
     int rows = 0, more = 0;
     store_point_row r;
@@ -103,7 +103,7 @@ static void print_table(store *s, FILE *f)
             snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
         if (r.has_G_G0)
             snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
-        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
+        fprintf(f, "%4d %5g %9.3g %7g %7g %-17s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
                 r.f0, r.motor, r.n_sub, r.n, g, gr);
         rows++;
     }

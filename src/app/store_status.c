@@ -55,11 +55,13 @@ void store_rows_close(store_rows *q)
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
-    return rows_open(s,
-                     "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
-                     "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps JOIN "
-                     "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
-                     out, err, errlen);
+    return rows_open(
+        s,
+        "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor || CASE ps.motor_span WHEN "
+        "'strand' THEN '/strand' ELSE '' END, ps.n_sub, ps.n, "
+        "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps JOIN "
+        "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
+        out, err, errlen);
 }
 
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen)
@@ -87,15 +89,17 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
 
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int rc = rows_open(s,
-                       "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-                       "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
-                       "total(r.status = 'failed'), total(r.status = 'pending'), "
-                       "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-                       "r.wall_s END) FROM campaigns c JOIN points p ON p.campaign_id = c.id "
-                       "JOIN realizations r ON r.point_id = p.id WHERE ?1 IS NULL OR c.name = "
-                       "?1 GROUP BY p.id ORDER BY c.id, p.id",
-                       out, err, errlen);
+    int rc =
+        rows_open(s,
+                  "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
+                  "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, p.n_sub, "
+                  "count(*), total(r.status = 'done'), "
+                  "total(r.status = 'failed'), total(r.status = 'pending'), "
+                  "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
+                  "r.wall_s END) FROM campaigns c JOIN points p ON p.campaign_id = c.id "
+                  "JOIN realizations r ON r.point_id = p.id WHERE ?1 IS NULL OR c.name = "
+                  "?1 GROUP BY p.id ORDER BY c.id, p.id",
+                  out, err, errlen);
     if (rc == 0 && campaign)
         sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
     return rc;
