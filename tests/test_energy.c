@@ -402,6 +402,89 @@ static void test_segment_buckling_threshold(void **st)
     assert_true(buckling_eigenvalue(2, kappa, Fx * (1 + 1e-6)) < 0);
 }
 
+/* A strand of m segments (m n_sub bonds, crosslinks only at its ends, found by
+ * net_strands_find) with a dipole motor f0 = F between its ends, straight and compressed so
+ * that every bond carries F: the Hessian eigenvalue fourth nearest zero (the three nearest are
+ * the rigid-body modes of the free, hinged strand). */
+static double strand_fourth_eigenvalue(int m, int n_sub, double kappa, double F)
+{
+    const int nb = m * n_sub;
+    net *n = net_alloc(nb + 1, nb, nb - 1, 1);
+    n->n_sub = n_sub;
+    n->Lx = n->Ly = 100;
+    n->kappa = kappa;
+    n->s = 1.0 / n_sub;
+    n->f0 = F;
+    n->motor = MOTOR_DIPOLE;
+    n->motor_eps = 1e-4;
+    for (int i = 0; i <= nb; i++)
+        n->pos0[2 * i] = 10 + i * n->s * (1 - F);
+    for (int b = 0; b < nb; b++) {
+        n->bond_a[b] = b;
+        n->bond_c[b] = b + 1;
+        n->bond_rest[b] = n->s;
+    }
+    for (int t = 0; t < nb - 1; t++) {
+        n->tri_b1[t] = t;
+        n->tri_b2[t] = t + 1;
+    }
+    n->is_crosslink[0] = n->is_crosslink[nb] = 1;
+    assert_int_equal(net_strands_find(n), 0);
+    assert_int_equal(n->n_strands, 1);
+    assert_int_equal(n->strand_len[0], m);
+    net_motor_place(n, 0, 0);
+    energy_hessian *h = energy_hessian_alloc(n);
+    energy_hessian_eval(n, n->pos0, 0.0, h);
+    gsl_matrix *A = gsl_matrix_calloc(h->n, h->n);
+    for (int r = 0; r < h->n; r++)
+        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++)
+            gsl_matrix_set(A, r, h->col[q], h->val[q]);
+    gsl_vector *ev = gsl_vector_alloc(h->n);
+    gsl_eigen_symm_workspace *w = gsl_eigen_symm_alloc(h->n);
+    gsl_eigen_symm(A, ev, w);
+    /* The three rigid-body modes are the eigenvalues nearest zero; the buckling mode is the
+     * next one in |lambda|, of either sign. */
+    double *a = malloc(sizeof(double) * ev->size);
+    for (size_t i = 0; i < ev->size; i++)
+        a[i] = gsl_vector_get(ev, i);
+    for (int k = 0; k < 4; k++) /* selection of the four smallest |lambda| */
+        for (size_t i = k + 1; i < ev->size; i++)
+            if (fabs(a[i]) < fabs(a[k])) {
+                double t = a[i];
+                a[i] = a[k];
+                a[k] = t;
+            }
+    double lam = a[3];
+    free(a);
+    gsl_eigen_symm_free(w);
+    gsl_vector_free(ev);
+    gsl_matrix_free(A);
+    energy_hessian_free(h);
+    net_free(n);
+    return lam;
+}
+
+/* A strand of m segments under a dipole buckles where F (1 - F) = 4 kappa n_sub^2
+ * sin^2(pi / (2 m n_sub)), the discrete pinned chain of m n_sub bonds (-> pi^2 kappa / m^2
+ * as n_sub grows; the (1 - F) is the compression of the bonds). Checked to 1e-6 either side. */
+static void test_strand_buckling_threshold(void **st)
+{
+    (void)st;
+    const double kappa = 1e-3;
+    for (int ns = 2; ns <= 4; ns += 2)
+        for (int m = 1; m <= 4; m++) {
+            double sn = sin(M_PI / (2.0 * m * ns)), c = 4 * kappa * ns * ns * sn * sn;
+            double Fx = (1 - sqrt(1 - 4 * c)) / 2;
+            double lo = strand_fourth_eigenvalue(m, ns, kappa, Fx * (1 - 1e-6));
+            double hi = strand_fourth_eigenvalue(m, ns, kappa, Fx * (1 + 1e-6));
+            print_message("strand m = %d, n_sub = %d: f_b = %.6f kappa, eigenvalues %+.2e below, "
+                          "%+.2e above\n",
+                          m, ns, Fx / kappa, lo, hi);
+            assert_true(lo > 0);
+            assert_true(hi < 0);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -415,6 +498,7 @@ int main(void)
         cmocka_unit_test(test_translation_and_wrap_invariance),
         cmocka_unit_test(test_dipole_motor_term),
         cmocka_unit_test(test_segment_buckling_threshold),
+        cmocka_unit_test(test_strand_buckling_threshold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -9,7 +9,6 @@
  *
  *   strand_buckling KAPPA N_SUB...   (e.g. strand_buckling 1e-3 2 4) */
 #include <gsl/gsl_eigen.h>
-#include <gsl/gsl_sort_vector.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,8 +55,8 @@ static net *strand(int m, int n_sub, double kappa, double f0, double F)
     return n;
 }
 
-/* The fourth-lowest Hessian eigenvalue of the straight strand at equilibrium under f0 (the
- * three lowest are the rigid-body zero modes while it is stable). */
+/* The buckling eigenvalue of the straight strand at equilibrium under f0: the fourth
+ * nearest zero, after the three rigid-body modes. */
 static double fourth_eigenvalue(int m, int n_sub, double kappa, double f0)
 {
     net *n = strand(m, n_sub, kappa, f0, f0); /* bond force = f0: mu (|d|/s - 1) = -f0 */
@@ -71,8 +70,20 @@ static double fourth_eigenvalue(int m, int n_sub, double kappa, double f0)
     gsl_vector *ev = gsl_vector_alloc(dim);
     gsl_eigen_symm_workspace *w = gsl_eigen_symm_alloc(dim);
     gsl_eigen_symm(A, ev, w);
-    gsl_sort_vector(ev);
-    double lam = gsl_vector_get(ev, 0) < -1e-9 ? gsl_vector_get(ev, 0) : gsl_vector_get(ev, 3);
+    /* The three rigid-body modes are the eigenvalues nearest zero; the buckling mode is the
+     * next one in |lambda|, of either sign. */
+    double *a = malloc(sizeof(double) * ev->size);
+    for (size_t i = 0; i < ev->size; i++)
+        a[i] = gsl_vector_get(ev, i);
+    for (int k = 0; k < 4; k++) /* selection of the four smallest |lambda| */
+        for (size_t i = k + 1; i < ev->size; i++)
+            if (fabs(a[i]) < fabs(a[k])) {
+                double t = a[i];
+                a[i] = a[k];
+                a[k] = t;
+            }
+    double lam = a[3];
+    free(a);
     gsl_eigen_symm_free(w);
     gsl_vector_free(ev);
     gsl_matrix_free(A);
