@@ -344,6 +344,26 @@ static int svg_to_png(const char *svg, const char *png)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+/* The one-line JSON summary on stdout. */
+static void print_summary(const char *out_path, const char *png, const char *xyz_path, const net *n,
+                          const realize_result *r, int field, double arrow_scale)
+{
+    fputc('{', stdout);
+    json_str(stdout, "svg", out_path);
+    json_str(stdout, "png", png);
+    json_str(stdout, "xyz", xyz_path);
+    printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ", n->n_nodes,
+           n->n_bonds, n->n_crosslinks, n->n_motors);
+    json_str(stdout, "motor_span", span_name(n->span));
+    json_num(stdout, "motor_length_mean", r->motor_length_mean, 1);
+    json_num(stdout, "folded_fraction", r->folded_fraction, 1);
+    json_num(stdout, "G", r->G, 1);
+    json_num(stdout, "G0", r->G0, 1);
+    json_num(stdout, "Gamma", r->Gamma, 1);
+    json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
+    printf("\"converged\": %s}\n", r->converged ? "true" : "false");
+}
+
 int cmd_draw(int argc, char **argv)
 {
     realize_opts o;
@@ -428,22 +448,8 @@ int cmd_draw(int argc, char **argv)
             png = NULL;
         }
     }
-    if (rc == 0) {
-        fputc('{', stdout);
-        json_str(stdout, "svg", out_path);
-        json_str(stdout, "png", png);
-        json_str(stdout, "xyz", xyz_path);
-        printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ",
-               n->n_nodes, n->n_bonds, n->n_crosslinks, n->n_motors);
-        json_str(stdout, "motor_span", span_name(n->span));
-        json_num(stdout, "motor_length_mean", r.motor_length_mean, 1);
-        json_num(stdout, "folded_fraction", r.folded_fraction, 1);
-        json_num(stdout, "G", r.G, 1);
-        json_num(stdout, "G0", r.G0, 1);
-        json_num(stdout, "Gamma", r.Gamma, 1);
-        json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
-        printf("\"converged\": %s}\n", r.converged ? "true" : "false");
-    }
+    if (rc == 0)
+        print_summary(out_path, png, xyz_path, n, &r, field, arrow_scale);
     free(png);
     net_free(n);
     realize_result_free(&r);
