@@ -73,7 +73,7 @@ typedef struct {
 
     int n_bonds;
     int *bond_a, *bond_c, *bond_nx, *bond_ny;
-    double *bond_rest; /* rest length (s; shorter on restlength motor segments) */
+    double *bond_rest; /* rest length (s; shorter on restlength motor strands) */
     int *bond_fil;     /* filament piece id of each bond */
 
     int n_tri;
