@@ -12,6 +12,7 @@
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
+#include "objective.h"
 #include "realize.h"
 #include "relax.h"
 
@@ -91,40 +92,15 @@ static void assert_sane(const realize_params *p, const realize_result *r)
 
 /* ---- a relaxer on a network, outside realize_run ------------------------------------------ */
 
-typedef struct {
-    const net *n;
-    double gamma;
-    energy_hessian *h;
-} objective;
-
-static double obj_fdf(void *ctx, const double *x, double *g)
-{
-    objective *o = ctx;
-    energy_parts e;
-    assert_int_equal(energy_eval(o->n, x, o->gamma, &e, g), 0);
-    return e.total;
-}
-
-static int obj_hess(void *ctx, const double *x, relax_sparse *out)
-{
-    objective *o = ctx;
-    if (!o->h)
-        o->h = energy_hessian_alloc(o->n);
-    assert_non_null(o->h);
-    energy_hessian_eval(o->n, x, o->gamma, o->h);
-    *out = (relax_sparse){o->h->n, o->h->nnz, o->h->row_ptr, o->h->col, o->h->val};
-    return 0;
-}
-
 static relax_report relax_state(const char *method, const net *n, double *pos, double gamma,
                                 double ftol)
 {
-    objective o = {n, gamma, NULL};
-    relax_problem prob = {2 * n->n_nodes, obj_fdf, obj_hess, &o};
+    objective o;
+    relax_problem prob = objective_init(&o, n, gamma); /* the pipeline's own objective */
     relax_settings s = {ftol, strcmp(method, "newton") ? 500000 : 2000, 0};
     relax_report rep;
     relax_run(method, &prob, &s, pos, &rep);
-    energy_hessian_free(o.h);
+    objective_free(&o);
     return rep;
 }
 
@@ -680,7 +656,9 @@ static void test_methods_agree(void **state)
 }
 
 /* A time budget that runs out leaves every measurement NAN, says "timeout", and does not
- * spend more time than the budget (plus one relaxer iteration). */
+ * spend more time than the budget (plus one relaxer iteration: ~8 ms here, ~30 ms under
+ * ASan; measured 0.200-0.221 s in all). Without the budget this realization takes several
+ * seconds; 1 s leaves room for a loaded machine. */
 static void test_time_budget(void **state)
 {
     (void)state;
@@ -693,7 +671,9 @@ static void test_time_budget(void **state)
     assert_false(r.converged);
     assert_string_equal(r.stop_reason, "timeout");
     assert_true(isnan(r.G) && isnan(r.G0) && isnan(r.G_fd) && isnan(r.sigma_c));
-    assert_true(r.wall_s < 5.0);
+    print_message("0.2 s budget: stopped after %.3f s wall, %d iterations\n", r.wall_s,
+                  r.iterations);
+    assert_true(r.wall_s >= 0.2 && r.wall_s < 1.0);
     realize_result_free(&r);
 }
 
