@@ -59,17 +59,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "net.h"
 
 #define TABLE_H_LOG2 16            /* table spacing h = 2^-16 (in l0) */
 #define TABLE_MAX_POINTS (1 << 22) /* refuse absurd tables (motors stretched > 40 l0) */
-
-static int fail(char *err, size_t errlen, const char *fmt, const char *a, const char *b)
-{
-    if (err && errlen)
-        snprintf(err, errlen, fmt, a ? a : "", b ? b : "");
-    return -1;
-}
 
 char *export_lammps_input_path(const char *path, char *buf, size_t buflen)
 {
@@ -201,8 +195,8 @@ static int close_checked(FILE *f, const char *path, char *err, size_t errlen)
 {
     int bad = ferror(f);
     if (fclose(f) != 0 || bad)
-        return fail(err, errlen, "export_lammps: error writing '%s'%s", path,
-                    " (disk full or I/O error)");
+        return err_set(err, errlen, "export_lammps: error writing '%s' (disk full or I/O error)",
+                       path);
     return 0;
 }
 
@@ -214,12 +208,11 @@ static int write_table(const net *n, const char *path, double rmax, int *npoints
     double hi = 2 * seg > 1.5 * rmax ? 2 * seg : 1.5 * rmax;
     double cells = ceil(hi / h);
     if (!(cells < TABLE_MAX_POINTS))
-        return fail(err, errlen, "export_lammps: '%s': a motor is too long to tabulate%s", path,
-                    "");
+        return err_set(err, errlen, "export_lammps: '%s': a motor is too long to tabulate", path);
     int N = (int)cells + 1;
     FILE *f = fopen(path, "w");
     if (!f)
-        return fail(err, errlen, "export_lammps: cannot write '%s': %s", path, strerror(errno));
+        return err_set(err, errlen, "export_lammps: cannot write '%s': %s", path, strerror(errno));
     const double f0 = n->f0, eps = n->motor_eps;
     fprintf(f,
             "# motornet dipole motor bond: E = f0 sqrt(r^2 + eps^2), f0 = %.17g, "
@@ -384,7 +377,7 @@ static int write_data(const net *n, const double *pos, const export_plan *pl, co
     const int B = n->n_bonds, M = n->n_motors;
     FILE *f = fopen(path, "w");
     if (!f)
-        return fail(err, errlen, "export_lammps: cannot write '%s': %s", path, strerror(errno));
+        return err_set(err, errlen, "export_lammps: cannot write '%s': %s", path, strerror(errno));
     fprintf(f,
             "LAMMPS data file from motornet (W %d, n_sub %d, gamma %.17g, motors %d %s; "
             "see docs/LAMMPS.md)\n\n",
@@ -427,7 +420,8 @@ static int write_input(const net *n, const export_plan *pl, const char *path, co
 {
     FILE *f = fopen(inpath, "w");
     if (!f)
-        return fail(err, errlen, "export_lammps: cannot write '%s': %s", inpath, strerror(errno));
+        return err_set(err, errlen, "export_lammps: cannot write '%s': %s", inpath,
+                       strerror(errno));
     const double K = n->mu / (2 * n->s), Ka = n->kappa / n->s;
     /* Ghost atoms out to past the longest bond (LAMMPS finds bond partners by their closest
      * image among owned and ghost atoms); generous, and cheap without pair forces. */
@@ -479,34 +473,33 @@ int export_lammps(const net *n, const double *pos, double gamma, const char *pat
                   size_t errlen)
 {
     if (!n || !pos || !path || !*path)
-        return fail(err, errlen, "export_lammps: %s%s", "no network, state or path", "");
+        return err_set(err, errlen, "export_lammps: no network, state or path");
     if (strpbrk(path, " \t\n\r\"'$#&;|<>`\\"))
-        return fail(err, errlen,
-                    "export_lammps: '%s': the path must not contain blanks, quotes or any "
-                    "of $#&;|<>`\\ (LAMMPS input syntax)%s",
-                    path, "");
+        return err_set(err, errlen,
+                       "export_lammps: '%s': the path must not contain blanks, quotes or any "
+                       "of $#&;|<>`\\ (LAMMPS input syntax)",
+                       path);
     if (!isfinite(gamma))
-        return fail(err, errlen, "export_lammps: '%s': gamma is not finite%s", path, "");
+        return err_set(err, errlen, "export_lammps: '%s': gamma is not finite", path);
     if (!(n->Lx > 0 && n->Ly > 0 && isfinite(n->Lx) && isfinite(n->Ly) && n->s > 0 &&
           n->n_sub >= 1 && n->n_nodes > 0))
-        return fail(err, errlen,
-                    "export_lammps: '%s': the network has no valid box, s or "
-                    "nodes%s",
-                    path, "");
+        return err_set(err, errlen,
+                       "export_lammps: '%s': the network has no valid box, s or "
+                       "nodes",
+                       path);
     for (int i = 0; i < 2 * n->n_nodes; i++)
         if (!isfinite(pos[i]))
-            return fail(err, errlen, "export_lammps: '%s': node positions are not finite%s", path,
-                        "");
+            return err_set(err, errlen, "export_lammps: '%s': node positions are not finite", path);
     char inpath[4096], tabpath[4096];
     if (!export_lammps_input_path(path, inpath, sizeof inpath) ||
         snprintf(tabpath, sizeof tabpath, "%s.table", path) >= (int)sizeof tabpath)
-        return fail(err, errlen, "export_lammps: '%s': path too long%s", path, "");
+        return err_set(err, errlen, "export_lammps: '%s': path too long", path);
 
     export_plan pl;
     char msg[200];
     int rc = -1, npoints = 0;
     if (plan_make(n, pos, gamma, &pl, msg, sizeof msg) != 0)
-        fail(err, errlen, "export_lammps: '%s': %s", path, msg);
+        err_set(err, errlen, "export_lammps: '%s': %s", path, msg);
     else if (write_data(n, pos, &pl, path, err, errlen) == 0 &&
              (!pl.dipole || write_table(n, tabpath, pl.rmax, &npoints, err, errlen) == 0))
         rc = write_input(n, &pl, path, inpath, tabpath, npoints, err, errlen);
@@ -523,7 +516,7 @@ int export_lammps_realization(const net_params *p, double gamma, double perturb,
     double *pos = malloc(sizeof(double) * 2 * (size_t)n->n_nodes);
     if (!pos) {
         net_free(n);
-        return fail(err, errlen, "export_lammps: '%s': out of memory%s", path, "");
+        return err_set(err, errlen, "export_lammps: '%s': out of memory", path);
     }
     net_initial_state(n, gamma, perturb, pos);
     int rc = export_lammps(n, pos, gamma, path, err, errlen);

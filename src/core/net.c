@@ -7,28 +7,17 @@
 #include <gsl/gsl_rng.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "net_impl.h"
 
 /* Unit vectors of the three filament directions (0, 60, 120 deg). */
 static const double dir_x[3] = {1.0, 0.5, -0.5};
 #define HALF_SQRT3 0.86602540378443864676
 static const double dir_y[3] = {0.0, HALF_SQRT3, HALF_SQRT3};
-
-__attribute__((format(printf, 3, 4))) static void set_err(char *err, size_t errlen, const char *fmt,
-                                                          ...)
-{
-    if (!err || errlen == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 void net_params_default(net_params *p)
 {
@@ -62,47 +51,47 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
     /* Every message starts with the parameter's name, so the CLI can show it as is. The
      * comparisons are written so that NaN fails them. */
     if (p->W < 8 || p->W % 2 != 0) {
-        set_err(err, errlen, "W must be even and >= 8 (got %d)", p->W);
+        err_set(err, errlen, "W must be even and >= 8 (got %d)", p->W);
         return -1;
     }
     if (p->n_sub < 1) {
-        set_err(err, errlen, "n_sub must be >= 1 (got %d)", p->n_sub);
+        err_set(err, errlen, "n_sub must be >= 1 (got %d)", p->n_sub);
         return -1;
     }
     /* All indices are int: the full lattice's node count (times 2 for coordinates) and bond
      * count must fit. */
     double w2 = (double)p->W * (double)p->W;
     if (2.0 * w2 * (2.0 + 3.0 * (p->n_sub - 1)) > INT_MAX || 3.0 * w2 * p->n_sub > INT_MAX) {
-        set_err(err, errlen, "W and n_sub give too many nodes for int indices (W = %d, n_sub = %d)",
+        err_set(err, errlen, "W and n_sub give too many nodes for int indices (W = %d, n_sub = %d)",
                 p->W, p->n_sub);
         return -1;
     }
     if (!(p->Q >= 0.0 && p->Q < 1.0)) {
-        set_err(err, errlen, "Q must be in [0, 1) (got %g)", p->Q);
+        err_set(err, errlen, "Q must be in [0, 1) (got %g)", p->Q);
         return -1;
     }
     if (!(p->kappa >= 0.0 && isfinite(p->kappa))) {
-        set_err(err, errlen, "kappa must be finite and >= 0 (got %g)", p->kappa);
+        err_set(err, errlen, "kappa must be finite and >= 0 (got %g)", p->kappa);
         return -1;
     }
     if (!(p->rho_m >= 0.0 && isfinite(p->rho_m))) {
-        set_err(err, errlen, "rho_m must be finite and >= 0 (got %g)", p->rho_m);
+        err_set(err, errlen, "rho_m must be finite and >= 0 (got %g)", p->rho_m);
         return -1;
     }
     if (!(p->f0 >= 0.0 && p->f0 <= 1.0)) {
-        set_err(err, errlen, "f0 must be in [0, 1] (mu) (got %g)", p->f0);
+        err_set(err, errlen, "f0 must be in [0, 1] (mu) (got %g)", p->f0);
         return -1;
     }
     if (p->motor != MOTOR_DIPOLE && p->motor != MOTOR_RESTLENGTH) {
-        set_err(err, errlen, "motor must be dipole (0) or restlength (1) (got %d)", (int)p->motor);
+        err_set(err, errlen, "motor must be dipole (0) or restlength (1) (got %d)", (int)p->motor);
         return -1;
     }
     if (p->span != MOTOR_SPAN_SEGMENT && p->span != MOTOR_SPAN_STRAND) {
-        set_err(err, errlen, "motor_span must be segment (0) or strand (1) (got %d)", (int)p->span);
+        err_set(err, errlen, "motor_span must be segment (0) or strand (1) (got %d)", (int)p->span);
         return -1;
     }
     if (!(p->motor_eps > 0.0 && isfinite(p->motor_eps))) {
-        set_err(err, errlen, "motor_eps must be finite and > 0 (got %g)", p->motor_eps);
+        err_set(err, errlen, "motor_eps must be finite and > 0 (got %g)", p->motor_eps);
         return -1;
     }
     return 0;
@@ -420,7 +409,7 @@ static int draw_motors(net *n, const net_params *p, double want, gsl_rng *r, cha
 {
     int *cand = malloc(sizeof(int) * (size_t)(n->n_strands + 1)), n_cand = 0;
     if (!cand) {
-        set_err(err, errlen, "out of memory placing motors (W = %d)", p->W);
+        err_set(err, errlen, "out of memory placing motors (W = %d)", p->W);
         return -1;
     }
     for (int k = 0; k < n->n_strands; k++)
@@ -429,13 +418,13 @@ static int draw_motors(net *n, const net_params *p, double want, gsl_rng *r, cha
     n->n_motor_candidates = n_cand;
     if (want > n_cand || motors_alloc(n, (int)want) != 0) {
         if (want > n_cand)
-            set_err(err, errlen,
+            err_set(err, errlen,
                     "rho_m = %g asks for %.0f motors but only %d %s lie between two crosslinks "
                     "(W = %d, Q = %g, seed = %llu)",
                     p->rho_m, want, n_cand, p->span == MOTOR_SPAN_STRAND ? "strands" : "segments",
                     p->W, p->Q, (unsigned long long)p->seed);
         else
-            set_err(err, errlen, "out of memory for %.0f motors", want);
+            err_set(err, errlen, "out of memory for %.0f motors", want);
         free(cand);
         return -1;
     }
@@ -461,7 +450,7 @@ net *net_build(const net_params *p, char *err, size_t errlen)
     net *n = NULL;
     gsl_rng *r = NULL;
     if (lattice_alloc(&c.L, W) != 0) {
-        set_err(err, errlen, "out of memory building the lattice (W = %d)", W);
+        err_set(err, errlen, "out of memory building the lattice (W = %d)", W);
         return NULL;
     }
     c.node_of_key = malloc(2 * (size_t)V * sizeof *c.node_of_key);
@@ -499,7 +488,7 @@ net *net_build(const net_params *p, char *err, size_t errlen)
     return n;
 
 oom:
-    set_err(err, errlen, "out of memory building the network (W = %d, n_sub = %d)", W, n_sub);
+    err_set(err, errlen, "out of memory building the network (W = %d, n_sub = %d)", W, n_sub);
 fail:
     net_free(n);
     if (r)
