@@ -51,6 +51,32 @@ PY
     done
 done <"$G/args.txt"
 
+# A campaign over both spans: the segment point keeps the hash such a point had before the
+# span existed (8eecc8f5cae4c9bf, from a store written by 667e59e), the strand point gets its
+# own; the store records the span and the strand results; a rerun adds and runs nothing.
+cat >"$T/span.yaml" <<'EOF2'
+W: 16
+kappa: 1e-3
+rho_M: 0.061
+f0: 0.01
+motor_span: [segment, strand]
+EOF2
+if "$M" run "$T/span.yaml" --db "$T/span.db" --quiet >"$T/run.out" 2>&1; then
+    got=$(q "$T/span.db" "SELECT group_concat(motor_span || '=' || hash, ' ') FROM (SELECT * FROM points ORDER BY id)")
+    case $got in
+    "segment=8eecc8f5cae4c9bf strand="*) ok "point hashes: $got" ;;
+    *) bad "point hashes: $got" ;;
+    esac
+    res=$(q "$T/span.db" "SELECT group_concat(p.motor_span || ':' || (s.motor_length_mean = 1) || ':' || (s.folded_m2 IS NULL), ' ') FROM results s JOIN realizations r ON r.id = s.realization_id JOIN points p ON p.id = r.point_id ORDER BY p.id")
+    [ "$res" = "segment:1:1 strand:0:0" ] && ok "results: segment mean span 1 (no m = 2 motors), strand longer ($res)" ||
+        bad "results columns: $res"
+    "$M" run "$T/span.yaml" --db "$T/span.db" >"$T/rerun.out" 2>&1
+    grep -q "0 new points, 0 new realizations" "$T/rerun.out" && ok "a rerun adds nothing" ||
+        bad "rerun: $(cat "$T/rerun.out")"
+else
+    bad "run: $(cat "$T/run.out")"
+fi
+
 if "$M" realize --motor-span rope >/dev/null 2>"$T/err"; then
     bad "--motor-span rope accepted"
 elif grep -q "motor-span must be segment or strand (got 'rope')" "$T/err"; then
