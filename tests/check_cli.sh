@@ -81,7 +81,8 @@ grep -q '^motornet draw: wrote no PNG: rsvg-convert is not installed' "$T/d3.err
 # validate: the expanded axes, the estimate as h:mm:ss, and with --db what would be new
 sed 's/^rho_M: .*/rho_M: [0.2, 0.3]/' "$T/rho.yaml" >"$T/ok.yaml"
 "$M" validate "$T/ok.yaml" --db "$T/r.db" >"$T/v2.out" 2>&1 || bad "validate ok.yaml"
-grep -qx "  rho_M  0.2, 0.3" "$T/v2.out" && grep -qx "  f0     0.01" "$T/v2.out" &&
+grep -qx "  rho_M      0.2, 0.3" "$T/v2.out" && grep -qx "  f0         0.01" "$T/v2.out" &&
+    grep -qx "  motor_span segment" "$T/v2.out" &&
     grep -Eq "^estimated cost: [0-9]+:[0-5][0-9]:[0-5][0-9] CPU \(h:mm:ss\), about [0-9]+:[0-5][0-9]:[0-5][0-9] on" "$T/v2.out" &&
     grep -qx "in $T/r.db: 1 of the 2 points and 2 of the 4 realizations would be new" "$T/v2.out" &&
     ok "validate: axis values, h:mm:ss estimate, --db: 1 of 2 points (rho_M 0.3) and 2 of 4 realizations new" ||

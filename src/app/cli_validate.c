@@ -58,16 +58,17 @@ static void hms(double s, char *buf, size_t len)
 static double axis_value(const job *j, int i, int k)
 {
     const net_params *n = &j->points[i].p.net;
-    const double v[] = {n->W, n->Q, n->kappa, n->rho_m, n->f0, n->motor, n->n_sub};
+    const double v[] = {n->W, n->Q, n->kappa, n->rho_m, n->f0, n->motor, n->n_sub, n->span};
     return v[k];
 }
 
 /* The expanded values of every axis, in grid order (at most 12 each). */
 static void print_axes(const job *j)
 {
-    static const char *const names[] = {"W", "Q", "kappa", "rho_M", "f0", "motor", "n_sub"};
+    static const char *const names[] = {"W",  "Q",     "kappa", "rho_M",
+                                        "f0", "motor", "n_sub", "motor_span"};
     enum { MAX_SHOWN = 12 };
-    for (int k = 0; k < 7; k++) {
+    for (int k = 0; k < 8; k++) {
         double seen[MAX_SHOWN];
         int n = 0, more = 0;
         for (int i = 0; i < j->n_points; i++) {
@@ -82,11 +83,13 @@ static void print_axes(const job *j)
             else
                 more = 1; /* values past the 12th may repeat: "..." only */
         }
-        printf("  %-6s", names[k]);
+        printf("  %-10s", names[k]);
         for (int m = 0; m < n; m++) {
             char b[32];
             if (k == 5)
                 snprintf(b, sizeof b, "%s", job_motor_name((motor_model)(int)seen[m]));
+            else if (k == 7)
+                snprintf(b, sizeof b, "%s", seen[m] ? "strand" : "segment");
             else
                 job_format_double(seen[m], b, sizeof b);
             printf("%s%s", m ? ", " : " ", b);

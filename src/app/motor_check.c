@@ -90,7 +90,7 @@ int motor_check_job(const job *j)
         for (int k = i; k < j->n_points; k++) {
             const job_point *pk = &j->points[k];
             const net_params *b = &pk->p.net;
-            if (b->W != a->W || b->Q != a->Q || b->n_sub != a->n_sub)
+            if (b->W != a->W || b->Q != a->Q || b->n_sub != a->n_sub || b->span != a->span)
                 continue;
             done[k] = 1;
             int want = (int)lround(b->rho_m * area);
@@ -100,15 +100,19 @@ int motor_check_job(const job *j)
             int seen = 0;
             for (int m = i; m < k && !seen; m++)
                 seen = done[m] && j->points[m].p.net.W == b->W && j->points[m].p.net.Q == b->Q &&
-                       j->points[m].p.net.n_sub == b->n_sub && j->points[m].p.net.rho_m == b->rho_m;
+                       j->points[m].p.net.n_sub == b->n_sub && j->points[m].p.net.span == b->span &&
+                       j->points[m].p.net.rho_m == b->rho_m;
             if (seen)
                 continue;
             fprintf(stderr,
                     "%s:%d:%d: rho_M = %g asks for %d motors but realization %d (seed %llu) of "
-                    "W = %d, Q = %g has only %d segments between two crosslinks: at most "
+                    "W = %d, Q = %g has only %d %s: at most "
                     "rho_M = %.4g fits every realization\n",
                     j->file, pk->rho_line, pk->rho_col, b->rho_m, want, idx,
-                    (unsigned long long)seed, b->W, b->Q, have, have / area);
+                    (unsigned long long)seed, b->W, b->Q, have,
+                    b->span == MOTOR_SPAN_STRAND ? "strands (motor candidates)"
+                                                 : "segments between two crosslinks",
+                    have / area);
             bad++;
         }
     }

@@ -55,7 +55,8 @@ void store_rows_close(store_rows *q)
 }
 
 #define SUMMARY_COLS                                                                               \
-    "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "        \
+    "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor || CASE ps.motor_span "   \
+    "WHEN 'strand' THEN '/strand' ELSE '' END, ps.n_sub, ps.n, "                                   \
     "ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps "
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
@@ -109,7 +110,8 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
 {
     int rc = rows_open(s,
                        "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-                       "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
+                       "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, "
+                       "p.n_sub, count(*), total(r.status = 'done'), "
                        "total(r.status = 'failed'), total(r.status = 'pending'), "
                        "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
                        "r.wall_s END), total(r.status = 'done' AND s.shear_unstable = 1) FROM "

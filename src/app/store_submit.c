@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "names.h"
 #include "store_impl.h"
 
 /* A failed step returns the SQLite code (never 0) for store_sql_fail. */
@@ -86,6 +87,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
     sqlite3_bind_int(ins_p, 10, np->n_sub);
     store_bind_text(ins_p, 11, pt->settings);
     store_bind_text(ins_p, 12, pt->canon);
+    store_bind_text(ins_p, 13, span_name(np->span));
     if ((rc = step_done(ins_p)))
         return rc;
     if (sqlite3_changes(s->db) == 1) {
@@ -118,8 +120,9 @@ static int add_points(store *s, const job *j, store_added *a, int64_t *point_ids
     int rc;
     if (!(rc = prepare(s, &ins_p,
                        "INSERT INTO points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
-                       "motor, n_sub, settings, canonical) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
-                       "?8, ?9, ?10, ?11, ?12) ON CONFLICT (campaign_id, hash) DO NOTHING")) &&
+                       "motor, n_sub, settings, canonical, motor_span) VALUES (?1, ?2, ?3, ?4, "
+                       "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13) ON CONFLICT (campaign_id, hash) "
+                       "DO NOTHING")) &&
         !(rc = prepare(s, &sel_p, "SELECT id FROM points WHERE campaign_id = ?1 AND hash = ?2")) &&
         !(rc = prepare(s, &ins_r,
                        "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, "
@@ -187,6 +190,7 @@ static int count_twins(store *s, store_added *a, int64_t max_id)
                      "(SELECT o.settings FROM points o WHERE o.campaign_id = n.campaign_id AND "
                      "o.id <= ?2 AND o.W = n.W AND o.Q = n.Q AND o.kappa = n.kappa AND o.rho_m = "
                      "n.rho_m AND o.f0 = n.f0 AND o.motor = n.motor AND o.n_sub = n.n_sub AND "
+                     "o.motor_span = n.motor_span AND "
                      "o.settings <> n.settings LIMIT 1) AS o_s FROM points n WHERE "
                      "n.campaign_id = ?1 AND n.id > ?2) WHERE o_s IS NOT NULL");
     if (rc)

@@ -21,6 +21,23 @@ int motor_find(const char *s, motor_model *m)
     return -1;
 }
 
+const char *const span_names[] = {"segment", "strand", NULL};
+
+const char *span_name(motor_span s)
+{
+    return s == MOTOR_SPAN_STRAND ? "strand" : "segment";
+}
+
+int span_find(const char *s, motor_span *span)
+{
+    for (int i = 0; span_names[i]; i++)
+        if (!strcmp(s, span_names[i])) {
+            *span = (motor_span)i;
+            return 0;
+        }
+    return -1;
+}
+
 const char *const measure_names[] = {"linear", "ramp", "nonaffine", "sigma_c", NULL};
 const unsigned measure_flags[] = {MEASURE_LINEAR, MEASURE_RAMP, MEASURE_NONAFFINE,
                                   MEASURE_RAMP | MEASURE_LINEAR};

@@ -323,6 +323,8 @@ static void count_network(const net *n, realize_result *r)
     r->n_crosslinks = n->n_crosslinks;
     r->n_motors = n->n_motors;
     r->n_filaments = n->n_filaments;
+    for (int g = 0; g < 4; g++)
+        r->n_strands += n->n_strands_by_len[g];
     r->maxwell = net_maxwell_count(n, 0);
     r->area = net_area(n);
 }
@@ -356,6 +358,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         goto done;
     }
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
+    r->motor_length_mean = net_motor_length_mean(n);
+    net_folded_by_length(n, pos, p->gamma, r->folded_by_length, r->motors_by_length);
     if (measure_all(&rs, n, pos, tmp, du, err, errlen) != 0)
         goto done;
     r->pos = pos;

@@ -1,4 +1,4 @@
--- motornet results store, schema version 3: realizations unstable to shear (G < 0) are
+-- motornet results store, schema version 4: realizations unstable to shear (G < 0) are
 -- marked and left out of the point means; the motor-free twin's Gamma; the active views of
 -- docs/REPRODUCTION.md as views of the store.
 
@@ -8,7 +8,7 @@ ALTER TABLE results ADD COLUMN shear_unstable INTEGER;
 ALTER TABLE results ADD COLUMN Gamma0 REAL;
 UPDATE results SET shear_unstable = (G < 0) WHERE G IS NOT NULL;
 
--- Per point: its parameters and settings, the number of done realizations n, how many of
+-- Per point: its parameters (with the motor span of version 3) and settings, the number of done realizations n, how many of
 -- them are unstable to shear (n_unstable), and over the stable ones (G >= 0 or G not
 -- measured) the mean and standard error of G, G/G0 (per realization, on common networks),
 -- Gamma and sigma_c, and the means of the motor-free twin's G0 and Gamma0.
@@ -43,7 +43,7 @@ SELECT p.id AS point_id, p.campaign_id, c.name AS campaign, p.hash,
        m.G_G0, CASE WHEN m.nR > 1 THEN sqrt(v.sR / (m.nR - 1) / m.nR) END AS G_G0_se,
        m.Gamma, CASE WHEN m.nA > 1 THEN sqrt(v.sA / (m.nA - 1) / m.nA) END AS Gamma_se,
        m.sigma_c, CASE WHEN m.nS > 1 THEN sqrt(v.sS / (m.nS - 1) / m.nS) END AS sigma_c_se,
-       m.G0, m.Gamma0
+       p.motor_span, m.G0, m.Gamma0
 FROM points p
 JOIN campaigns c ON c.id = p.campaign_id
 LEFT JOIN u ON u.point_id = p.id
