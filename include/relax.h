@@ -19,6 +19,16 @@ typedef struct {
     /* Optional (NULL if absent): the Hessian at x, valid until the next call. 0 on success. */
     int (*hess)(void *ctx, const double *x, relax_sparse *out);
     void *ctx;
+    /* Optional (NULL: hess): the Hessian of the model that the trust method steps on. It may
+     * differ from hess where a term's exact second-order model cannot be trusted over a step
+     * (a dipole motor's eps-cusp, objective.h); x_prev is the point of the previous call
+     * (NULL at the first), so a term can tell whether it is still moving. Same pattern and
+     * lifetime as hess. */
+    int (*hess_model)(void *ctx, const double *x, const double *x_prev, relax_sparse *out);
+    /* Optional (NULL: none): moves the trial point xt = x + p of a linear step onto the curved
+     * valley it cuts across (objective.h: a folded hairpin turns about its weld instead of
+     * stretching its bonds); changes xt only to second order in p. */
+    void (*retract)(void *ctx, const double *x, double *xt);
 } relax_problem;
 
 typedef enum {

@@ -214,7 +214,7 @@ static void test_quadratic(void **state)
     (void)state;
     int n = 2000;
     quad *q = quad_new(n, 1e4, 0.5);
-    relax_problem p = {n, quad_fdf, NULL, q};
+    relax_problem p = {.n = n, .fdf = quad_fdf, .ctx = q};
     double *x = malloc((size_t)n * sizeof *x);
     for (int k = 0; k < N_ALL; k++) {
         for (int i = 0; i < n; i++)
@@ -244,7 +244,7 @@ static void test_quadratic_cond1e6(void **state)
     (void)state;
     int n = 400;
     quad *q = quad_new(n, 1e6, 0.5);
-    relax_problem p = {n, quad_fdf, NULL, q};
+    relax_problem p = {.n = n, .fdf = quad_fdf, .ctx = q};
     double *x = calloc((size_t)n, sizeof *x);
     relax_report r = run("cg", &p, x, 1e-10, 20000, "quad n=400 1e6");
     assert_int_equal(r.status, RELAX_CONVERGED);
@@ -262,7 +262,7 @@ static void test_rosenbrock(void **state)
     for (int k = 0; k < N_ALL; k++) {
         int n = 2;
         double x[2] = {-1.2, 1};
-        relax_problem p = {n, rosen_fdf, NULL, &n};
+        relax_problem p = {.n = n, .fdf = rosen_fdf, .ctx = &n};
         relax_report r = run(all_methods[k], &p, x, 1e-10, 100000, "rosenbrock 2");
         assert_converged_or_honest(k, r, 1e-10, 1e-6);
         double tol = r.status == RELAX_CONVERGED ? 1e-9 : 1e-6;
@@ -277,7 +277,7 @@ static void test_rosenbrock_extended(void **state)
     (void)state;
     int n = 100;
     double x[100];
-    relax_problem p = {n, rosen_fdf, NULL, &n};
+    relax_problem p = {.n = n, .fdf = rosen_fdf, .ctx = &n};
     for (int k = 0; k < N_ALL; k++) {
         for (int i = 0; i < n; i += 2) {
             x[i] = -1.2;
@@ -295,7 +295,7 @@ static void test_chain(void **state)
     (void)state;
     enum { M = 20 };
     chain c = {M, 1.1 * (M - 1)};
-    relax_problem p = {2 * M, chain_fdf, NULL, &c};
+    relax_problem p = {.n = 2 * M, .fdf = chain_fdf, .ctx = &c};
     double T = 0.1 * (M - 1) / (1 + (M - 1) + 1 / CHAIN_KB);
     double emin = 0.5 * T * T * (1 + (M - 1) + 1 / CHAIN_KB);
     for (int k = 0; k < N_ALL; k++) {
@@ -321,7 +321,7 @@ static void test_fold_same_energy(void **state)
     (void)state;
     enum { M = 12 };
     ring rg = {M, 2.5};
-    relax_problem p = {2 * M, ring_fdf, NULL, &rg};
+    relax_problem p = {.n = 2 * M, .fdf = ring_fdf, .ctx = &rg};
     double e[2];
     const char *m2[] = {"cg", "fire"};
     for (int k = 0; k < 2; k++) {
@@ -343,7 +343,7 @@ static void test_not_finite(void **state)
     for (int k = 0; k < N_ALL; k++) {
         quad *q = quad_new(n, 1e4, 0.5);
         q->bomb = 40;
-        relax_problem p = {n, quad_fdf, NULL, q};
+        relax_problem p = {.n = n, .fdf = quad_fdf, .ctx = q};
         double *x = calloc((size_t)n, sizeof *x), g[200];
         q->bomb = 0;
         double e0 = quad_fdf(q, x, g);
@@ -367,7 +367,7 @@ static void test_max_iter(void **state)
     for (int k = 0; k < N_ALL; k++) {
         int n = 2;
         double x[2] = {-1.2, 1};
-        relax_problem p = {n, rosen_fdf, NULL, &n};
+        relax_problem p = {.n = n, .fdf = rosen_fdf, .ctx = &n};
         relax_report r = run(all_methods[k], &p, x, 1e-10, 7, "cap 7");
         assert_int_equal(r.status, RELAX_MAX_ITER);
         assert_int_equal(r.iterations, 7);
@@ -382,7 +382,7 @@ static void test_timeout(void **state)
     int n = 2000;
     quad *q = quad_new(n, 1e4, 0.5);
     q->sleep_ns = 200000;
-    relax_problem p = {n, quad_fdf, NULL, q};
+    relax_problem p = {.n = n, .fdf = quad_fdf, .ctx = q};
     double *x = calloc((size_t)n, sizeof *x);
     for (int k = 0; k < N_ALL; k++) {
         relax_settings s = {1e-14, 1000000, 0.05};
@@ -404,7 +404,7 @@ static void test_bad_input(void **state)
     (void)state;
     int n = 2;
     double x[2] = {0, 0};
-    relax_problem p = {n, rosen_fdf, NULL, &n};
+    relax_problem p = {.n = n, .fdf = rosen_fdf, .ctx = &n};
     relax_settings s = {1e-10, 10, 0};
     relax_report r;
     assert_int_equal(relax_run("newton-magic", &p, &s, x, &r), RELAX_BAD_INPUT);
@@ -443,7 +443,7 @@ static void test_deterministic(void **state)
     (void)state;
     enum { M = 12 };
     ring rg = {M, 2.5};
-    relax_problem p = {2 * M, ring_fdf, NULL, &rg};
+    relax_problem p = {.n = 2 * M, .fdf = ring_fdf, .ctx = &rg};
     for (int k = 0; k < N_ALL; k++) {
         double x1[2 * M], x2[2 * M];
         relax_settings s = {1e-10, 300, 0};

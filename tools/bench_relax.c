@@ -115,7 +115,7 @@ int main(int argc, char **argv)
         memcpy(x, x0, sizeof(double) * 2 * N);
         timed_objective o = {0};
         o.base = objective_init(&o.inner, n, gamma);
-        relax_problem prob = {2 * N, obj_fdf, obj_hess, &o};
+        relax_problem prob = {.n = 2 * N, .fdf = obj_fdf, .hess = obj_hess, .ctx = &o};
         /* realize's caps: 2000 Newton iterations, 500000 for the gradient methods. */
         relax_settings s = {ftol, !strcmp(m, "newton") ? 2000 : 500000, max_s};
         relax_report rep;

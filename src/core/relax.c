@@ -13,7 +13,8 @@
     X("fire", relax_fire_run)                                                                      \
     X("gsl-cg", relax_gsl_cg_run)                                                                  \
     X("gsl-bfgs2", relax_gsl_bfgs2_run)                                                            \
-    X("newton", relax_newton_run)
+    X("newton", relax_newton_run)                                                                  \
+    X("trust", relax_trust_run)
 
 #define AS_ENTRY(name, run) {name, run},
 #define AS_NAME(name, run) ", " name

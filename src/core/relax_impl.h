@@ -16,6 +16,8 @@ relax_status relax_gsl_cg_run(const relax_problem *p, const relax_settings *s, d
                               relax_report *r);
 relax_status relax_newton_run(const relax_problem *p, const relax_settings *s, double *x,
                               relax_report *r);
+relax_status relax_trust_run(const relax_problem *p, const relax_settings *s, double *x,
+                             relax_report *r);
 relax_status relax_gsl_bfgs2_run(const relax_problem *p, const relax_settings *s, double *x,
                                  relax_report *r);
 

@@ -1,0 +1,204 @@
+/* relax_trust.c - trust-region Newton (Levenberg-Marquardt form) on the sparse Cholesky factor.
+ *
+ * The step solves (H + lambda I) p = -g with the CHOLMOD factor (chol.h); lambda is the
+ * trust region's multiplier (a larger lambda is a smaller region) and moves with the gain
+ * ratio rho = actual / predicted decrease of the quadratic model, as in Nielsen's rule
+ * (Madsen, Nielsen & Tingleff, "Methods for non-linear least squares problems", 2004, 3.2):
+ * lambda *= max(1/3, 1 - (2 rho - 1)^3) after a step that is taken, lambda *= nu, nu *= 2
+ * after one that is not. Where H is indefinite (a compressed segment past buckling) the
+ * factorization fails and lambda is raised until it succeeds, so the step follows the
+ * negative curvature, and the region remembers it. One factorization and one evaluation per
+ * iteration, no line search.
+ *
+ * Why (docs/PERFORMANCE.md, "Why newton needs ~1000 iterations"): after the folds, newton's
+ * rule (lambda / 10 after a full step, x 4 after a backtrack) drives lambda to 1e-8 while the
+ * folded hairpins leave modes that soft; its steps then overshoot along them, the line search
+ * halves them, and nothing remembers the scale. The gain ratio does.
+ *
+ * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
+ * terms); below that the predicted decrease is no evidence, and a step is taken only if it
+ * lowers the max force, as in newton. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "chol.h"
+#include "relax_impl.h"
+
+
+typedef struct {
+    const relax_problem *p;
+    const relax_settings *s;
+    relax_report *r;
+    int n;
+    double *g, *step, *xt, *gt, *hp, *x_prev; /* n each; x_prev: the last Hessian's point */
+    int have_prev;
+    chol *c;
+    double lambda, nu, lambda_floor; /* the region's multiplier, its growth, its floor */
+    double t0;
+} trust;
+
+/* The largest |diagonal entry| of H: the scale of the floor under lambda (H has zero modes). */
+static double diag_max(const relax_sparse *H)
+{
+    double dmax = 0;
+    for (int i = 0; i < H->n; i++)
+        for (int q = H->row_ptr[i]; q < H->row_ptr[i + 1]; q++)
+            if (H->col[q] == i)
+                dmax = fmax(dmax, fabs(H->val[q]));
+    return dmax > 0 ? dmax : 1;
+}
+
+/* y = H x for the full-pattern CSR H. */
+static void sparse_mul(const relax_sparse *H, const double *x, double *y)
+{
+    for (int i = 0; i < H->n; i++) {
+        double s = 0;
+        for (int q = H->row_ptr[i]; q < H->row_ptr[i + 1]; q++)
+            s += H->val[q] * x[H->col[q]];
+        y[i] = s;
+    }
+}
+
+/* Factors H + lambda I, raising lambda until it is positive definite (at an indefinite H the
+ * step then follows the negative curvature). 0 on success. */
+static int trust_factor(trust *t, const relax_sparse *H)
+{
+    int fs;
+    for (;;) {
+        fs = chol_factor(t->c, H->val, fmax(t->lambda, t->lambda_floor));
+        if (fs != 1)
+            return fs;
+        t->lambda = fmax(t->nu * t->lambda, 1e4 * t->lambda_floor);
+        t->nu *= 2;
+    }
+}
+
+/* step = -(H + lambda I)^-1 g and the decrease -(g.p + p.Hp / 2) that the model predicts for
+ * it. 0 on success. */
+static int trust_solve(trust *t, const relax_sparse *H, double *pred)
+{
+    if (chol_solve(t->c, t->g, t->step) != 0)
+        return -1;
+    for (int i = 0; i < t->n; i++)
+        t->step[i] = -t->step[i];
+    sparse_mul(H, t->step, t->hp);
+    double gp = 0, php = 0;
+    for (int i = 0; i < t->n; i++) {
+        gp += t->g[i] * t->step[i];
+        php += t->step[i] * t->hp[i];
+    }
+    *pred = -(gp + 0.5 * php);
+    return 0;
+}
+
+/* The gain ratio of the trial xt (energy ft, gradient gt) against the model's prediction;
+ * -1 if not finite. In the rounding of the energy the forces decide: 1 if the max force
+ * fell, else -1. */
+static double trust_gain(const trust *t, double f, double mf, double pred, double ft)
+{
+    if (!relax_all_finite(t->n, ft, t->gt))
+        return -2;
+    if (pred < 1e-12 * fmax(fabs(f), 1e-300))
+        return relax_max_force(t->n, t->gt) < mf ? 1 : -1;
+    return (f - ft) / pred;
+}
+
+/* Nielsen's update of lambda from the gain ratio rho; 1 if the step is taken. */
+static int trust_update(trust *t, double rho)
+{
+    if (rho > 1e-4) {
+        double a = 2 * rho - 1;
+        t->lambda *= fmax(1.0 / 3, 1 - a * a * a);
+        t->nu = 2;
+        if (t->lambda < t->lambda_floor)
+            t->lambda = 0;
+        return 1;
+    }
+    t->lambda = fmax(t->nu * t->lambda, 1e4 * t->lambda_floor);
+    t->nu *= 2;
+    return 0;
+}
+
+/* One iteration from x: the step p = -(H + lambda I)^-1 g, its trial point x + p moved by the
+ * objective's retraction (relax.h), and the gain ratio's verdict on it. Returns 1 if the step
+ * was taken (xt, gt, *ft), 0 if not, -1 on a solver failure, -2 if not finite. */
+static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
+{
+    const int n = t->n;
+    double pred;
+    if (trust_factor(t, H) != 0 || trust_solve(t, H, &pred) != 0)
+        return -1;
+    for (int i = 0; i < n; i++)
+        t->xt[i] = x[i] + t->step[i];
+    if (t->p->retract)
+        t->p->retract(t->p->ctx, x, t->xt);
+    *ft = relax_eval(t->p, t->xt, t->gt, t->r);
+    double rho = trust_gain(t, f, relax_max_force(n, t->g), pred, *ft);
+    if (trust_update(t, rho))
+        return 1;
+    return rho > -2 ? 0 : -2;
+}
+
+/* The iterations from (x, f, t->g) until a stop; returns the status and leaves the state. */
+static relax_status trust_loop(trust *t, double *x, double *f)
+{
+    const int n = t->n;
+    int bad = 0;
+    for (;;) {
+        relax_status st = relax_check_stop(n, t->g, t->s, t->r, t->t0);
+        if (st != RELAX_CONTINUE)
+            return st;
+        relax_sparse H;
+        int hr = t->p->hess_model
+                     ? t->p->hess_model(t->p->ctx, x, t->have_prev ? t->x_prev : NULL, &H)
+                     : t->p->hess(t->p->ctx, x, &H);
+        if (hr != 0)
+            return RELAX_NO_MEMORY;
+        memcpy(t->x_prev, x, sizeof(double) * n);
+        t->have_prev = 1;
+        if (!t->c && !(t->c = chol_alloc(n, H.row_ptr, H.col, NULL, 0)))
+            return RELAX_NO_MEMORY;
+        if (t->lambda_floor == 0)
+            t->lambda_floor = 1e-12 * diag_max(&H);
+        double ft;
+        t->r->iterations++;
+        int taken = trust_iterate(t, &H, x, *f, &ft);
+        if (taken == -1)
+            return RELAX_NO_MEMORY;
+        if (taken == 1) {
+            memcpy(x, t->xt, sizeof(double) * n);
+            memcpy(t->g, t->gt, sizeof(double) * n);
+            *f = ft;
+            bad = 0;
+        } else if (taken == -2 && ++bad > 30) {
+            return RELAX_NOT_FINITE;
+        } else if (t->lambda > 1e16 * t->lambda_floor) {
+            return RELAX_NO_PROGRESS;
+        }
+    }
+}
+
+relax_status relax_trust_run(const relax_problem *p, const relax_settings *s, double *x,
+                             relax_report *r)
+{
+    relax_status st = relax_begin(p, s, x, r);
+    if (st != RELAX_CONTINUE)
+        return st;
+    if (!p->hess)
+        return r->status = RELAX_BAD_INPUT;
+    const int n = p->n;
+    double *w = malloc(sizeof(double) * 6 * (size_t)n);
+    if (!w)
+        return r->status = RELAX_NO_MEMORY;
+    trust t = {.p = p, .s = s, .r = r, .n = n, .nu = 2, .t0 = relax_now()};
+    double **bufs[] = {&t.g, &t.step, &t.xt, &t.gt, &t.hp, &t.x_prev};
+    for (int k = 0; k < 6; k++)
+        *bufs[k] = w + (size_t)k * n;
+    double f = relax_eval(p, x, t.g, r);
+    st = relax_all_finite(n, f, t.g) ? trust_loop(&t, x, &f) : RELAX_NOT_FINITE;
+    relax_end(r, st, f, n, t.g);
+    chol_free(t.c);
+    free(w);
+    return st;
+}
