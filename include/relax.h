@@ -59,6 +59,7 @@ typedef struct {
     /* Runs the method from x (overwritten by the result); fills the report. */
     relax_status (*run)(const relax_problem *p, const relax_settings *s, double *x,
                         relax_report *r);
+    int default_max_iter; /* the iteration cap to use when the caller has none */
 } relax_method;
 
 /* The methods by name ("cg", "fire", ...); NULL if unknown. */

@@ -121,7 +121,7 @@ static relax_report relax_state(const char *method, const net *n, double *pos, d
 {
     objective o = {n, gamma, NULL};
     relax_problem prob = {.n = 2 * n->n_nodes, .fdf = obj_fdf, .hess = obj_hess, .ctx = &o};
-    relax_settings s = {ftol, strcmp(method, "newton") ? 500000 : 2000, 0};
+    relax_settings s = {ftol, relax_method_find(method)->default_max_iter, 0};
     relax_report rep;
     relax_run(method, &prob, &s, pos, &rep);
     energy_hessian_free(o.h);

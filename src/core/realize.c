@@ -67,9 +67,8 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     realize_result *r = rs->r;
     objective o;
     relax_problem prob = objective_init(&o, n, gamma);
-    int is_newton = !strcmp(p->method, "newton");
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : (is_newton ? 5000 : 500000),
-                        0};
+    const relax_method *m = relax_method_find(p->method); /* checked by realize_run */
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
     if (p->max_seconds > 0) {
         s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
         if (s.max_seconds <= 0) {

@@ -7,17 +7,19 @@
 #include "relax.h"
 #include "relax_impl.h"
 
-/* The methods: adding one (e.g. a Newton-type one using p->hess) is one more line here. */
+/* The methods, one line each: name, run function, default iteration cap (the cap a caller
+ * uses when it has none of its own: a Newton-type iteration costs a factorization, a
+ * gradient one an evaluation, so their caps differ by 100x). */
 #define RELAX_METHODS(X)                                                                           \
-    X("cg", relax_cg_run)                                                                          \
-    X("fire", relax_fire_run)                                                                      \
-    X("gsl-cg", relax_gsl_cg_run)                                                                  \
-    X("gsl-bfgs2", relax_gsl_bfgs2_run)                                                            \
-    X("newton", relax_newton_run)                                                                  \
-    X("trust", relax_trust_run)
+    X("cg", relax_cg_run, 500000)                                                                  \
+    X("fire", relax_fire_run, 500000)                                                              \
+    X("gsl-cg", relax_gsl_cg_run, 500000)                                                          \
+    X("gsl-bfgs2", relax_gsl_bfgs2_run, 500000)                                                    \
+    X("newton", relax_newton_run, 5000)                                                            \
+    X("trust", relax_trust_run, 5000)
 
-#define AS_ENTRY(name, run) {name, run},
-#define AS_NAME(name, run) ", " name
+#define AS_ENTRY(name, run, cap) {name, run, cap},
+#define AS_NAME(name, run, cap) ", " name
 static const relax_method methods[] = {RELAX_METHODS(AS_ENTRY)};
 static const char method_names[] = RELAX_METHODS(AS_NAME); /* ", cg, fire, ..." */
 #define N_METHODS (sizeof methods / sizeof methods[0])

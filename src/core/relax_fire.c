@@ -68,117 +68,127 @@ static double stiffest(const relax_problem *p, const double *x, const double *g,
     return lam;
 }
 
-relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, double *x,
-                            relax_report *r)
+/* FIRE's state between steps. */
+typedef struct {
+    const relax_problem *p;
+    relax_report *r;
+    int n;
+    double *g, *v, *x0, *g0; /* n each: gradient, velocity, the last point and its gradient */
+    double f, dt, dtmax, dtmin, alpha;
+    int n_pos, n_neg, bad;
+} fire;
+
+/* FIRE 2.0's power test before a step: P = F . v > 0 speeds up after N_DELAY steps, P <= 0
+ * slows down, resets the mixing and undoes half of the uphill move (the inertia correction).
+ * Returns 0, or 1 if stuck uphill for N_NEG_MAX steps. */
+static int fire_power(fire *fr, double *x, int it)
 {
-    relax_status st = relax_begin(p, s, x, r);
-    if (st != RELAX_CONTINUE)
-        return st;
-    double t0 = relax_now();
-    int n = p->n;
-    double *buf = calloc(4 * (size_t)n, sizeof *buf);
-    if (!buf)
-        return r->status = RELAX_NO_MEMORY;
-    double *g = buf, *v = buf + n, *x0 = buf + 2 * n, *g0 = buf + 3 * n;
-
-    double f = relax_eval(p, x, g, r), f0;
-    if (!relax_all_finite(n, f, g)) {
-        relax_end(r, RELAX_NOT_FINITE, f, n, g);
-        free(buf);
-        return RELAX_NOT_FINITE;
-    }
-    double lam = stiffest(p, x, g, v, x0, g0, r), unit = lam > 0 ? 1 / sqrt(lam) : 1;
-    memset(v, 0, (size_t)n * sizeof *v);
-    double dt = DT0 * unit, dtmax = TMAX * dt, dtmin = TMIN * dt, alpha = ALPHA0;
-    int n_pos = 0, n_neg = 0, bad = 0, ref_it = 0, polish = 0;
-    double ref = relax_max_force(n, g);
-
-    for (int it = 0;; it++) {
-        double mf = relax_max_force(n, g);
-        if (relax_test_force(mf, s->ftol) == RELAX_CONVERGED) {
-            st = RELAX_CONVERGED;
-            break;
+    const int n = fr->n;
+    double P = -dot(n, fr->g, fr->v); /* power of the force F = -g */
+    if (P > 0) {
+        fr->n_pos++;
+        fr->n_neg = 0;
+        if (fr->n_pos > N_DELAY) {
+            fr->dt = fmin(fr->dt * FINC, fr->dtmax);
+            fr->alpha *= FALPHA;
         }
+        return 0;
+    }
+    fr->n_pos = 0;
+    if (++fr->n_neg > N_NEG_MAX)
+        return 1;
+    if (it >= N_DELAY) { /* FIRE 2.0's initial delay: no braking at the start */
+        if (fr->dt * FDEC >= fr->dtmin)
+            fr->dt *= FDEC;
+        fr->alpha = ALPHA0;
+    }
+    /* The uphill move happened during the last step, so undo half of it before stopping. */
+    for (int i = 0; i < n; i++) {
+        x[i] -= 0.5 * fr->dt * fr->v[i];
+        fr->v[i] = 0;
+    }
+    return 0;
+}
+
+/* One semi-implicit Euler step: v += dt F, then mix v toward F (ABC: divided by the bias
+ * 1 - (1 - alpha)^(k+1) of a moving average restarted k steps ago), then x, then the new
+ * gradient. A non-finite result goes back to the last point, at rest, with a smaller step.
+ * Returns 0, or 1 after NONFINITE_MAX such back-offs in a row. */
+static int fire_move(fire *fr, double *x)
+{
+    const int n = fr->n;
+    double *v = fr->v, *g = fr->g;
+    for (int i = 0; i < n; i++)
+        v[i] -= fr->dt * g[i];
+    double vv = dot(n, v, v), ff = dot(n, g, g);
+    double mix = ff > 0 ? fr->alpha * sqrt(vv / ff) : 0;
+    double abc = 1 / (1 - pow(1 - fr->alpha, fr->n_pos + 1));
+    double vmax = 0;
+    for (int i = 0; i < n; i++) {
+        v[i] = abc * ((1 - fr->alpha) * v[i] - mix * g[i]);
+        if (i % 2)
+            vmax = fmax(vmax, hypot(v[i - 1], v[i]));
+    }
+    if (n % 2)
+        vmax = fmax(vmax, fabs(v[n - 1]));
+    /* The bias correction can overshoot: no node moves more than DMAX per step. */
+    double h = fr->dt * vmax > DMAX ? DMAX / vmax : fr->dt;
+    memcpy(fr->x0, x, (size_t)n * sizeof *x);
+    memcpy(fr->g0, g, (size_t)n * sizeof *g);
+    double f0 = fr->f;
+    for (int i = 0; i < n; i++)
+        x[i] += h * v[i];
+    fr->f = relax_eval(fr->p, x, g, fr->r);
+    if (relax_all_finite(n, fr->f, g)) {
+        fr->bad = 0;
+        return 0;
+    }
+    memcpy(x, fr->x0, (size_t)n * sizeof *x);
+    memcpy(g, fr->g0, (size_t)n * sizeof *g);
+    fr->f = f0;
+    memset(v, 0, (size_t)n * sizeof *v);
+    fr->dt = fmax(fr->dt * FDEC, fr->dtmin);
+    fr->n_pos = 0;
+    return ++fr->bad > NONFINITE_MAX;
+}
+
+/* The FIRE iterations; *polish is set when the max force has stalled (or FIRE is stuck
+ * uphill) and cg should finish. */
+static relax_status fire_loop(fire *fr, const relax_settings *s, double *x, double t0,
+                              int *polish)
+{
+    const int n = fr->n;
+    double ref = relax_max_force(n, fr->g);
+    int ref_it = 0;
+    for (int it = 0;; it++) {
+        double mf = relax_max_force(n, fr->g);
+        if (relax_test_force(mf, s->ftol) == RELAX_CONVERGED)
+            return RELAX_CONVERGED;
         if (mf < 0.5 * ref) {
             ref = mf;
             ref_it = it;
         } else if (it - ref_it > STALL) {
-            polish = 1;
-            break;
+            *polish = 1;
+            return RELAX_CONTINUE;
         }
-        if ((st = relax_check_budget(s, r, t0)) != RELAX_CONTINUE)
-            break;
-        r->iterations++;
-        double P = -dot(n, g, v); /* power of the force F = -g */
-        if (P > 0) {
-            n_pos++;
-            n_neg = 0;
-            if (n_pos > N_DELAY) {
-                dt = fmin(dt * FINC, dtmax);
-                alpha *= FALPHA;
-            }
-        } else {
-            n_pos = 0;
-            if (++n_neg > N_NEG_MAX) { /* stuck uphill: let the line search decide */
-                polish = 1;
-                break;
-            }
-            if (it >= N_DELAY) { /* FIRE 2.0's initial delay: no braking at the start */
-                if (dt * FDEC >= dtmin)
-                    dt *= FDEC;
-                alpha = ALPHA0;
-            }
-            /* Inertia correction: the uphill move happened during the last step, so undo
-             * half of it before stopping. */
-            for (int i = 0; i < n; i++) {
-                x[i] -= 0.5 * dt * v[i];
-                v[i] = 0;
-            }
+        relax_status st = relax_check_budget(s, fr->r, t0);
+        if (st != RELAX_CONTINUE)
+            return st;
+        fr->r->iterations++;
+        if (fire_power(fr, x, it)) { /* stuck uphill: let the line search decide */
+            *polish = 1;
+            return RELAX_CONTINUE;
         }
-        /* Semi-implicit Euler: v += dt F, then mix v toward F (ABC: divided by the bias
-         * 1 - (1 - alpha)^(k+1) of a moving average restarted k steps ago), then x. */
-        for (int i = 0; i < n; i++)
-            v[i] -= dt * g[i];
-        double vv = dot(n, v, v), ff = dot(n, g, g);
-        double mix = ff > 0 ? alpha * sqrt(vv / ff) : 0;
-        double abc = 1 / (1 - pow(1 - alpha, n_pos + 1));
-        double vmax = 0;
-        for (int i = 0; i < n; i++) {
-            v[i] = abc * ((1 - alpha) * v[i] - mix * g[i]);
-            if (i % 2)
-                vmax = fmax(vmax, hypot(v[i - 1], v[i]));
-        }
-        if (n % 2)
-            vmax = fmax(vmax, fabs(v[n - 1]));
-        /* The bias correction can overshoot: no node moves more than DMAX per step. */
-        double h = dt * vmax > DMAX ? DMAX / vmax : dt;
-        memcpy(x0, x, (size_t)n * sizeof *x);
-        memcpy(g0, g, (size_t)n * sizeof *g);
-        f0 = f;
-        for (int i = 0; i < n; i++)
-            x[i] += h * v[i];
-        f = relax_eval(p, x, g, r);
-        if (!relax_all_finite(n, f, g)) {
-            /* Back to the last finite point, at rest, with a smaller step. */
-            memcpy(x, x0, (size_t)n * sizeof *x);
-            memcpy(g, g0, (size_t)n * sizeof *g);
-            f = f0;
-            memset(v, 0, (size_t)n * sizeof *v);
-            dt = fmax(dt * FDEC, dtmin);
-            n_pos = 0;
-            if (++bad > NONFINITE_MAX) {
-                st = RELAX_NOT_FINITE;
-                break;
-            }
-            continue;
-        }
-        bad = 0;
+        if (fire_move(fr, x))
+            return RELAX_NOT_FINITE;
     }
-    relax_end(r, st, f, n, g);
-    free(buf);
-    if (!polish)
-        return st;
-    /* The polish gets what is left of the iteration and time budgets. */
+}
+
+/* cg from FIRE's point with what is left of the iteration and time budgets; the report adds
+ * both phases' counts. */
+static relax_status fire_polish(const relax_problem *p, const relax_settings *s, double *x,
+                                relax_report *r, double t0)
+{
     relax_settings s2 = {s->ftol, s->max_iter - r->iterations, 0};
     if (s2.max_iter <= 0)
         return r->status = RELAX_MAX_ITER;
@@ -192,4 +202,34 @@ relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, dou
     r->energy = r2.energy;
     r->max_force = r2.max_force;
     return r->status;
+}
+
+relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, double *x,
+                            relax_report *r)
+{
+    relax_status st = relax_begin(p, s, x, r);
+    if (st != RELAX_CONTINUE)
+        return st;
+    double t0 = relax_now();
+    int n = p->n;
+    double *buf = calloc(4 * (size_t)n, sizeof *buf);
+    if (!buf)
+        return r->status = RELAX_NO_MEMORY;
+    fire fr = {p, r, n, buf, buf + n, buf + 2 * n, buf + 3 * n, 0, 0, 0, 0, ALPHA0, 0, 0, 0};
+    fr.f = relax_eval(p, x, fr.g, r);
+    if (!relax_all_finite(n, fr.f, fr.g)) {
+        relax_end(r, RELAX_NOT_FINITE, fr.f, n, fr.g);
+        free(buf);
+        return RELAX_NOT_FINITE;
+    }
+    double lam = stiffest(p, x, fr.g, fr.v, fr.x0, fr.g0, r), unit = lam > 0 ? 1 / sqrt(lam) : 1;
+    memset(fr.v, 0, (size_t)n * sizeof *fr.v);
+    fr.dt = DT0 * unit;
+    fr.dtmax = TMAX * fr.dt;
+    fr.dtmin = TMIN * fr.dt;
+    int polish = 0;
+    st = fire_loop(&fr, s, x, t0, &polish);
+    relax_end(r, st, fr.f, n, fr.g);
+    free(buf);
+    return polish ? fire_polish(p, s, x, r, t0) : st;
 }

@@ -109,7 +109,7 @@ static int trust_update(trust *t, double rho)
 {
     if (rho > 1e-4) {
         double a = 2 * rho - 1;
-        t->lambda *= fmax(1.0 / 3, 1 - a * a * a);
+        t->lambda *= fmax(getenv("LMIN") ? atof(getenv("LMIN")) : 0.1, 1 - a * a * a);
         t->nu = 2;
         if (t->lambda < t->lambda_floor)
             t->lambda = 0;
