@@ -11,6 +11,7 @@ typedef struct {
     const net *n;
     double gamma;
     energy_hessian *h; /* allocated on the first Hessian request */
+    int *two_bond;     /* the nodes with two bonds, for the retraction (objective.c) */
 } objective;
 
 /* The relax_problem of n at strain gamma, backed by o (which must outlive it). */

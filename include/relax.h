@@ -39,7 +39,7 @@ typedef enum {
     RELAX_NO_PROGRESS,   /* line search / step cannot lower the energy any more */
     RELAX_NOT_FINITE,    /* energy or gradient became NaN or inf */
     RELAX_NO_MEMORY,
-    RELAX_BAD_INPUT      /* unknown method, or a method that needs a Hessian without one */
+    RELAX_BAD_INPUT /* unknown method, or a method that needs a Hessian without one */
 } relax_status;
 
 typedef struct {

@@ -76,7 +76,8 @@ static int set_case(net_params *p, const char *c)
 int main(int argc, char **argv)
 {
     if (argc < 5) {
-        fprintf(stderr, "usage: bench_relax CASE W FTOL MAX_SECONDS METHOD... | CASE W export PATH\n");
+        fprintf(stderr,
+                "usage: bench_relax CASE W FTOL MAX_SECONDS METHOD... | CASE W export PATH\n");
         return 2;
     }
     net_params p;
@@ -125,8 +126,8 @@ int main(int argc, char **argv)
         energy_parts e;
         energy_eval(n, x, gamma, &e, g);
         printf("%s\t%s\t%s\t%d\t%d\t%ld\t%.3f\t%.3f\t%.3f\t%.3f\t%.15e\t%.3e\n", argv[1], m,
-               relax_status_name(st), rep.iterations, rep.evaluations, o.n_hess, wall, cpu,
-               o.t_fdf, o.t_hess, e.total, energy_max_force(N, g));
+               relax_status_name(st), rep.iterations, rep.evaluations, o.n_hess, wall, cpu, o.t_fdf,
+               o.t_hess, e.total, energy_max_force(N, g));
         fflush(stdout);
         objective_free(&o.inner);
     }

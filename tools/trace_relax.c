@@ -88,26 +88,32 @@ static double motor_r(const net *n, const double *x, int m)
 
 static void dump(const net *n, const double *x, const double *g, int k)
 {
-    printf("node %d force (%.3e, %.3e) crosslink %d\n", k, g[2 * k], g[2 * k + 1], n->is_crosslink[k]);
+    printf("node %d force (%.3e, %.3e) crosslink %d\n", k, g[2 * k], g[2 * k + 1],
+           n->is_crosslink[k]);
     for (int b = 0; b < n->n_bonds; b++) {
         int a = n->bond_a[b], c = n->bond_c[b];
         if (a != k && c != k)
             continue;
-        double dx = x[2 * c] - x[2 * a] + n->bond_nx[b] * n->Lx, dy = x[2 * c + 1] - x[2 * a + 1] + n->bond_ny[b] * n->Ly;
-        printf("  bond %d: %d -> %d d (%.6f, %.6f) len-rest %.3e fil %d xl(a)=%d xl(c)=%d\n", b, a, c, dx, dy,
-               hypot(dx, dy) - n->bond_rest[b], n->bond_fil[b], n->is_crosslink[a], n->is_crosslink[c]);
+        double dx = x[2 * c] - x[2 * a] + n->bond_nx[b] * n->Lx,
+               dy = x[2 * c + 1] - x[2 * a + 1] + n->bond_ny[b] * n->Ly;
+        printf("  bond %d: %d -> %d d (%.6f, %.6f) len-rest %.3e fil %d xl(a)=%d xl(c)=%d\n", b, a,
+               c, dx, dy, hypot(dx, dy) - n->bond_rest[b], n->bond_fil[b], n->is_crosslink[a],
+               n->is_crosslink[c]);
         for (int q = 0; q < n->n_bonds; q++) {
             int a2 = n->bond_a[q], c2 = n->bond_c[q];
             if (q == b || !(a2 == a || a2 == c || c2 == a || c2 == c))
                 continue;
-            double ex = x[2 * c2] - x[2 * a2] + n->bond_nx[q] * n->Lx, ey = x[2 * c2 + 1] - x[2 * a2 + 1] + n->bond_ny[q] * n->Ly;
-            printf("     nb bond %d: %d -> %d dir (%.4f, %.4f) len %.6f fil %d\n", q, a2, c2, ex / hypot(ex, ey), ey / hypot(ex, ey), hypot(ex, ey), n->bond_fil[q]);
+            double ex = x[2 * c2] - x[2 * a2] + n->bond_nx[q] * n->Lx,
+                   ey = x[2 * c2 + 1] - x[2 * a2 + 1] + n->bond_ny[q] * n->Ly;
+            printf("     nb bond %d: %d -> %d dir (%.4f, %.4f) len %.6f fil %d\n", q, a2, c2,
+                   ex / hypot(ex, ey), ey / hypot(ex, ey), hypot(ex, ey), n->bond_fil[q]);
         }
     }
     for (int m = 0; m < n->n_motors; m++)
         for (int b = 0; b < n->n_sub; b++)
             if (n->bond_c[n->motor_bond0[m] + b] == k || n->motor_i[m] == k || n->motor_j[m] == k)
-                printf("  motor %d: %d -> %d, r/eps %.4f\n", m, n->motor_i[m], n->motor_j[m], motor_r(n, x, m) / n->motor_eps);
+                printf("  motor %d: %d -> %d, r/eps %.4f\n", m, n->motor_i[m], n->motor_j[m],
+                       motor_r(n, x, m) / n->motor_eps);
 }
 
 static int tr_hess(void *ctx, const double *x, relax_sparse *out)
@@ -174,9 +180,10 @@ static int tr_hess(void *ctx, const double *x, relax_sparse *out)
                 kind = "motor_mid", rk = motor_r(t->n, x, m) / t->n->motor_eps;
     }
     if (!t->quiet)
-        printf("it %5d evals %2ld t %-9.3g lambda %-10.3g maxF %-9.3g step %-9.3g at %s r/eps %-8.3g "
-               "dr/eps %-8.3g folded %3d changed %d%s\n",
-               t->iter, evals, tfrac, lam, mf, smax, kind, rk, t->drmax, nf, changes, list);
+        printf(
+            "it %5d evals %2ld t %-9.3g lambda %-10.3g maxF %-9.3g step %-9.3g at %s r/eps %-8.3g "
+            "dr/eps %-8.3g folded %3d changed %d%s\n",
+            t->iter, evals, tfrac, lam, mf, smax, kind, rk, t->drmax, nf, changes, list);
     if (getenv("DUMP") && t->iter == atoi(getenv("DUMP")))
         dump(t->n, x, t->g_last, kmax);
     int rc = t->model_prev != (const double *)1
@@ -233,8 +240,8 @@ int main(int argc, char **argv)
     p.kappa = atof(arg(argc, argv, "kappa", "1e-3"));
     p.Q = atof(arg(argc, argv, "Q", "0.25"));
     p.seed = strtoull(arg(argc, argv, "seed", "1"), NULL, 10);
-    p.motor = strcmp(arg(argc, argv, "motor", "dipole"), "restlength") ? MOTOR_DIPOLE
-                                                                        : MOTOR_RESTLENGTH;
+    p.motor =
+        strcmp(arg(argc, argv, "motor", "dipole"), "restlength") ? MOTOR_DIPOLE : MOTOR_RESTLENGTH;
     if (p.f0 == 0)
         p.rho_m = 0;
     double ftol = atof(arg(argc, argv, "ftol", "1e-9"));
@@ -264,11 +271,11 @@ int main(int argc, char **argv)
         t.first_fold_iter[m] = -1;
     net_initial_state(n, 0, 1e-3, x);
     relax_problem prob = {.n = N2,
-                         .fdf = tr_fdf,
-                         .hess = tr_hess,
-                         .ctx = &t,
-                         .hess_model = getenv("NOMODEL") ? NULL : tr_hess_model,
-                         .retract = t.base.retract ? tr_retract : NULL};
+                          .fdf = tr_fdf,
+                          .hess = tr_hess,
+                          .ctx = &t,
+                          .hess_model = getenv("NOMODEL") ? NULL : tr_hess_model,
+                          .retract = t.base.retract ? tr_retract : NULL};
     relax_settings s = {ftol, relax_method_find(argv[1]) ? 5000 : 1, 0};
     relax_report r;
     double c0 = cpu_s();
@@ -288,9 +295,9 @@ int main(int argc, char **argv)
            "end %d; fold-state changes %d (%d unfoldings), last at iteration %d; first fold "
            "at it <8: %d, <32: %d, <128: %d, <512: %d, later: %d\n",
            argv[1], p.motor == MOTOR_DIPOLE ? "dipole" : "restlength", p.W, p.f0,
-           relax_status_name(st), r.iterations, t.n_full, t.n_damped, t.n_reject,
-           r.evaluations, cpu, r.max_force, r.energy, n->n_motors, nf_end, t.n_changes,
-           t.n_unfold, t.last_change_iter, hist[0], hist[1], hist[2], hist[3], hist[4]);
+           relax_status_name(st), r.iterations, t.n_full, t.n_damped, t.n_reject, r.evaluations,
+           cpu, r.max_force, r.energy, n->n_motors, nf_end, t.n_changes, t.n_unfold,
+           t.last_change_iter, hist[0], hist[1], hist[2], hist[3], hist[4]);
     printf("motors at the end, r / eps: < 0.3: %d, < 1: %d, < 3: %d, < 10: %d, >= 10: %d\n", rh[0],
            rh[1], rh[2], rh[3], rh[4]);
     objective_free(&o);

@@ -2,6 +2,7 @@
 #include "objective.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 static double objective_fdf(void *ctx, const double *x, double *grad)
 {
@@ -43,19 +44,17 @@ static int csr_find(const energy_hessian *h, int i, int j)
 }
 
 /* The sheared vector from node a to node c with image shift (nx, ny) (energy.c's). */
-static void pair_vector(const net *n, const double *x, double gamma, int a, int c, int nx,
-                        int ny, double *dx, double *dy)
+static void pair_vector(const net *n, const double *x, double gamma, int a, int c, int nx, int ny,
+                        double *dx, double *dy)
 {
     *dx = x[2 * c] - x[2 * a] + nx * n->Lx + ny * gamma * n->Ly;
     *dy = x[2 * c + 1] - x[2 * a + 1] + ny * n->Ly;
 }
 
 /* The motor's vector r between its crosslinks (energy.c's, without the sum of bonds). */
-static void motor_vector(const net *n, const double *x, double gamma, int m, double *rx,
-                         double *ry)
+static void motor_vector(const net *n, const double *x, double gamma, int m, double *rx, double *ry)
 {
-    pair_vector(n, x, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m], rx,
-                ry);
+    pair_vector(n, x, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m], rx, ry);
 }
 
 /* Adds D to the (a, a), (c, c) blocks and -D to (a, c), (c, a). */
@@ -82,8 +81,7 @@ static void add_pair_block(energy_hessian *h, int a, int c, const double D[3])
  * (|r| > 2 eps) and still moving (|r| changed by more than 0.3 eps since x_prev); the
  * others keep the exact term, so the last iterations are Newton's. Thresholds measured at
  * W = 32 (docs/PERFORMANCE.md). */
-static int objective_hess_model(void *ctx, const double *x, const double *x_prev,
-                                relax_sparse *out)
+static int objective_hess_model(void *ctx, const double *x, const double *x_prev, relax_sparse *out)
 {
     objective *o = ctx;
     if (objective_hess(ctx, x, out) != 0)
@@ -110,39 +108,77 @@ static int objective_hess_model(void *ctx, const double *x, const double *x_prev
     return 0;
 }
 
-/* The retraction of a trial point (relax.h): every hairpin tip (a mid-node whose triple is
- * folded, t1.t2 < -1/2, between two nearly welded ends) is put back at the bond lengths that
- * the linear step predicts (l + t . dd for each of its two bonds), on the ray from the
- * middle of its two ends through where the step put it. A linear step turns a hairpin by
- * moving its tip along the tangent, which stretches both bonds by l phi^2 / 2; the
- * retraction turns it instead, so a hairpin can swing by a large angle in one step. */
+/* The nodes with exactly two bonds: node_bonds[2 k], node_bonds[2 k + 1] for node k, -1 if
+ * the node has another number of bonds. Built once per objective. */
+static int *two_bond_nodes(const net *n)
+{
+    int *nb = malloc(sizeof(int) * 2 * (size_t)n->n_nodes),
+        *deg = calloc((size_t)n->n_nodes, sizeof(int));
+    if (!nb || !deg) {
+        free(nb);
+        free(deg);
+        return NULL;
+    }
+    for (int b = 0; b < n->n_bonds; b++)
+        for (int e = 0; e < 2; e++) {
+            int k = e ? n->bond_c[b] : n->bond_a[b];
+            if (deg[k] < 2)
+                nb[2 * k + deg[k]] = b;
+            deg[k]++;
+        }
+    for (int k = 0; k < n->n_nodes; k++)
+        if (deg[k] != 2)
+            nb[2 * k] = nb[2 * k + 1] = -1;
+    free(deg);
+    return nb;
+}
+
+/* The vector from node k to the other end of bond b. */
+static void away_vector(const net *n, const double *x, double gamma, int b, int k, double *v)
+{
+    pair_vector(n, x, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b], &v[0],
+                &v[1]);
+    if (n->bond_a[b] != k) {
+        v[0] = -v[0];
+        v[1] = -v[1];
+    }
+}
+
+/* The retraction of a trial point (relax.h). A closed V: a node with two bonds whose other
+ * ends nearly meet (the tip of a folded motor segment, or a crosslink where two filament ends
+ * have lined up). Turning it about the point where its ends meet is a zero mode at linear
+ * order, and a linear step does it by moving the tip along the tangent, which stretches both
+ * bonds by l phi^2 / 2: the steps are cut, for hundreds of iterations at the end of a
+ * relaxation (docs/PERFORMANCE.md). The retraction puts the tip back at the distance from the
+ * middle of its ends that the linear step predicts (to first order), on the ray through
+ * where the step put it, so a V can swing by a large angle in one step. */
 static void objective_retract(void *ctx, const double *x, double *xt)
 {
     objective *o = ctx;
     const net *n = o->n;
-    for (int t = 0; t < n->n_tri; t++) {
-        const int b[2] = {n->tri_b1[t], n->tri_b2[t]}, m = n->bond_c[b[0]];
-        if (n->is_crosslink[m])
+    if (!o->two_bond && !(o->two_bond = two_bond_nodes(n)))
+        return; /* out of memory: the plain linear step */
+    for (int k = 0; k < n->n_nodes; k++) {
+        const int b1 = o->two_bond[2 * k], b2 = o->two_bond[2 * k + 1];
+        if (b1 < 0)
             continue;
-        double d[2][2], e[2][2];
-        for (int k = 0; k < 2; k++) {
-            pair_vector(n, x, o->gamma, n->bond_a[b[k]], n->bond_c[b[k]], n->bond_nx[b[k]],
-                        n->bond_ny[b[k]], &d[k][0], &d[k][1]);
-            pair_vector(n, xt, o->gamma, n->bond_a[b[k]], n->bond_c[b[k]], n->bond_nx[b[k]],
-                        n->bond_ny[b[k]], &e[k][0], &e[k][1]);
-        }
-        double l0 = hypot(d[0][0], d[0][1]), l1 = hypot(d[1][0], d[1][1]);
-        double c = (d[0][0] * d[1][0] + d[0][1] * d[1][1]) / (l0 * l1);
+        double v1[2], v2[2], w1[2], w2[2];
+        away_vector(n, x, o->gamma, b1, k, v1);
+        away_vector(n, x, o->gamma, b2, k, v2);
+        double l1 = hypot(v1[0], v1[1]), l2 = hypot(v2[0], v2[1]);
         /* u: from the middle of the two ends to the tip, at x and at xt */
-        double ux = 0.5 * (d[0][0] - d[1][0]), uy = 0.5 * (d[0][1] - d[1][1]);
-        double vx = 0.5 * (e[0][0] - e[1][0]), vy = 0.5 * (e[0][1] - e[1][1]);
-        double ul = hypot(ux, uy), vl = hypot(vx, vy);
-        if (!(c < -0.5) || !(vl > 0) || hypot(d[0][0] + d[1][0], d[0][1] + d[1][1]) > 0.2 * ul)
+        double ux = -0.5 * (v1[0] + v2[0]), uy = -0.5 * (v1[1] + v2[1]), ul = hypot(ux, uy);
+        if (!((v1[0] * v2[0] + v1[1] * v2[1]) > 0.5 * l1 * l2) ||
+            hypot(v1[0] - v2[0], v1[1] - v2[1]) > 0.2 * ul)
             continue;
-        /* |u| to first order in the step, then the tip on the ray of v at that distance */
-        double L = ul + (ux * (vx - ux) + uy * (vy - uy)) / ul, k = L / vl - 1;
-        xt[2 * m] += k * vx;
-        xt[2 * m + 1] += k * vy;
+        away_vector(n, xt, o->gamma, b1, k, w1);
+        away_vector(n, xt, o->gamma, b2, k, w2);
+        double vx = -0.5 * (w1[0] + w2[0]), vy = -0.5 * (w1[1] + w2[1]), vl = hypot(vx, vy);
+        if (!(vl > 0))
+            continue;
+        double L = ul + (ux * (vx - ux) + uy * (vy - uy)) / ul, f = L / vl - 1;
+        xt[2 * k] += f * vx;
+        xt[2 * k + 1] += f * vy;
     }
 }
 
@@ -151,6 +187,7 @@ relax_problem objective_init(objective *o, const net *n, double gamma)
     o->n = n;
     o->gamma = gamma;
     o->h = NULL;
+    o->two_bond = NULL;
     relax_problem p = {.n = 2 * n->n_nodes,
                        .fdf = objective_fdf,
                        .hess = objective_hess,
@@ -164,4 +201,6 @@ void objective_free(objective *o)
 {
     energy_hessian_free(o->h);
     o->h = NULL;
+    free(o->two_bond);
+    o->two_bond = NULL;
 }

@@ -154,8 +154,7 @@ static int fire_move(fire *fr, double *x)
 
 /* The FIRE iterations; *polish is set when the max force has stalled (or FIRE is stuck
  * uphill) and cg should finish. */
-static relax_status fire_loop(fire *fr, const relax_settings *s, double *x, double t0,
-                              int *polish)
+static relax_status fire_loop(fire *fr, const relax_settings *s, double *x, double t0, int *polish)
 {
     const int n = fr->n;
     double ref = relax_max_force(n, fr->g);

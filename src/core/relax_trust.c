@@ -1,4 +1,5 @@
-/* relax_trust.c - trust-region Newton (Levenberg-Marquardt form) on the sparse Cholesky factor.
+/* relax_trust.c - trust-region Newton (Levenberg-Marquardt form) on the sparse Cholesky
+ * factor, stepping on the objective's model Hessian and retraction (relax.h).
  *
  * The step solves (H + lambda I) p = -g with the CHOLMOD factor (chol.h); lambda is the
  * trust region's multiplier (a larger lambda is a smaller region) and moves with the gain
@@ -10,10 +11,12 @@
  * negative curvature, and the region remembers it. One factorization and one evaluation per
  * iteration, no line search.
  *
- * Why (docs/PERFORMANCE.md, "Why newton needs ~1000 iterations"): after the folds, newton's
- * rule (lambda / 10 after a full step, x 4 after a backtrack) drives lambda to 1e-8 while the
- * folded hairpins leave modes that soft; its steps then overshoot along them, the line search
- * halves them, and nothing remembers the scale. The gain ratio does.
+ * What it adds to newton (docs/PERFORMANCE.md, "Why newton needs ~1000 iterations"): the
+ * model Hessian (p->hess_model) replaces a dipole motor's cusp by its majorizer while the
+ * motor closes, so folds do not overshoot; the retraction (p->retract) turns closed V's
+ * (folded hairpins) instead of stretching them; the gain ratio remembers the step scale that
+ * newton's backtracking forgets. Without hess_model and retract it is a plain trust-region
+ * Newton on p->hess.
  *
  * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
  * terms); below that the predicted decrease is no evidence, and a step is taken only if it
@@ -24,7 +27,6 @@
 
 #include "chol.h"
 #include "relax_impl.h"
-
 
 typedef struct {
     const relax_problem *p;
@@ -109,7 +111,7 @@ static int trust_update(trust *t, double rho)
 {
     if (rho > 1e-4) {
         double a = 2 * rho - 1;
-        t->lambda *= fmax(getenv("LMIN") ? atof(getenv("LMIN")) : 0.1, 1 - a * a * a);
+        t->lambda *= fmax(1.0 / 3, 1 - a * a * a);
         t->nu = 2;
         if (t->lambda < t->lambda_floor)
             t->lambda = 0;
