@@ -61,9 +61,7 @@ static void test_hard_cases(void **state)
         {"dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 1e-8},
         {"dipole W=16 f0=0.02", 16, 0.25, 1e-3, 0.061, 0.02, MOTOR_DIPOLE, 1e-8},
         {"restlength f0=0.3", 16, 0.25, 1e-3, 0.061, 0.3, MOTOR_RESTLENGTH, 1e-8},
-        /* kappa = 1e-7: nearly every mode is floppy and the folds pick another minimum,
-         * 3.6e-5 above newton's (measured; the 1e-8 goal is not met here) */
-        {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, 1e-4},
+        {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, 1e-8},
         {"dipole kappa=10", 16, 0.25, 10, 0.061, 0.01, MOTOR_DIPOLE, 1e-8},
         {"dipole Q=0.5", 24, 0.5, 1e-3, 0.03, 0.01, MOTOR_DIPOLE, 1e-8},
         {"passive", 16, 0.25, 1e-3, 0, 0, MOTOR_DIPOLE, 1e-8},

@@ -5,11 +5,12 @@
  * trust region's multiplier (a larger lambda is a smaller region) and moves with the gain
  * ratio rho = actual / predicted decrease of the quadratic model, as in Nielsen's rule
  * (Madsen, Nielsen & Tingleff, "Methods for non-linear least squares problems", 2004, 3.2):
- * lambda *= max(1/3, 1 - (2 rho - 1)^3) after a step that is taken, lambda *= nu, nu *= 2
+ * lambda *= max(1/10, 1 - (2 rho - 1)^3) after a step that is taken (Nielsen: 1/3; 1/10 is
+ * newton's rate, which passive networks need), lambda *= nu, nu *= 2
  * after one that is not. Where H is indefinite (a compressed segment past buckling) the
  * factorization fails and lambda is raised until it succeeds, so the step follows the
  * negative curvature, and the region remembers it. One factorization and one evaluation per
- * iteration, no line search.
+ * iteration, plus a few halvings of a rejected step on the same factor.
  *
  * What it adds to newton (docs/PERFORMANCE.md, "Why newton needs ~1000 iterations"): the
  * model Hessian (p->hess_model) replaces a dipole motor's cusp by its majorizer while the
@@ -27,6 +28,8 @@
 
 #include "chol.h"
 #include "relax_impl.h"
+
+#define BACKTRACK 3 /* halvings of a rejected step before the region shrinks */
 
 typedef struct {
     const relax_problem *p;
@@ -78,7 +81,7 @@ static int trust_factor(trust *t, const relax_sparse *H)
 
 /* step = -(H + lambda I)^-1 g and the decrease -(g.p + p.Hp / 2) that the model predicts for
  * it. 0 on success. */
-static int trust_solve(trust *t, const relax_sparse *H, double *pred)
+static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *php_out)
 {
     if (chol_solve(t->c, t->g, t->step) != 0)
         return -1;
@@ -90,7 +93,8 @@ static int trust_solve(trust *t, const relax_sparse *H, double *pred)
         gp += t->g[i] * t->step[i];
         php += t->step[i] * t->hp[i];
     }
-    *pred = -(gp + 0.5 * php);
+    *gp_out = gp;
+    *php_out = php;
     return 0;
 }
 
@@ -111,7 +115,7 @@ static int trust_update(trust *t, double rho)
 {
     if (rho > 1e-4) {
         double a = 2 * rho - 1;
-        t->lambda *= fmax(1.0 / 3, 1 - a * a * a);
+        t->lambda *= fmax(0.1, 1 - a * a * a);
         t->nu = 2;
         if (t->lambda < t->lambda_floor)
             t->lambda = 0;
@@ -122,24 +126,34 @@ static int trust_update(trust *t, double rho)
     return 0;
 }
 
-/* One iteration from x: the step p = -(H + lambda I)^-1 g, its trial point x + p moved by the
- * objective's retraction (relax.h), and the gain ratio's verdict on it. Returns 1 if the step
- * was taken (xt, gt, *ft), 0 if not, -1 on a solver failure, -2 if not finite. */
+/* One iteration from x: the step p = -(H + lambda I)^-1 g; its trial point x + t p, moved by
+ * the objective's retraction (relax.h), is judged by the gain ratio against the model's
+ * decrease -(t g.p + t^2 p.Hp / 2). A rejected full step is halved up to BACKTRACK times on
+ * the same factor before the region shrinks (evaluations are ~100x cheaper than a
+ * factorization: Nocedal & Yuan's backtracking trust region). Returns 1 if a step was taken
+ * (xt, gt, *ft), 0 if not, -1 on a solver failure, -2 if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
     const int n = t->n;
-    double pred;
-    if (trust_factor(t, H) != 0 || trust_solve(t, H, &pred) != 0)
+    const double mf = relax_max_force(n, t->g);
+    double gp, php, rho = -2;
+    if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
-    for (int i = 0; i < n; i++)
-        t->xt[i] = x[i] + t->step[i];
-    if (t->p->retract)
-        t->p->retract(t->p->ctx, x, t->xt);
-    *ft = relax_eval(t->p, t->xt, t->gt, t->r);
-    double rho = trust_gain(t, f, relax_max_force(n, t->g), pred, *ft);
-    if (trust_update(t, rho))
-        return 1;
-    return rho > -2 ? 0 : -2;
+    double a = 1;
+    for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
+        for (int i = 0; i < n; i++)
+            t->xt[i] = x[i] + a * t->step[i];
+        if (t->p->retract)
+            t->p->retract(t->p->ctx, x, t->xt);
+        *ft = relax_eval(t->p, t->xt, t->gt, t->r);
+        rho = trust_gain(t, f, mf, -(a * gp + 0.5 * a * a * php), *ft);
+        if (rho > 1e-4)
+            break;
+    }
+    if (a == 1)
+        return trust_update(t, rho) ? 1 : rho > -2 ? 0 : -2;
+    trust_update(t, -1); /* the full step failed: a smaller region next time */
+    return rho > 1e-4 ? 1 : rho > -2 ? 0 : -2;
 }
 
 /* The iterations from (x, f, t->g) until a stop; returns the status and leaves the state. */
