@@ -6,7 +6,10 @@
 #   BENCH_W=64        lattice side of the relaxation benchmark
 #   BENCH_SECONDS=120 wall-time budget of one relaxation (a method that needs more stops with
 #                     status timeout; the row says so)
-#   BENCH_SKIP="..."  space-separated parts to skip: energy relax lammps linear
+#   BENCH_LAMMPS="passive restlength dipole prestressed"  the LAMMPS cases
+#   BENCH_SKIP="..."  space-separated parts to skip: energy relax lammps linear active
+#                     (active = tools/bench_active.sh, issue 11: realize of active networks
+#                     against the passive one, newton and trust; its knobs are in that file)
 set -e
 cd "$(dirname "$0")/.."
 W=${BENCH_W:-64}
@@ -17,7 +20,7 @@ mkdir -p $OUT
 export OMP_NUM_THREADS=1
 CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -D_XOPEN_SOURCE=700 -Iinclude -I/usr/include/suitesparse -fopenmp"
 LIBS="build/libmotornet_app.a build/libmotornet.a -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm"
-for b in bench_energy bench_relax bench_linear; do
+for b in bench_energy bench_relax bench_linear trace_relax; do
     cc $CFLAGS tools/$b.c $LIBS -o $OUT/$b
 done
 skip() { case " $BENCH_SKIP " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -86,15 +89,30 @@ fi
 
 if ! skip lammps; then
     : > $OUT/lammps.tsv
-    for c in passive restlength dipole; do
+    for c in ${BENCH_LAMMPS:-passive restlength dipole prestressed}; do
         mkdir -p $OUT/lammps_$c
-        $OUT/bench_relax $c $W export $OUT/lammps_$c/state.data
+        if [ $c = prestressed ]; then
+            # issue 11: the prestressed dipole state of realize (gamma = 0, perturbed,
+            # unrelaxed), the start of bench_active.sh's dipole f0 = 0.01 row; its ftol
+            build/motornet realize --W $W --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 \
+                --no-relax --export-lammps $OUT/lammps_$c/state.data --json > /dev/null
+            FTOL=1e-9
+        else
+            $OUT/bench_relax $c $W export $OUT/lammps_$c/state.data
+            FTOL=1e-10
+        fi
         for s in cg fire; do
             lammps_min $c $s
         done
     done
     echo "== LAMMPS minimize (columns as relax.tsv; cpu_s = user + sys of lmp) =="
     cat $OUT/lammps.tsv
+    echo
+fi
+
+if ! skip active; then
+    echo "== active vs passive realize (issue 11) =="
+    sh tools/bench_active.sh
     echo
 fi
 
