@@ -17,6 +17,12 @@ TESTLIBS = -lcmocka
 CORE_SRC = $(wildcard src/core/*.c)
 APP_SRC  = $(filter-out src/app/main.c,$(wildcard src/app/*.c))
 TEST_SRC = $(wildcard tests/test_*.c)
+# The store's migrations: schema/*.sql is the only copy, compiled in as C strings.
+SCHEMA_SQL = $(sort $(wildcard schema/*.sql))
+
+build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
+	@mkdir -p $(@D)
+	sh tools/schema_c.sh $(SCHEMA_SQL) > $@.tmp && mv $@.tmp $@
 
 # One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
 define flavour
@@ -25,9 +31,11 @@ $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
-	ar rcs $$@ $$^
-$(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC))
-	ar rcs $$@ $$^
+	rm -f $$@ && ar rcs $$@ $$^
+$(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
+	$$(CC) $$(WARN) $(2) $$(INCS) -c $$< -o $$@
+$(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC)) $(1)/app/store_schema.o
+	rm -f $$@ && ar rcs $$@ $$^
 $(1)/motornet: $(1)/app/main.o $(1)/libmotornet_app.a $(1)/libmotornet.a
 	$$(CC) $(2) $$(OMP) $$^ $$(LIBS) -o $$@
 $(1)/tests/%: tests/%.c $(1)/libmotornet_app.a $(1)/libmotornet.a tests/testutil.h | $(1)/tests
@@ -48,7 +56,8 @@ all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
-       libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind
+       libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
+       librsvg2-bin
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -87,18 +96,22 @@ format:
 
 # ---- Hardening (issue 7, docs/RELIABILITY.md): libFuzzer targets, valgrind, crash torture.
 # The fuzz targets and the code they reach are built with clang (libFuzzer + ASan + UBSan)
-# into build/fuzz/; campaign.c (OpenMP) is not needed by either target.
+# into build/fuzz/; the run engine and the commands that use OpenMP (runner.c, cli_run.c,
+# cli_validate.c) are not needed by either target.
 FUZZ_CC      = clang
 FUZZ_SAN     = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_SECONDS ?= 60
-FUZZ_SRC     = $(CORE_SRC) $(filter-out src/app/campaign.c,$(APP_SRC))
+FUZZ_SRC     = $(CORE_SRC) $(filter-out src/app/runner.c src/app/cli_run.c src/app/cli_validate.c,$(APP_SRC))
 FUZZ_TARGETS = build/fuzz/fuzz_job build/fuzz/fuzz_realize_args
 .PHONY: fuzz fuzz-build fuzz-regress check-valgrind torture
 build/fuzz/obj/%.o: src/%.c $(wildcard include/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
-build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC))
-	ar rcs $@ $^
+build/fuzz/obj/gen/store_schema.o: build/gen/store_schema.c $(wildcard include/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(INCS) -c $< -o $@
+build/fuzz/libfuzzed.a: $(patsubst src/%.c,build/fuzz/obj/%.o,$(FUZZ_SRC)) build/fuzz/obj/gen/store_schema.o
+	rm -f $@ && ar rcs $@ $^
 build/fuzz/fuzz_%: tests/fuzz/fuzz_%.c build/fuzz/libfuzzed.a
 	$(FUZZ_CC) $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer $(INCS) $< build/fuzz/libfuzzed.a $(LIBS) -o $@
 fuzz-build: $(FUZZ_TARGETS)

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "measure.h"
 #include "objective.h"
 #include "relax.h"
@@ -21,7 +22,7 @@ void realize_params_default(realize_params *p)
     p->perturb = 1e-3;
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
-    p->ftol = 1e-9; /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
+    p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
     p->ramp_min = 1e-3;
@@ -44,13 +45,6 @@ int realize_params_preset(realize_params *p, const char *name)
     return 0;
 }
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* State of one realize_run: its settings, clock and accumulated relaxation report. */
 typedef struct {
     const realize_params *p;
@@ -70,7 +64,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     const relax_method *m = relax_method_find(p->method); /* checked by realize_run */
     relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
     if (p->max_seconds > 0) {
-        s.max_seconds = p->max_seconds - (now_seconds() - rs->t0);
+        s.max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
         if (s.max_seconds <= 0) {
             rs->out_of_time = 1;
             return RELAX_TIMEOUT;
@@ -87,12 +81,25 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     return st;
 }
 
-static void record_failure(run_state *rs, const char *reason)
+const char *realize_stop_name(int stop)
+{
+    return stop == REALIZE_SADDLE        ? "saddle"
+           : stop == REALIZE_NOT_RELAXED ? "not_relaxed"
+                                         : relax_status_name((relax_status)stop);
+}
+
+static void set_stop(realize_result *r, int stop)
+{
+    r->stop = stop;
+    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", realize_stop_name(stop));
+}
+
+static void record_failure(run_state *rs, int stop)
 {
     if (rs->first_failure_recorded)
         return;
     rs->r->converged = 0;
-    snprintf(rs->r->stop_reason, sizeof rs->r->stop_reason, "%s", reason);
+    set_stop(rs->r, stop);
     rs->first_failure_recorded = 1;
 }
 
@@ -122,11 +129,11 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
         if (m == 1)
             return;
         if (m < 0) {
-            record_failure(rs, "no_memory");
+            record_failure(rs, RELAX_NO_MEMORY);
             return;
         }
         if (k == MAX_ESCAPES || !(p->perturb > 0)) {
-            record_failure(rs, "saddle");
+            record_failure(rs, REALIZE_SADDLE);
             return;
         }
         rs->r->saddle_escapes++;
@@ -134,7 +141,7 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
             pos[i] += p->perturb * n->noise[i];
         st = relax_once(rs, n, pos, gamma);
     }
-    record_failure(rs, relax_status_name(st));
+    record_failure(rs, st);
 }
 
 static void shear_affinely(const net *n, double *pos, double dgamma)
@@ -143,16 +150,23 @@ static void shear_affinely(const net *n, double *pos, double dgamma)
         pos[2 * i] += dgamma * pos[2 * i + 1];
 }
 
-static double stress_at(const net *n, const double *pos, double gamma)
+/* The stress at a state into *sigma: 0, or -1 with the message if the energy's scratch space
+ * cannot be allocated. */
+static int stress_at(const net *n, const double *pos, double gamma, double *sigma, char *err,
+                     size_t errlen)
 {
     energy_parts e;
-    energy_eval(n, pos, gamma, &e, NULL);
-    return e.sigma;
+    if (energy_eval(n, pos, gamma, &e, NULL) != 0) {
+        snprintf(err, errlen, "out of memory for the energy of %d nodes", n->n_nodes);
+        return -1;
+    }
+    *sigma = e.sigma;
+    return 0;
 }
 
 /* The differential modulus K at a relaxed state (and du/dgamma if du is not NULL). */
-static int linear_modulus(const net *n, const double *pos, double gamma, double *K,
-                          double *du, char *err, size_t errlen)
+static int linear_modulus(const net *n, const double *pos, double gamma, double *K, double *du,
+                          char *err, size_t errlen)
 {
     measure_linear_info li;
     if (measure_linear(n, pos, gamma, &li, du, err, errlen) != 0)
@@ -161,8 +175,8 @@ static int linear_modulus(const net *n, const double *pos, double gamma, double 
     return 0;
 }
 
-static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0,
-                    char *err, size_t errlen)
+static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, double G0, char *err,
+                    size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
@@ -186,12 +200,17 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         if (rs->out_of_time)
             break; /* the curve keeps the steps that were finished */
         energy_parts e;
-        energy_eval(n, pos, g, &e, NULL);
+        if (energy_eval(n, pos, g, &e, NULL) != 0) {
+            free(sig);
+            free(K);
+            snprintf(err, errlen, "ramp: out of memory for the energy");
+            return -1;
+        }
         curve_point *c = &r->curve[k];
         c->gamma = g;
         c->sigma = e.sigma;
         c->energy = e.total;
-        c->bend_fraction = e.total > 0 ? e.bend / e.total : 0;
+        c->bend_fraction = realize_bend_fraction(&e);
         if (linear_modulus(n, pos, g, &c->K, NULL, err, errlen) != 0) {
             free(sig);
             free(K);
@@ -207,40 +226,90 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
     return 0;
 }
 
-int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
+/* G_fd: the stress of the states relaxed at gamma +- h, centred difference. */
+static int measure_g_fd(run_state *rs, const net *n, const double *pos, double *tmp, char *err,
+                        size_t errlen)
 {
-    memset(r, 0, sizeof *r);
-    r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
-    r->converged = 1;
-    snprintf(r->stop_reason, sizeof r->stop_reason, "%s", p->relax ? "converged" : "not_relaxed");
-    if (p->relax && !relax_method_find(p->method)) {
-        snprintf(err, errlen, "method must be one of %s (got '%s')", relax_method_names(),
-                 p->method);
+    const realize_params *p = rs->p;
+    double sp, sm, h = p->fd_dgamma;
+    memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+    shear_affinely(n, tmp, h);
+    relax_at(rs, n, tmp, p->gamma + h);
+    if (stress_at(n, tmp, p->gamma + h, &sp, err, errlen))
         return -1;
-    }
-    if (!(p->ftol > 0) || !isfinite(p->perturb) || p->perturb < 0) {
-        snprintf(err, errlen, "%s", !(p->ftol > 0) ? "ftol must be > 0" : "perturb must be >= 0");
+    memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+    shear_affinely(n, tmp, -h);
+    relax_at(rs, n, tmp, p->gamma - h);
+    if (stress_at(n, tmp, p->gamma - h, &sm, err, errlen))
         return -1;
-    }
-    if ((p->measure & MEASURE_RAMP) &&
-        (p->ramp_steps < 1 || !(p->ramp_max >= p->ramp_min) || !(p->ramp_min > 0 || !p->ramp_log))) {
-        snprintf(err, errlen, "ramp must have steps >= 1, max >= min and min > 0 when log");
+    rs->r->G_fd = rs->out_of_time ? NAN : (sp - sm) / (2 * h);
+    return 0;
+}
+
+/* G0: the same network and noise without motors, relaxed the same way (tmp: scratch). */
+static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    r->G0 = r->G;
+    if (n->n_motors == 0)
+        return 0;
+    net_params pp = p->net;
+    pp.rho_m = 0;
+    net *passive = net_build(&pp, err, errlen);
+    if (!passive)
         return -1;
-    }
-    run_state rs = {p, r, now_seconds(), 0, 0};
-    net *n = net_build(&p->net, err, errlen);
-    if (!n)
+    net_initial_state(passive, p->gamma, p->perturb, tmp);
+    if (p->relax)
+        relax_at(rs, passive, tmp, p->gamma);
+    int rc = 0;
+    if (rs->out_of_time)
+        r->G0 = NAN;
+    else
+        rc = linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen);
+    net_free(passive);
+    return rc;
+}
+
+/* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp. Past
+ * the time budget every further number would come from an unrelaxed state: the measurements
+ * stay NAN and stop_reason says "timeout". */
+static int measure_all(run_state *rs, const net *n, const double *pos, double *tmp, double *du,
+                       char *err, size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    if (rs->out_of_time || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+        return 0;
+    if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
         return -1;
-    const int N = n->n_nodes;
-    double *pos = malloc(sizeof(double) * 2 * N), *tmp = malloc(sizeof(double) * 2 * N);
-    double *du = malloc(sizeof(double) * 2 * N);
-    net *passive = NULL;
-    int rc = -1;
-    if (!pos || !tmp || !du) {
-        snprintf(err, errlen, "out of memory for %d nodes", N);
-        goto done;
+    measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
+    if (p->measure & MEASURE_NONAFFINE) {
+        r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
+        if (!r->na_field) {
+            snprintf(err, errlen, "out of memory for the non-affine field");
+            return -1;
+        }
+        r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
+        r->n_na = n->n_crosslinks;
     }
-    r->n_nodes = N;
+    if ((p->measure & MEASURE_LINEAR) && p->fd_dgamma > 0 && p->relax &&
+        measure_g_fd(rs, n, pos, tmp, err, errlen))
+        return -1;
+    if (measure_g0(rs, n, tmp, err, errlen))
+        return -1;
+    if (!rs->out_of_time && (p->measure & MEASURE_RAMP)) {
+        /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
+        memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
+        if (run_ramp(rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static void count_network(const net *n, realize_result *r)
+{
+    r->n_nodes = n->n_nodes;
     r->n_bonds = n->n_bonds;
     r->n_bend = n->n_tri;
     r->n_crosslinks = n->n_crosslinks;
@@ -248,68 +317,44 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     r->n_filaments = n->n_filaments;
     r->maxwell = net_maxwell_count(n, 0);
     r->area = net_area(n);
+}
 
+int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->sigma_c = NAN;
+    r->converged = 1;
+    set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
+    if (realize_params_check(p, err, errlen) != 0)
+        return -1;
+    run_state rs = {p, r, clock_now_s(), 0, 0};
+    net *n = net_build(&p->net, err, errlen);
+    if (!n)
+        return -1;
+    const int N = n->n_nodes;
+    double *pos = malloc(sizeof(double) * 2 * N), *tmp = malloc(sizeof(double) * 2 * N);
+    double *du = malloc(sizeof(double) * 2 * N);
+    int rc = -1;
+    if (!pos || !tmp || !du) {
+        snprintf(err, errlen, "out of memory for %d nodes", N);
+        goto done;
+    }
+    count_network(n, r);
     net_initial_state(n, p->gamma, p->perturb, pos);
     if (p->relax)
         relax_at(&rs, n, pos, p->gamma);
-    energy_eval(n, pos, p->gamma, &r->e, NULL);
+    if (energy_eval(n, pos, p->gamma, &r->e, NULL) != 0) {
+        snprintf(err, errlen, "out of memory for the energy of %d nodes", N);
+        goto done;
+    }
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
-
-    /* Past the time budget every further number would come from an unrelaxed state: the
-     * measurements stay NAN and stop_reason says "timeout". */
-    if (!rs.out_of_time && (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE))) {
-        if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
-            goto done;
-        measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
-        if (p->measure & MEASURE_NONAFFINE) {
-            r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
-            if (!r->na_field) {
-                snprintf(err, errlen, "out of memory for the non-affine field");
-                goto done;
-            }
-            r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
-            r->n_na = n->n_crosslinks;
-        }
-        if ((p->measure & MEASURE_LINEAR) && p->fd_dgamma > 0 && p->relax) {
-            double sp, sm, h = p->fd_dgamma;
-            memcpy(tmp, pos, sizeof(double) * 2 * N);
-            shear_affinely(n, tmp, h);
-            relax_at(&rs, n, tmp, p->gamma + h);
-            sp = stress_at(n, tmp, p->gamma + h);
-            memcpy(tmp, pos, sizeof(double) * 2 * N);
-            shear_affinely(n, tmp, -h);
-            relax_at(&rs, n, tmp, p->gamma - h);
-            sm = stress_at(n, tmp, p->gamma - h);
-            r->G_fd = rs.out_of_time ? NAN : (sp - sm) / (2 * h);
-        }
-        /* G0: the same network and noise without motors, relaxed the same way. */
-        r->G0 = r->G;
-        if (n->n_motors > 0) {
-            net_params pp = p->net;
-            pp.rho_m = 0;
-            if (!(passive = net_build(&pp, err, errlen)))
-                goto done;
-            net_initial_state(passive, p->gamma, p->perturb, tmp);
-            if (p->relax)
-                relax_at(&rs, passive, tmp, p->gamma);
-            if (rs.out_of_time)
-                r->G0 = NAN;
-            else if (linear_modulus(passive, tmp, p->gamma, &r->G0, NULL, err, errlen) != 0)
-                goto done;
-        }
-    }
-    if (!rs.out_of_time && (p->measure & MEASURE_RAMP)) {
-        /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
-        memcpy(tmp, pos, sizeof(double) * 2 * N);
-        if (run_ramp(&rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
-            goto done;
-    }
+    if (measure_all(&rs, n, pos, tmp, du, err, errlen) != 0)
+        goto done;
     r->pos = pos;
     pos = NULL;
     rc = 0;
 done:
-    r->wall_s = now_seconds() - rs.t0;
-    net_free(passive);
+    r->wall_s = clock_now_s() - rs.t0;
     net_free(n);
     free(pos);
     free(tmp);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "relax_impl.h"
+#include "vec.h"
 
 /* The published defaults (LAMMPS min_style fire), with time in units of 1/omega, omega^2
  * the stiffest curvature measured at the start (see stiffest()): dt0 = 0.1 / omega resolves
@@ -27,14 +28,6 @@
 #define NONFINITE_MAX 30 /* back-offs after a NaN/inf before giving up */
 #define STALL 1000       /* steps without halving the max force: hand over to the polish */
 
-static double dot(int n, const double *a, const double *b)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
-}
-
 /* The stiffest curvature omega^2 near x, by two power-iteration steps on finite differences
  * of the gradient (2 evaluations; u, xt, gt are scratch). A unit-free FIRE needs it: a time
  * step beyond 2 / omega blows up before FIRE's braking starts. 0 if unknown. */
@@ -42,7 +35,7 @@ static double stiffest(const relax_problem *p, const double *x, const double *g,
                        double *xt, double *gt, relax_report *r)
 {
     int n = p->n;
-    double un = sqrt(dot(n, g, g)), xm = 0, lam = 0;
+    double un = sqrt(vec_dot(n, g, g)), xm = 0, lam = 0;
     if (!(un > 0))
         return 0;
     for (int i = 0; i < n; i++) {
@@ -58,8 +51,8 @@ static double stiffest(const relax_problem *p, const double *x, const double *g,
             break;
         for (int i = 0; i < n; i++)
             gt[i] = (gt[i] - g[i]) / h; /* ~ H u */
-        lam = fmax(lam, dot(n, u, gt));
-        un = sqrt(dot(n, gt, gt));
+        lam = fmax(lam, vec_dot(n, u, gt));
+        un = sqrt(vec_dot(n, gt, gt));
         if (!(un > 0))
             break;
         for (int i = 0; i < n; i++)
@@ -84,7 +77,7 @@ typedef struct {
 static int fire_power(fire *fr, double *x, int it)
 {
     const int n = fr->n;
-    double P = -dot(n, fr->g, fr->v); /* power of the force F = -g */
+    double P = -vec_dot(n, fr->g, fr->v); /* power of the force F = -g */
     if (P > 0) {
         fr->n_pos++;
         fr->n_neg = 0;
@@ -120,7 +113,7 @@ static int fire_move(fire *fr, double *x)
     double *v = fr->v, *g = fr->g;
     for (int i = 0; i < n; i++)
         v[i] -= fr->dt * g[i];
-    double vv = dot(n, v, v), ff = dot(n, g, g);
+    double vv = vec_dot(n, v, v), ff = vec_dot(n, g, g);
     double mix = ff > 0 ? fr->alpha * sqrt(vv / ff) : 0;
     double abc = 1 / (1 - pow(1 - fr->alpha, fr->n_pos + 1));
     double vmax = 0;

@@ -1,59 +1,23 @@
-/* merge.c - `motornet merge TARGET.db SHARD.db ...`: puts the shard databases of a campaign
- * (written by `motornet run --shard I/N`, docs/CLUSTER.md) together into one store. Every shard
- * holds the campaign's whole grid (its own realizations run, the others pending), so the
- * merged store knows the grid even when shards are missing, and `status` shows what is left.
- *
- * All shards are checked before anything is written: each must be a motornet store of this
- * schema version whose campaigns are those of the target (same name, seed and job hash; or,
- * into a new target, those of the first shard). Then, one shard at a time, ATTACH (read-only)
- * and one transaction of INSERT ... SELECT keyed by (campaign name, point hash, realization
- * idx): new rows come in, a done realization of the shard replaces a pending or failed one of
- * the target, and a done one of the target is never touched. Merging twice, or overlapping
- * shards, adds nothing. */
-#include <errno.h>
+/* store_merge.c - merging a shard database into the store (store.h, for `motornet merge`):
+ * ATTACH the shard read-only and one transaction of INSERT ... SELECT keyed by (campaign name,
+ * point hash, realization idx): new rows come in, a done realization of the shard replaces a
+ * pending or failed one of the target, and a done one of the target is never touched. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
 
-#include "cli.h"
-#include "store.h"
+#include "store_impl.h"
 
-static const char MERGE_USAGE[] = "motornet merge TARGET.db SHARD.db [SHARD.db ...] [--extend] "
-                                  "[--quiet]";
-
-typedef struct {
-    char name[64], yaml_hash[17];
-    long long seed;
-} campaign_id;
-
-typedef struct {
-    campaign_id *c;
-    int n, cap;
-} campaign_set;
-
-static double mono_s(void)
+void store_merge_begin(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    sqlite3_config(SQLITE_CONFIG_URI, 1); /* ATTACH 'file:...?mode=ro' (a no-op if started) */
 }
 
-static const campaign_id *set_find(const campaign_set *cs, const char *name)
-{
-    for (int i = 0; i < cs->n; i++)
-        if (!strcmp(cs->c[i].name, name))
-            return &cs->c[i];
-    return NULL;
-}
-
-static int set_add(campaign_set *cs, const campaign_id *c)
+int store_campaigns_add(store_campaigns *cs, const store_campaign_id *c)
 {
     if (cs->n == cs->cap) {
         int cap = cs->cap ? 2 * cs->cap : 4;
-        campaign_id *p = realloc(cs->c, (size_t)cap * sizeof *p);
+        store_campaign_id *p = realloc(cs->c, (size_t)cap * sizeof *p);
         if (!p)
             return -1;
         cs->c = p, cs->cap = cap;
@@ -63,7 +27,7 @@ static int set_add(campaign_set *cs, const campaign_id *c)
 }
 
 /* The campaigns of an open store. */
-static int read_campaigns(store *s, const char *path, campaign_set *cs, char *err, size_t errlen)
+int store_read_campaigns(store *s, const char *path, store_campaigns *cs, char *err, size_t errlen)
 {
     sqlite3_stmt *st;
     if (sqlite3_prepare_v2(store_db(s), "SELECT name, yaml_hash, seed FROM campaigns ORDER BY id",
@@ -74,11 +38,11 @@ static int read_campaigns(store *s, const char *path, campaign_set *cs, char *er
     }
     int rc;
     while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-        campaign_id c;
+        store_campaign_id c;
         snprintf(c.name, sizeof c.name, "%s", (const char *)sqlite3_column_text(st, 0));
         snprintf(c.yaml_hash, sizeof c.yaml_hash, "%s", (const char *)sqlite3_column_text(st, 1));
         c.seed = sqlite3_column_int64(st, 2);
-        if (set_add(cs, &c)) {
+        if (store_campaigns_add(cs, &c)) {
             sqlite3_finalize(st);
             snprintf(err, errlen, "out of memory");
             return -1;
@@ -91,64 +55,6 @@ static int read_campaigns(store *s, const char *path, campaign_set *cs, char *er
         return -1;
     }
     return 0;
-}
-
-/* Checks one shard without writing to it: a motornet store of this schema version whose
- * campaigns agree with ref (filled from it when ref is empty). 0, or STORE_REFUSED or
- * STORE_ERROR with a message. */
-static int check_shard(const char *path, const char *target, campaign_set *ref, int extend,
-                       char *err, size_t errlen)
-{
-    struct stat a, b;
-    if (stat(path, &a) != 0) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return STORE_REFUSED;
-    }
-    if (stat(target, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
-        snprintf(err, errlen, "%s: is the target itself", path);
-        return STORE_REFUSED;
-    }
-    store *s = NULL;
-    int rc = store_open(path, STORE_READONLY, &s, err, errlen);
-    if (rc)
-        return rc;
-    if (store_version(s) != store_n_migrations) {
-        snprintf(err, errlen, "%s: schema version %d, but this motornet writes version %d: merge "
-                 "shards written by the same motornet (refusing)", path, store_version(s),
-                 store_n_migrations);
-        store_close(s);
-        return STORE_REFUSED;
-    }
-    campaign_set cs = {0};
-    rc = read_campaigns(s, path, &cs, err, errlen);
-    store_close(s);
-    if (rc) {
-        free(cs.c);
-        return STORE_ERROR;
-    }
-    int fresh = ref->n == 0;
-    for (int i = 0; i < cs.n && !rc; i++) {
-        const campaign_id *c = &cs.c[i], *r = set_find(ref, c->name);
-        if (fresh) {
-            if (set_add(ref, c))
-                rc = STORE_ERROR;
-        } else if (!r) {
-            snprintf(err, errlen, "%s: a shard of another campaign: its campaign '%s' is not in "
-                     "%s (refusing; merge it into another database)", path, c->name, target);
-            rc = STORE_REFUSED;
-        } else if (r->seed != c->seed) {
-            snprintf(err, errlen, "%s: a shard of another campaign: campaign '%s' has seed %lld "
-                     "there but %lld in %s (refusing)", path, c->name, c->seed, r->seed, target);
-            rc = STORE_REFUSED;
-        } else if (!extend && strcmp(r->yaml_hash, c->yaml_hash) != 0) {
-            snprintf(err, errlen, "%s: a shard of another campaign: campaign '%s' has job hash %s "
-                     "there but %s in %s (refusing; --extend merges a grown grid of the same "
-                     "campaign)", path, c->name, c->yaml_hash, r->yaml_hash, target);
-            rc = STORE_REFUSED;
-        }
-    }
-    free(cs.c);
-    return rc;
 }
 
 /* A file name as a read-only SQLite URI ("file:" + the path percent-escaped + "?mode=ro"). */
@@ -243,12 +149,9 @@ static const struct {
 };
 #define N_STEPS (int)(sizeof merge_steps / sizeof merge_steps[0])
 
-typedef struct {
-    long long new_real, updated, results, curves, missing, in_shard_done;
-} merge_counts;
-
-static int merge_one(sqlite3 *db, const char *path, merge_counts *mc, char *err, size_t errlen)
+int store_merge_shard(store *s, const char *path, store_merge_counts *mc, char *err, size_t errlen)
 {
+    sqlite3 *db = s->db;
     char uri[4200];
     memset(mc, 0, sizeof *mc);
     if (ro_uri(path, uri, sizeof uri)) {
@@ -301,8 +204,10 @@ static int merge_one(sqlite3 *db, const char *path, merge_counts *mc, char *err,
         }
         const char *w = merge_steps[i].what;
         if (!strcmp(w, "seed check") && n > 0) {
-            snprintf(err, errlen, "%s: %lld realizations have other seeds than in the target: "
-                     "not the same campaign (refusing)", path, n);
+            snprintf(err, errlen,
+                     "%s: %lld realizations have other seeds than in the target: "
+                     "not the same campaign (refusing)",
+                     path, n);
             status = STORE_REFUSED;
         } else if (!strcmp(w, "new realizations"))
             mc->new_real = n;
@@ -322,109 +227,5 @@ static int merge_one(sqlite3 *db, const char *path, merge_counts *mc, char *err,
     if (status && !sqlite3_get_autocommit(db))
         sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
     sqlite3_exec(db, "DETACH shard", NULL, NULL, NULL);
-    return status;
-}
-
-int cmd_merge(int argc, char **argv)
-{
-    int quiet = 0, extend = 0, n_pos = 0;
-    const char **pos = calloc((size_t)argc, sizeof *pos);
-    if (!pos)
-        return 1;
-    int status = 2;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            printf("usage: %s\n\nMerges shard databases (motornet run --shard I/N) into TARGET "
-                   "(created if absent),\none shard at a time, one transaction each. Idempotent: "
-                   "merging again or\noverlapping shards adds nothing; a done result is never "
-                   "replaced. Every shard is\nchecked first (a motornet store of this schema "
-                   "version, of the target's\ncampaign: same name, seed and job hash) and nothing "
-                   "is written if one is refused.\n\noptions:\n"
-                   "  %-22s %s\n  %-22s %s\n  %-22s %s\n", MERGE_USAGE, "--extend",
-                   "accept shards of a grown job of the same campaign (same name and seed)",
-                   "--quiet", "no report per shard", "--help", "this text");
-            free(pos);
-            return 0;
-        }
-        if (!strcmp(a, "--quiet"))
-            quiet = 1;
-        else if (!strcmp(a, "--extend"))
-            extend = 1;
-        else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "motornet merge: unknown option '%s' (see --help)\n", a);
-            goto out;
-        } else
-            pos[n_pos++] = a;
-    }
-    if (n_pos < 2) {
-        fprintf(stderr, "usage: %s\n", MERGE_USAGE);
-        goto out;
-    }
-    sqlite3_config(SQLITE_CONFIG_URI, 1); /* ATTACH 'file:...?mode=ro' (a no-op if started) */
-    const char *target = pos[0];
-    char err[1024];
-    campaign_set ref = {0};
-    store *s = NULL;
-    int rc;
-    /* 1. checks, writing nothing anywhere */
-    if (access(target, F_OK) == 0) {
-        if ((rc = store_open(target, STORE_READONLY, &s, err, sizeof err)) ||
-            (rc = read_campaigns(s, target, &ref, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
-            store_close(s);
-            goto out_ref;
-        }
-        store_close(s);
-        s = NULL;
-    }
-    for (int i = 1; i < n_pos; i++)
-        if ((rc = check_shard(pos[i], target, &ref, extend, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\nnothing merged\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
-            goto out_ref;
-        }
-    /* 2. the merge, one shard at a time */
-    status = 1;
-    if ((rc = store_open(target, STORE_READWRITE, &s, err, sizeof err)) ||
-        (rc = store_lock(s, err, sizeof err))) {
-        fprintf(stderr, "motornet merge: %s\n", err);
-        status = rc == STORE_REFUSED ? 2 : 1;
-        goto out_store;
-    }
-    double t_all = mono_s();
-    long long missing = 0;
-    for (int i = 1; i < n_pos; i++) {
-        merge_counts mc;
-        double t0 = mono_s();
-        if ((rc = merge_one(store_db(s), pos[i], &mc, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n%s%s is as it was before this shard\n", err,
-                    i > 1 ? "the shards before it are merged; " : "", target);
-            status = rc == STORE_REFUSED ? 2 : 1;
-            goto out_store;
-        }
-        missing = mc.missing;
-        if (!quiet)
-            fprintf(stderr, "%s: %lld results merged (%lld new realizations, %lld updated, %lld "
-                    "curve rows) in %.3f s\n", pos[i], mc.results, mc.new_real, mc.updated,
-                    mc.curves, mono_s() - t0);
-    }
-    if (!quiet) {
-        fprintf(stderr, "merged %d shards into %s in %.3f s; ", n_pos - 1, target,
-                mono_s() - t_all);
-        if (missing)
-            fprintf(stderr, "%lld realizations are not done (motornet status --db %s)\n", missing,
-                    target);
-        else
-            fprintf(stderr, "every realization is done\n");
-    }
-    status = 0;
-out_store:
-    store_close(s);
-out_ref:
-    free(ref.c);
-out:
-    free(pos);
     return status;
 }
