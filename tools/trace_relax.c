@@ -7,6 +7,10 @@
  * Newton step), the max force, the motors folded (r < 0.3) and the motors whose fold state
  * changed since the last iteration. A summary at the end. Nothing here changes the method.
  *
+ * Environment (to take trust apart): NOMODEL=1 steps on the exact Hessian instead of the
+ * objective's model Hessian, NORETRACT=1 drops the retraction, DUMP=K prints the geometry
+ * around the node with the max force at iteration K.
+ *
  *   trace_relax METHOD W F0 [motor=dipole|restlength] [rho_m=0.061] [kappa=1e-3] [Q=0.25]
  *               [seed=1] [ftol=1e-9] [quiet]
  */
@@ -275,7 +279,7 @@ int main(int argc, char **argv)
                           .hess = tr_hess,
                           .ctx = &t,
                           .hess_model = getenv("NOMODEL") ? NULL : tr_hess_model,
-                          .retract = t.base.retract ? tr_retract : NULL};
+                          .retract = t.base.retract && !getenv("NORETRACT") ? tr_retract : NULL};
     relax_settings s = {ftol, relax_method_find(argv[1]) ? 5000 : 1, 0};
     relax_report r;
     double c0 = cpu_s();
