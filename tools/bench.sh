@@ -67,7 +67,7 @@ EOF
     t0=$(date +%s.%N)
     ( cd $d && /usr/bin/time -f "%U %S" -o ../lammps_$1_$2.time timeout $((BUDGET * 3)) \
         lmp -var data state.data -var table state.data.table -in ../lammps_$1_$2.in \
-        -log none -screen none > ../lammps_$1_$2.log 2>&1; true )
+        -log none > ../lammps_$1_$2.log 2>&1; true )
     t1=$(date +%s.%N)
     cpu=$(awk 'END {print $1 + $2}' $OUT/lammps_$1_$2.time)
     awk -v c="$1" -v s="$2" -v w0="$t0" -v w1="$t1" -v cpu="$cpu" '
