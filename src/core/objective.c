@@ -108,8 +108,8 @@ static int objective_hess_model(void *ctx, const double *x, const double *x_prev
     return 0;
 }
 
-/* The nodes with exactly two bonds: node_bonds[2 k], node_bonds[2 k + 1] for node k, -1 if
- * the node has another number of bonds. Built once per objective. */
+/* The nodes with exactly two bonds: the result's [2 k], [2 k + 1] are node k's two bonds, -1
+ * if it has another number of bonds. Built once per objective. */
 static int *two_bond_nodes(const net *n)
 {
     int *nb = malloc(sizeof(int) * 2 * (size_t)n->n_nodes),
