@@ -30,13 +30,31 @@ typedef struct {
     char settings[384]; /* measurement and relaxer settings as a JSON object */
 } job_point;
 
+/* The quantity an adaptive rule watches (key realizations.of): G, G/G0, Gamma, sigma_c. */
+enum { JOB_OF_G, JOB_OF_G_G0, JOB_OF_GAMMA, JOB_OF_SIGMA_C, JOB_N_OF };
+/* "G", "G_G0", "Gamma", "sigma_c": indexed by JOB_OF_*, NULL-terminated. */
+extern const char *const job_of_names[];
+
+/* How many realizations a point gets (key realizations, docs/CAMPAIGNS.md). Fixed (an
+ * integer N): min = max = batch = N. Adaptive (a mapping): min rows per point at submission,
+ * then batches of batch more while the relative standard error of the mean of `of` over the
+ * point's stable (G >= 0), done realizations exceeds target (or fewer than 2 values are
+ * usable), up to max (store_adapt.c decides). */
+typedef struct {
+    int adaptive;
+    int min, max, batch;
+    double target; /* adaptive only */
+    int of;        /* JOB_OF_*, adaptive only */
+} job_rule;
+
 typedef struct {
     char file[256];          /* the name used in messages */
     char name[64];           /* campaign name (key `name`, default: the file's base name) */
     uint64_t seed;           /* campaign seed (< 2^63) */
     int seed_line, seed_col; /* where `seed` was given (0 when defaulted) */
-    int realizations;        /* per point */
-    double max_memory_gb;    /* key `max_memory`: memory limit per realization in GB, 0: default */
+    int realizations;        /* per point: the count, or the adaptive rule's max */
+    job_rule rule;
+    double max_memory_gb; /* key `max_memory`: memory limit per realization in GB, 0: default */
     int n_points;
     job_point *points;
     char *yaml; /* the file's text, NUL-terminated */
@@ -56,10 +74,16 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
 
 void job_free(job *j);
 
-/* Total realizations of the grid. */
+/* Total realizations of the grid (at most, for an adaptive rule). */
 static inline long long job_total(const job *j)
 {
     return (long long)j->n_points * j->realizations;
+}
+
+/* Realizations of the grid at submission (at least, for an adaptive rule). */
+static inline long long job_total_min(const job *j)
+{
+    return (long long)j->n_points * j->rule.min;
 }
 
 #endif

@@ -2,7 +2,8 @@
  * compute each one single-threaded (realize_run) and record the outcome. Every touch of the
  * store happens inside one critical section, on one connection, so there is exactly one
  * writer and each finished realization is committed at once. SIGINT/SIGTERM stop the claims;
- * the realizations in progress finish and are recorded. */
+ * the realizations in progress finish and are recorded. Under an adaptive rule a worker
+ * with nothing to claim waits while others compute: their results may add a batch. */
 #ifndef MOTORNET_RUNNER_H
 #define MOTORNET_RUNNER_H
 
@@ -22,6 +23,7 @@ typedef struct {
     progress pg;
     double store_s, compute_s; /* time in the store's transactions, in realize_run */
     long long n_ops;           /* realizations recorded */
+    int in_flight;             /* realizations claimed and not yet recorded */
 } run_state;
 
 /* Runs on threads workers until nothing is left to claim, a store error (st->error) or a

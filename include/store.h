@@ -76,7 +76,8 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
                        int64_t *point_ids, char *err, size_t errlen);
 
 /* Restricts the following claims and counts to the job's points (their ids from
- * store_add_campaign) and to realization indices below j->realizations. */
+ * store_add_campaign) and to realization indices below j->realizations (an adaptive rule's
+ * max). j must outlive the run: growth takes its rule and seeds from it. */
 int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen);
 
 /* After store_run_begin: restricts the run further to shard (0-based) of nshards, the
@@ -96,16 +97,48 @@ typedef struct {
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
                 size_t errlen);
 
-/* One transaction: the results row, the curve rows, and the realization 'done'. */
+/* One transaction: the results row, the curve rows, the realization 'done' and, under an
+ * adaptive rule, the point's next batch if this result finished one that calls for it. */
 int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
                        size_t errlen);
 
-/* The realization 'failed' with its error message (kept) and wall time. */
+/* The realization 'failed' with its error message (kept) and wall time (and, as
+ * store_write_result, the next batch in the same transaction). */
 int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
                size_t errlen);
 
 /* Gives an unfinished claim back ('pending', the attempt not counted): a clean interruption. */
 int store_release(store *s, const store_task *t, char *err, size_t errlen);
+
+/* ---- adaptive sampling (store_adapt.c; the rule is job.h's job_rule) */
+
+/* Where a point stands under an adaptive rule. */
+enum {
+    STORE_SAMPLING = 1, /* some of its realizations are not finished (done or failed) */
+    STORE_MET,          /* all finished and the relative standard error is <= the target */
+    STORE_MAX_REACHED,  /* all finished, above the target, and n = max */
+    STORE_BATCH_DUE     /* all finished, above the target, n < max: a run adds a batch */
+};
+
+typedef struct {
+    int n; /* its realizations are idx 0 .. n - 1 */
+    int rows, finished;
+    int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
+    double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values) */
+    int state;        /* STORE_SAMPLING .. STORE_BATCH_DUE */
+} store_point_state;
+
+/* "sampling", "met", "max reached", "batch due" (and "fixed" for 0). */
+const char *store_state_name(int state);
+
+/* After store_run_begin (and store_run_shard): with an adaptive rule, adds the next batch of
+ * every point of the run for which it is due, in one transaction: the catch-up of a resumed
+ * run, of a changed rule and of merged shards. Returns the rows added (>= 0). */
+int store_run_grow(store *s, char *err, size_t errlen);
+
+/* The rows added by adaptive growth (store_run_grow and the results and failures that finish
+ * a batch) since the last call. */
+int store_run_take_grown(store *s);
 
 typedef struct {
     long long total, done, failed, pending, running;
@@ -125,6 +158,7 @@ typedef struct {
     char motor[16];
     int has_G, has_G_G0; /* 0 where the view has NULL */
     double G, G_se, G_G0, G_G0_se;
+    store_point_state ad; /* under the run's adaptive rule (ad.state 0 for a fixed count) */
 } store_point_row;
 
 /* The run's points in point order. */
@@ -142,6 +176,8 @@ typedef struct {
     long long count[5]; /* realizations: total, done, failed, pending, running */
     int has_wall;       /* a done realization exists: wall is their mean wall time */
     double wall;
+    job_rule rule;        /* the campaign's (rule.adaptive 0 for a fixed count) */
+    store_point_state ad; /* under an adaptive rule (ad.state 0 for a fixed count) */
 } store_status_row;
 
 /* Every point of every campaign (only of the one named campaign if not NULL), ordered by

@@ -16,9 +16,18 @@ struct store {
     int *run_index;
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
         *set_released;
-    double last_sync; /* monotonic time of the last commit synced to disk */
-    int claim_floor;  /* idx of the last pending claim: no pending row of the run lies below */
+    double last_sync;   /* monotonic time of the last commit synced to disk */
+    int claim_floor;    /* idx of the last pending claim: no pending row of the run lies below */
+    const job *run_job; /* the run's job (store_run_begin): its rule and seeds */
+    int n_grown;        /* rows added by adaptive growth since store_run_take_grown */
 };
+
+/* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. */
+int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_point_state *ps);
+
+/* Inside a write transaction that just finished a realization of point_id: adds the point's
+ * next batch if it is due under the run's adaptive rule. Rows added, or -(SQLite code). */
+int store_grow_after(store *s, int64_t point_id);
 
 /* Results commit with synchronous = NORMAL (durable against any crash of the process, no
  * fsync); every SYNC_INTERVAL seconds one commit is made with FULL, which fsyncs the WAL and

@@ -80,8 +80,9 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
     return -1;
 }
 
-/* The closing table: the run's points with G and G/G0 (at most 40 rows). */
-static void print_table(store *s, FILE *f)
+/* The closing table: the run's points with G and G/G0 (at most 40 rows), and where each
+ * stands under an adaptive rule. */
+static void print_table(store *s, int adaptive, FILE *f)
 {
     store_rows *q;
     char err[512];
@@ -90,7 +91,8 @@ static void print_table(store *s, FILE *f)
         return;
     }
     fprintf(f, "\n%4s %5s %9s %7s %7s %-10s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
-            "motor", "n_sub", "n", "G +- stderr", "G/G0 +- stderr");
+            "motor", "n_sub", "n", "G +- stderr",
+            adaptive ? "G/G0 +- stderr          adaptive (rel. s.e.)" : "G/G0 +- stderr");
     int rows = 0, more = 0;
     store_point_row r;
     while (store_run_summary_next(q, &r, err, sizeof err) == 1) {
@@ -98,11 +100,16 @@ static void print_table(store *s, FILE *f)
             more++;
             continue;
         }
-        char g[40] = "-", gr[40] = "-";
+        char g[40] = "-", gr[80] = "-";
         if (r.has_G)
             snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
         if (r.has_G_G0)
             snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
+        if (r.ad.state) { /* G/G0 padded, then the state */
+            char t[40];
+            snprintf(t, sizeof t, "%s", gr);
+            snprintf(gr, sizeof gr, "%-23s %s (%.3g)", t, store_state_name(r.ad.state), r.ad.rse);
+        }
         fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
                 r.f0, r.motor, r.n_sub, r.n, g, gr);
         rows++;
@@ -123,7 +130,8 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
         (rc = *reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
         (rc = store_add_campaign(s, j, "motornet " MOTORNET_VERSION, add, ids, err, sizeof err)) ||
         (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
-        (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err)))) {
+        (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err))) ||
+        (rc = store_run_grow(s, err, sizeof err)) < 0) {
         fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
@@ -135,19 +143,27 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                        const store_added *add, int reclaimed)
 {
     long long to_run = c->total - c->done - c->exhausted;
-    fprintf(stderr,
-            "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
-            "%d new realizations)\n",
-            j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
-            add->new_realizations);
+    if (j->rule.adaptive)
+        fprintf(stderr,
+                "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until the "
+                "relative s.e. of %s <= %g, batches of %d), %lld so far (%d new points, %d new "
+                "realizations)\n",
+                j->name, o->db, j->n_points, j->rule.min, j->rule.max, job_of_names[j->rule.of],
+                j->rule.target, j->rule.batch, c->total, add->new_points, add->new_realizations);
+    else
+        fprintf(stderr,
+                "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
+                "%d new realizations)\n",
+                j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
+                add->new_realizations);
     if (reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "
                 "not finish them\n",
                 reclaimed);
     if (o->nshards > 1)
-        fprintf(stderr, "shard %d/%d: %lld of the %lld realizations of the grid\n", o->shard + 1,
-                o->nshards, c->total, job_total(j));
+        fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
+                o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
     fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
 }
 
@@ -218,7 +234,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     if (st.pg.done > st.pg.done0 || st.pg.failed > failed0)
         progress_show(&st.pg, 1);
     if (store_run_counts(s, o->max_attempts, &c, err, sizeof err) == 0 && !o->quiet && !st.error)
-        print_table(s, stdout);
+        print_table(s, j->rule.adaptive, stdout);
     int status = print_outcome(j, o, &st, &c, stopped);
     if (!o->quiet && st.n_ops > 0) {
         char el[32];

@@ -1,7 +1,9 @@
 /* cli_status.c - `motornet status [--db FILE] [CAMPAIGN]`: per campaign the realizations
  * total, done, failed, pending and running, the slowest points, and whether a runner is
  * writing the store. Reads only; safe while a run writes. */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -18,36 +20,90 @@ typedef struct {
     char desc[160];
 } slow_point;
 
-/* One campaign's sums over its points and its N_SLOW slowest points. */
+/* A point of an adaptive campaign: n, its relative standard error and state. */
+typedef struct {
+    int n, state;
+    double rse;
+    char desc[160];
+} adaptive_point;
+
+/* One campaign's sums over its points and its N_SLOW slowest points (and, adaptive, every
+ * point's state). */
 typedef struct {
     long long id, tot[5];
     char name[128], created[40];
     slow_point slow[N_SLOW];
     int n_slow;
+    job_rule rule;
+    adaptive_point *ap;
+    int n_ap, cap_ap, n_state[STORE_BATCH_DUE + 1];
 } campaign_sum;
+
+static void print_adaptive(const campaign_sum *cs)
+{
+    const job_rule *r = &cs->rule;
+    printf("  adaptive: %d..%d realizations per point in batches of %d, until the relative "
+           "standard error of the mean of %s <= %g\n",
+           r->min, r->max, r->batch, job_of_names[r->of], r->target);
+    printf("  points: %d met the target, %d reached max, %d sampling, %d batch due (the next "
+           "run adds it)\n",
+           cs->n_state[STORE_MET], cs->n_state[STORE_MAX_REACHED], cs->n_state[STORE_SAMPLING],
+           cs->n_state[STORE_BATCH_DUE]);
+    printf("  %6s  %-9s  %-11s  %s\n", "n", "rel. s.e.", "state", "point");
+    for (int i = 0; i < cs->n_ap; i++) {
+        const adaptive_point *a = &cs->ap[i];
+        char rse[24] = "-";
+        if (isfinite(a->rse))
+            snprintf(rse, sizeof rse, "%.3g", a->rse);
+        printf("  %6d  %-9s  %-11s  %s\n", a->n, rse, store_state_name(a->state), a->desc);
+    }
+}
 
 static void print_campaign(const campaign_sum *cs)
 {
     printf("campaign '%s' (created %s): %lld realizations: %lld done, %lld failed, "
            "%lld pending, %lld running\n",
            cs->name, cs->created, cs->tot[0], cs->tot[1], cs->tot[2], cs->tot[3], cs->tot[4]);
+    if (cs->rule.adaptive)
+        print_adaptive(cs);
     if (cs->n_slow)
         printf("  slowest points (mean wall time of a done realization):\n");
     for (int i = 0; i < cs->n_slow; i++)
         printf("  %9.3f s  %s\n", cs->slow[i].wall, cs->slow[i].desc);
 }
 
+/* An adaptive point's line. Returns -1 out of memory. */
+static int add_adaptive(campaign_sum *cs, const store_status_row *r, const char *desc)
+{
+    if (cs->n_ap == cs->cap_ap) {
+        int cap = cs->cap_ap ? 2 * cs->cap_ap : 16;
+        adaptive_point *p = realloc(cs->ap, (size_t)cap * sizeof *p);
+        if (!p)
+            return -1;
+        cs->ap = p, cs->cap_ap = cap;
+    }
+    adaptive_point *a = &cs->ap[cs->n_ap++];
+    a->n = r->ad.n;
+    a->state = r->ad.state;
+    a->rse = r->ad.rse;
+    snprintf(a->desc, sizeof a->desc, "%s", desc);
+    cs->n_state[r->ad.state]++;
+    return 0;
+}
+
 /* Adds one point's row to its campaign's sums, keeping the slowest points in order. */
-static void add_point(campaign_sum *cs, const store_status_row *r)
+static int add_point(campaign_sum *cs, const store_status_row *r)
 {
     for (int k = 0; k < 5; k++)
         cs->tot[k] += r->count[k];
-    if (!r->has_wall)
-        return;
     slow_point sp;
-    sp.wall = r->wall;
     snprintf(sp.desc, sizeof sp.desc, "W=%d Q=%g kappa=%g rho_M=%g f0=%g %s n_sub=%d", r->W, r->Q,
              r->kappa, r->rho_m, r->f0, r->motor, r->n_sub);
+    if (r->ad.state && add_adaptive(cs, r, sp.desc))
+        return -1;
+    if (!r->has_wall)
+        return 0;
+    sp.wall = r->wall;
     int at = cs->n_slow;
     while (at > 0 && cs->slow[at - 1].wall < sp.wall)
         at--;
@@ -58,6 +114,7 @@ static void add_point(campaign_sum *cs, const store_status_row *r)
         if (cs->n_slow < N_SLOW)
             cs->n_slow++;
     }
+    return 0;
 }
 
 /* Prints every campaign of the query (one row per point, campaign by campaign). Returns how
@@ -67,6 +124,7 @@ static int print_campaigns(store_rows *q, const char *db)
     campaign_sum cs;
     int n_campaigns = 0;
     char err[512];
+    memset(&cs, 0, sizeof cs);
     cs.id = -1;
     for (;;) {
         store_status_row r;
@@ -82,13 +140,19 @@ static int print_campaigns(store_rows *q, const char *db)
             break;
         }
         if (id != cs.id) {
+            free(cs.ap);
             memset(&cs, 0, sizeof cs);
             cs.id = id;
             snprintf(cs.name, sizeof cs.name, "%s", r.name);
             snprintf(cs.created, sizeof cs.created, "%s", r.created);
+            cs.rule = r.rule;
         }
-        add_point(&cs, &r);
+        if (add_point(&cs, &r)) {
+            fprintf(stderr, "motornet status: out of memory\n");
+            break;
+        }
     }
+    free(cs.ap);
     return n_campaigns;
 }
 

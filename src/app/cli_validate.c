@@ -87,11 +87,23 @@ int cmd_validate(int argc, char **argv)
     char c1[32], c2[32];
     progress_duration(cpu, c1, sizeof c1);
     progress_duration(cpu / threads, c2, sizeof c2);
-    printf("%s: ok\ncampaign '%s', seed %llu\n%d points x %d realizations = %lld realizations\n"
-           "estimated cost: %s CPU (h:m:s), about %s on %d threads (a rough model: the first "
-           "results give the real rate)\n",
-           pos[0], j->name, (unsigned long long)j->seed, j->n_points, j->realizations, job_total(j),
-           c1, c2, threads);
+    printf("%s: ok\ncampaign '%s', seed %llu\n", pos[0], j->name, (unsigned long long)j->seed);
+    if (j->rule.adaptive) {
+        char c0[32], c3[32];
+        double lo = cpu * j->rule.min / j->rule.max;
+        progress_duration(lo, c0, sizeof c0);
+        progress_duration(lo / threads, c3, sizeof c3);
+        printf("%d points x %d..%d realizations (adaptive: batches of %d until the relative "
+               "standard error of %s <= %g) = %lld..%lld realizations\n"
+               "estimated cost: %s .. %s CPU (h:m:s), about %s .. %s on %d threads (a rough "
+               "model: the first results give the real rate)\n",
+               j->n_points, j->rule.min, j->rule.max, j->rule.batch, job_of_names[j->rule.of],
+               j->rule.target, job_total_min(j), job_total(j), c0, c1, c3, c2, threads);
+    } else
+        printf("%d points x %d realizations = %lld realizations\n"
+               "estimated cost: %s CPU (h:m:s), about %s on %d threads (a rough model: the "
+               "first results give the real rate)\n",
+               j->n_points, j->realizations, job_total(j), c1, c2, threads);
     double mem = 0;
     for (int i = 0; i < j->n_points; i++)
         mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));

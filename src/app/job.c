@@ -160,20 +160,110 @@ static void basename_noext(const char *path, char *out, size_t len)
         *dot = 0;
 }
 
+const char *const job_of_names[] = {"G", "G_G0", "Gamma", "sigma_c", NULL};
+
+#define MAX_REALIZATIONS 1000000
+
+/* One count of an adaptive rule: realizations.KEY, an integer >= lo (and <= the cap). */
+static int rule_count(yaml_ctx *c, yaml_node_t *n, const char *key, long long lo, int *out)
+{
+    char what[32];
+    long long v;
+    snprintf(what, sizeof what, "realizations.%s", key);
+    if (yc_get_int(c, n, what, &v))
+        return -1;
+    if (v < lo || v > MAX_REALIZATIONS)
+        return YC_FAIL(c, n, "%s: %lld is out of range (%lld <= %s <= %d)", what, v, lo, key,
+                       MAX_REALIZATIONS);
+    *out = (int)v;
+    return 0;
+}
+
+/* realizations as a mapping {min, max, target, of, batch}: an adaptive rule (job.h). */
+static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
+{
+    static const char *const names[] = {"min", "max", "target", "of", "batch", NULL};
+    if (yc_check_keys(c, n, "realizations key", names))
+        return -1;
+    for (int i = 0; i < 4; i++)
+        if (!yc_lookup(c, n, names[i], NULL))
+            return YC_FAIL(c, n,
+                           "realizations: an adaptive rule needs '%s' (min, max, target and of; "
+                           "batch is optional)",
+                           names[i]);
+    yaml_node_t *v;
+    r->adaptive = 1;
+    if (rule_count(c, yc_lookup(c, n, "min", NULL), "min", 1, &r->min) ||
+        rule_count(c, v = yc_lookup(c, n, "max", NULL), "max", 1, &r->max))
+        return -1;
+    if (r->max < r->min)
+        return YC_FAIL(c, v, "realizations.max: %d is less than min (%d)", r->max, r->min);
+    v = yc_lookup(c, n, "target", NULL);
+    if (yc_get_double(c, v, "realizations.target", &r->target))
+        return -1;
+    if (!(r->target > 0) || !isfinite(r->target))
+        return YC_FAIL(c, v,
+                       "realizations.target: %s is out of range (> 0: the relative standard "
+                       "error of the mean to reach)",
+                       yc_stext(v));
+    if (yc_get_choice(c, yc_lookup(c, n, "of", NULL), "realizations.of", job_of_names, &r->of))
+        return -1;
+    r->batch = r->min;
+    if ((v = yc_lookup(c, n, "batch", NULL)) && rule_count(c, v, "batch", 1, &r->batch))
+        return -1;
+    return 0;
+}
+
+/* realizations: an integer (a fixed count) or a mapping (an adaptive rule). */
+static int parse_realizations(yaml_ctx *c, yaml_node_t *v, job *j)
+{
+    job_rule *r = &j->rule;
+    if (v->type == YAML_MAPPING_NODE) {
+        if (parse_rule(c, v, r))
+            return -1;
+    } else if (v->type == YAML_SEQUENCE_NODE) {
+        return YC_FAIL(c, v,
+                       "realizations: expected an integer or a mapping {min, max, target, of, "
+                       "batch}, got a list");
+    } else {
+        long long n;
+        if (yc_get_int(c, v, "realizations", &n))
+            return -1;
+        if (n < 1 || n > MAX_REALIZATIONS)
+            return YC_FAIL(c, v, "realizations: %lld is out of range (1 <= realizations <= %d)", n,
+                           MAX_REALIZATIONS);
+        r->min = r->max = r->batch = (int)n;
+    }
+    j->realizations = r->max;
+    return 0;
+}
+
+/* An adaptive rule's quantity must be measured, and G with it (stable means G >= 0). */
+static int check_rule_measured(yaml_ctx *c, yaml_node_t *root, const realize_params *base,
+                               const job *j)
+{
+    static const unsigned need[JOB_N_OF] = {MEASURE_LINEAR, MEASURE_LINEAR,
+                                            MEASURE_LINEAR | MEASURE_NONAFFINE,
+                                            MEASURE_LINEAR | MEASURE_RAMP};
+    static const char *const what[JOB_N_OF] = {"linear", "linear", "linear and nonaffine",
+                                               "linear and ramp (or sigma_c)"};
+    if (!j->rule.adaptive || (base->measure & need[j->rule.of]) == need[j->rule.of])
+        return 0;
+    yaml_node_t *v = yc_lookup(c, yc_lookup(c, root, "realizations", NULL), "of", NULL);
+    return YC_FAIL(c, v,
+                   "realizations.of: %s is not measured: it needs measure %s (G is part of "
+                   "every rule: only stable realizations, G >= 0, count)",
+                   job_of_names[j->rule.of], what[j->rule.of]);
+}
+
 /* The campaign's own keys: realizations, seed (and where it was given) and name. */
 static int walk_campaign(yaml_ctx *c, yaml_node_t *root, job *j)
 {
     yaml_node_t *v, *k;
     j->realizations = 1;
-    if ((v = yc_lookup(c, root, "realizations", NULL))) {
-        long long r;
-        if (yc_get_int(c, v, "realizations", &r))
-            return -1;
-        if (r < 1 || r > 1000000)
-            return YC_FAIL(c, v,
-                           "realizations: %lld is out of range (1 <= realizations <= 1000000)", r);
-        j->realizations = (int)r;
-    }
+    j->rule = (job_rule){0, 1, 1, 1, 0, 0};
+    if ((v = yc_lookup(c, root, "realizations", NULL)) && parse_realizations(c, v, j))
+        return -1;
     j->seed = 1;
     if ((v = yc_lookup(c, root, "seed", &k))) {
         long long s;
@@ -243,9 +333,10 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
                        JOB_HARD_MAX_REALIZATIONS);
     if (total > JOB_MAX_REALIZATIONS && !force)
         return YC_FAIL(c, root,
-                       "the grid has %lld realizations (%lld points x %d), more than %d: "
+                       "the grid has %lld realizations (%lld points x %d%s), more than %d: "
                        "use --force to run it anyway",
-                       total, n_points, j->realizations, JOB_MAX_REALIZATIONS);
+                       total, n_points, j->realizations, j->rule.adaptive ? " at most" : "",
+                       JOB_MAX_REALIZATIONS);
     j->points = calloc((size_t)n_points, sizeof *j->points);
     if (!j->points)
         return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
@@ -303,6 +394,8 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
         rc = walk_campaign(c, root, j);
     if (!rc)
         rc = walk_settings(c, root, &base, j);
+    if (!rc)
+        rc = check_rule_measured(c, root, &base, j);
     if (!rc)
         rc = expand(c, root, ax, &base, force, j);
     job_axes_free(ax);

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "clock.h"
@@ -35,6 +36,8 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     st->store_s += clock_now_s() - t0;
     st->compute_s += wall;
     st->n_ops++;
+    st->in_flight--;
+    st->pg.total += store_run_take_grown(st->s); /* an adaptive batch added */
     if (rc < 0) {
         if (!st->error) {
             st->error = rc;
@@ -84,6 +87,9 @@ static int budget_failure(const realize_params *p, const realize_result *r, doub
     return 1;
 }
 
+/* How long an idle worker of an adaptive run waits before it looks for new rows again. */
+#define WAIT_NS 20000000L
+
 static void run_loop(run_state *st, int threads)
 {
     omp_set_max_active_levels(1); /* each realization single-threaded */
@@ -91,7 +97,7 @@ static void run_loop(run_state *st, int threads)
     {
         for (;;) {
             store_task t;
-            int got = 0;
+            int got = 0, wait = 0;
 #pragma omp critical(motornet_store)
             {
                 if (!stop_signal && !st->error) {
@@ -104,7 +110,16 @@ static void run_loop(run_state *st, int threads)
                         snprintf(st->err, sizeof st->err, "%s", err);
                     }
                     got = rc == 1;
+                    st->in_flight += got;
+                    /* nothing to claim now, but a realization in progress may finish a batch
+                     * that calls for the next one */
+                    wait = rc == 0 && st->in_flight > 0 && st->j->rule.adaptive;
                 }
+            }
+            if (wait) {
+                struct timespec ts = {0, WAIT_NS};
+                nanosleep(&ts, NULL);
+                continue;
             }
             if (!got)
                 break;

@@ -95,6 +95,12 @@ static const struct {
            "ss.submitted, ss.new_points, ss.new_realizations FROM shard.submissions ss JOIN "
            "shard.campaigns sc ON sc.id = ss.campaign_id JOIN main.campaigns mc ON mc.name = "
            "sc.name WHERE true ON CONFLICT (campaign_id, yaml_hash) DO NOTHING"},
+    /* the rule of a campaign new to the target (the target's own rule stays) */
+    {NULL, "INSERT INTO main.campaign_rules (campaign_id, adaptive, min, max, batch, target, "
+           "quantity) SELECT mc.id, sr.adaptive, sr.min, sr.max, sr.batch, sr.target, "
+           "sr.quantity FROM shard.campaign_rules sr JOIN shard.campaigns sc ON sc.id = "
+           "sr.campaign_id JOIN main.campaigns mc ON mc.name = sc.name WHERE true ON CONFLICT "
+           "(campaign_id) DO NOTHING"},
     {"points", "INSERT INTO main.points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
                "motor, n_sub, settings, canonical) SELECT mc.id, sp.hash, sp.W, sp.Q, sp.kappa, "
                "sp.rho_m, sp.f0, sp.sigma_m, sp.motor, sp.n_sub, sp.settings, sp.canonical FROM "

@@ -35,6 +35,8 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
     s->n_run = j->n_points;
     s->claim_floor = 0;
+    s->run_job = j;
+    s->n_grown = 0;
     free(pairs);
 
     /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
@@ -247,6 +249,8 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                  (long long)t->realization_id);
         return STORE_ERROR;
     }
+    if ((rc = store_grow_after(s, t->point_id)) < 0)
+        return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
     if ((rc = store_exec(s, "COMMIT", "write result", err, errlen)))
         return rc;
     if (sync) {
@@ -265,12 +269,22 @@ int store_fail(store *s, const store_task *t, const char *message, double wall_s
                         err, errlen);
     if (rc)
         return rc;
+    /* a failure may finish a batch: the decision commits with it */
+    int adaptive = s->run_job && s->run_job->rule.adaptive;
+    if (adaptive && (rc = store_exec(s, "BEGIN IMMEDIATE", "record failure", err, errlen)))
+        return rc;
     sqlite3_bind_int64(s->set_failed, 1, t->realization_id);
     store_bind_text(s->set_failed, 2, message);
     store_bind_real(s->set_failed, 3, wall_s);
     rc = sqlite3_step(s->set_failed);
     sqlite3_reset(s->set_failed);
-    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "record failure", err, errlen);
+    if (rc != SQLITE_DONE)
+        return store_sql_fail(s, rc, "record failure", err, errlen);
+    if (!adaptive)
+        return 0;
+    if ((rc = store_grow_after(s, t->point_id)) < 0)
+        return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
+    return store_exec(s, "COMMIT", "record failure", err, errlen);
 }
 
 int store_release(store *s, const store_task *t, char *err, size_t errlen)

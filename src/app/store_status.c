@@ -2,13 +2,26 @@
  * of a run and the per-point counts of the campaigns, read one row at a time. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
-#include "store.h"
+#include "store_impl.h"
 
 struct store_rows {
     sqlite3 *db;
     sqlite3_stmt *st;
+    job_rule rule; /* of the run (store_run_summary) */
 };
+
+/* The adaptive state of the row's point into *ps (rule r), or 0 with ps->state 0 if fixed. */
+static int eval(store_rows *q, int64_t point_id, const job_rule *r, store_point_state *ps,
+                char *err, size_t errlen)
+{
+    memset(ps, 0, sizeof *ps);
+    if (!r->adaptive || store_point_eval(q->db, point_id, r, ps) == SQLITE_OK)
+        return 0;
+    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    return STORE_ERROR;
+}
 
 static int rows_open(store *s, const char *sql, store_rows **out, char *err, size_t errlen)
 {
@@ -55,11 +68,14 @@ void store_rows_close(store_rows *q)
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
-    return rows_open(s,
-                     "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
-                     "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se FROM point_summary ps JOIN "
-                     "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
-                     out, err, errlen);
+    int rc = rows_open(s,
+                       "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
+                       "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id FROM point_summary ps "
+                       "JOIN temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
+                       out, err, errlen);
+    if (rc == 0 && s->run_job)
+        (*out)->rule = s->run_job->rule;
+    return rc;
 }
 
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen)
@@ -82,20 +98,34 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
     r->has_G_G0 = sqlite3_column_type(st, 10) != SQLITE_NULL;
     r->G_G0 = sqlite3_column_double(st, 10);
     r->G_G0_se = sqlite3_column_double(st, 11);
-    return 1;
+    return eval(q, sqlite3_column_int64(st, 12), &q->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }
+
+/* The columns of the rule of campaign c (a store older than campaign_rules: fixed). */
+#define RULE_COLS "cr.adaptive, cr.min, cr.max, cr.batch, cr.target, cr.quantity"
+#define RULE_NONE "NULL, NULL, NULL, NULL, NULL, NULL"
 
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int rc = rows_open(s,
-                       "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-                       "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
-                       "total(r.status = 'failed'), total(r.status = 'pending'), "
-                       "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-                       "r.wall_s END) FROM campaigns c JOIN points p ON p.campaign_id = c.id "
-                       "JOIN realizations r ON r.point_id = p.id WHERE ?1 IS NULL OR c.name = "
-                       "?1 GROUP BY p.id ORDER BY c.id, p.id",
-                       out, err, errlen);
+    sqlite3_stmt *t;
+    int has_rules = 0;
+    if (sqlite3_prepare_v2(s->db, "SELECT 1 FROM sqlite_schema WHERE name = 'campaign_rules'", -1,
+                           &t, NULL) == SQLITE_OK) {
+        has_rules = sqlite3_step(t) == SQLITE_ROW;
+        sqlite3_finalize(t);
+    }
+    char sql[1200];
+    snprintf(sql, sizeof sql,
+             "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
+             "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
+             "total(r.status = 'failed'), total(r.status = 'pending'), "
+             "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
+             "r.wall_s END), p.id, %s FROM campaigns c JOIN points p ON p.campaign_id = c.id "
+             "JOIN realizations r ON r.point_id = p.id %s WHERE ?1 IS NULL OR c.name = "
+             "?1 GROUP BY p.id ORDER BY c.id, p.id",
+             has_rules ? RULE_COLS : RULE_NONE,
+             has_rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id" : "");
+    int rc = rows_open(s, sql, out, err, errlen);
     if (rc == 0 && campaign)
         sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
     return rc;
@@ -121,5 +151,16 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
         r->count[k] = sqlite3_column_int64(st, 10 + k);
     r->has_wall = sqlite3_column_type(st, 15) != SQLITE_NULL;
     r->wall = sqlite3_column_double(st, 15);
-    return 1;
+    job_rule *u = &r->rule;
+    memset(u, 0, sizeof *u);
+    u->adaptive = sqlite3_column_int(st, 17) == 1;
+    u->min = sqlite3_column_int(st, 18);
+    u->max = sqlite3_column_int(st, 19);
+    u->batch = sqlite3_column_int(st, 20);
+    u->target = sqlite3_column_double(st, 21);
+    const char *of = (const char *)sqlite3_column_text(st, 22);
+    for (int k = 0; of && job_of_names[k]; k++)
+        if (!strcmp(of, job_of_names[k]))
+            u->of = k;
+    return eval(q, sqlite3_column_int64(st, 16), u, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }

@@ -98,7 +98,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
             return rc ? rc : SQLITE_ERROR;
         *pid = sqlite3_column_int64(sel_p, 0);
     }
-    for (int k = 0; k < j->realizations; k++) {
+    for (int k = 0; k < j->rule.min; k++) { /* an adaptive rule adds the rest as it goes */
         sqlite3_reset(ins_r);
         sqlite3_bind_int64(ins_r, 1, *pid);
         sqlite3_bind_int(ins_r, 2, k);
@@ -164,6 +164,33 @@ static int add_submission(store *s, const job *j, const char *code_version, cons
     return rc;
 }
 
+/* The campaign's realizations rule: the job's, the latest submitted (campaign_rules). */
+static int set_rule(store *s, const job *j, int64_t campaign_id)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = prepare(s, &st,
+                     "INSERT INTO campaign_rules (campaign_id, adaptive, min, max, batch, target, "
+                     "quantity) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (campaign_id) DO "
+                     "UPDATE SET adaptive = excluded.adaptive, min = excluded.min, max = "
+                     "excluded.max, batch = excluded.batch, target = excluded.target, quantity = "
+                     "excluded.quantity");
+    if (rc)
+        return rc;
+    const job_rule *r = &j->rule;
+    sqlite3_bind_int64(st, 1, campaign_id);
+    sqlite3_bind_int(st, 2, r->adaptive);
+    sqlite3_bind_int(st, 3, r->min);
+    sqlite3_bind_int(st, 4, r->max);
+    sqlite3_bind_int(st, 5, r->batch);
+    if (r->adaptive) {
+        sqlite3_bind_double(st, 6, r->target);
+        store_bind_text(st, 7, job_of_names[r->of]);
+    }
+    rc = step_done(st);
+    sqlite3_finalize(st);
+    return rc;
+}
+
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen)
 {
@@ -175,6 +202,8 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
     rc = find_campaign(s, j, code_version, a, old_hash, err, errlen);
     if (rc == STORE_CONFLICT)
         return rc;
+    if (!rc)
+        rc = set_rule(s, j, a->campaign_id);
     if (!rc)
         rc = add_points(s, j, a, point_ids);
     if (!rc && strcmp(old_hash, j->yaml_hash) != 0)

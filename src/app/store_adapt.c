@@ -1,0 +1,195 @@
+/* store_adapt.c - adaptive sampling in the store (store.h, docs/CAMPAIGNS.md): the state of a
+ * point under its campaign's rule, and the growth of a point by one batch. A point's rows are
+ * always idx 0 .. n - 1. Once all of them are finished (done or failed), the next batch
+ * [n, min(n + batch, max)) is added iff n < max and the relative standard error of the mean
+ * of the rule's quantity over the point's stable (G >= 0), done realizations exceeds the
+ * target (or fewer than 2 values are usable). The decision reads nothing but those rows'
+ * results, in idx order, so every process that sees them decides the same. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "canon.h"
+#include "store_impl.h"
+
+/* The quantity of a results row s, by JOB_OF_* (G/G0 is NULL where G0 = 0). */
+static const char *const of_sql[JOB_N_OF] = {"s.G", "s.G / s.G0", "s.Gamma", "s.sigma_c"};
+
+/* The rows of the point: n (max idx + 1: they are idx 0 .. n - 1), how many and how many of
+ * them are finished. */
+static int count_rows(sqlite3 *db, int64_t point_id, store_point_state *ps)
+{
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db,
+                                "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
+                                "('done', 'failed')) FROM realizations WHERE point_id = ?1",
+                                -1, &st, NULL);
+    if (rc != SQLITE_OK)
+        return rc;
+    sqlite3_bind_int64(st, 1, point_id);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        ps->n = sqlite3_column_int(st, 0);
+        ps->rows = sqlite3_column_int(st, 1);
+        ps->finished = (int)sqlite3_column_int64(st, 2);
+        rc = SQLITE_OK;
+    }
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* Mean and relative standard error of the usable values, summed in idx order. */
+static int quantity_stats(sqlite3 *db, int64_t point_id, int of, store_point_state *ps)
+{
+    char sql[400];
+    snprintf(sql, sizeof sql,
+             "SELECT %s FROM realizations r JOIN results s ON s.realization_id = r.id WHERE "
+             "r.point_id = ?1 AND r.status = 'done' AND s.G >= 0 ORDER BY r.idx",
+             of_sql[of]);
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
+    if (rc != SQLITE_OK)
+        return rc;
+    sqlite3_bind_int64(st, 1, point_id);
+    double sum = 0, *x = NULL;
+    int k = 0, cap = 0;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        if (sqlite3_column_type(st, 0) == SQLITE_NULL || !isfinite(sqlite3_column_double(st, 0)))
+            continue;
+        if (k == cap) {
+            cap = cap ? 2 * cap : 64;
+            double *nx = realloc(x, (size_t)cap * sizeof *x);
+            if (!nx) {
+                rc = SQLITE_NOMEM;
+                break;
+            }
+            x = nx;
+        }
+        x[k] = sqlite3_column_double(st, 0);
+        sum += x[k++];
+    }
+    sqlite3_finalize(st);
+    if (rc == SQLITE_DONE) {
+        double mean = k ? sum / k : NAN, ss = 0;
+        for (int i = 0; i < k; i++)
+            ss += (x[i] - mean) * (x[i] - mean);
+        ps->usable = k;
+        ps->mean = mean;
+        ps->rse = k < 2 || mean == 0 ? INFINITY : sqrt(ss / (k - 1) / k) / fabs(mean);
+        rc = SQLITE_OK;
+    }
+    free(x);
+    return rc;
+}
+
+int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_point_state *ps)
+{
+    memset(ps, 0, sizeof *ps);
+    ps->mean = NAN;
+    ps->rse = INFINITY;
+    int rc = count_rows(db, point_id, ps);
+    if (rc == SQLITE_OK && ps->finished == ps->rows)
+        rc = quantity_stats(db, point_id, r->of, ps);
+    if (rc != SQLITE_OK)
+        return rc;
+    if (ps->finished < ps->rows)
+        ps->state = STORE_SAMPLING;
+    else if (ps->rse <= r->target)
+        ps->state = STORE_MET;
+    else if (ps->n >= r->max)
+        ps->state = STORE_MAX_REACHED;
+    else
+        ps->state = STORE_BATCH_DUE;
+    return SQLITE_OK;
+}
+
+/* Adds the next batch of the run's point i (s->run_ids[i]) if it is due. Returns the rows
+ * added (>= 0), or a SQLite error code as -rc. Inside the caller's write transaction. */
+static int grow_point(store *s, int i)
+{
+    const job *j = s->run_job;
+    const net_params *np = &j->points[s->run_index[i]].p.net;
+    store_point_state ps;
+    int rc = store_point_eval(s->db, s->run_ids[i], &j->rule, &ps);
+    if (rc != SQLITE_OK)
+        return -rc;
+    if (ps.state != STORE_BATCH_DUE)
+        return 0;
+    int end = ps.n + j->rule.batch < j->rule.max ? ps.n + j->rule.batch : j->rule.max;
+    sqlite3_stmt *st;
+    if ((rc = sqlite3_prepare_v2(s->db,
+                                 "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, ?2, "
+                                 "?3) ON CONFLICT (point_id, idx) DO NOTHING",
+                                 -1, &st, NULL)) != SQLITE_OK)
+        return -rc;
+    int added = 0;
+    for (int k = ps.n; k < end; k++) {
+        sqlite3_reset(st);
+        sqlite3_bind_int64(st, 1, s->run_ids[i]);
+        sqlite3_bind_int(st, 2, k);
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
+            sqlite3_finalize(st);
+            return -(rc ? rc : SQLITE_ERROR);
+        }
+        added += sqlite3_changes(s->db);
+    }
+    sqlite3_finalize(st);
+    s->n_grown += added;
+    if (added && ps.n < s->claim_floor)
+        s->claim_floor = ps.n; /* the new rows lie below the claims so far */
+    return added;
+}
+
+static int run_position(const store *s, int64_t point_id)
+{
+    int lo = 0, hi = s->n_run - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        if (s->run_ids[mid] == point_id)
+            return mid;
+        if (s->run_ids[mid] < point_id)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return -1;
+}
+
+int store_grow_after(store *s, int64_t point_id)
+{
+    if (!s->run_job || !s->run_job->rule.adaptive)
+        return 0;
+    int i = run_position(s, point_id);
+    return i < 0 ? 0 : grow_point(s, i);
+}
+
+int store_run_grow(store *s, char *err, size_t errlen)
+{
+    if (!s->run_job || !s->run_job->rule.adaptive)
+        return 0;
+    int rc = store_exec(s, "BEGIN IMMEDIATE", "adaptive growth", err, errlen), added = 0;
+    for (int i = 0; !rc && i < s->n_run; i++) {
+        int a = grow_point(s, i);
+        if (a < 0)
+            return store_sql_fail(s, -a, "adaptive growth", err, errlen);
+        added += a;
+    }
+    if (!rc)
+        rc = store_exec(s, "COMMIT", "adaptive growth", err, errlen);
+    return rc ? rc : added;
+}
+
+int store_run_take_grown(store *s)
+{
+    int n = s->n_grown;
+    s->n_grown = 0;
+    return n;
+}
+
+const char *store_state_name(int state)
+{
+    static const char *const names[] = {"fixed", "sampling", "met", "max reached", "batch due"};
+    return state >= 0 && state <= STORE_BATCH_DUE ? names[state] : "?";
+}
