@@ -44,6 +44,41 @@ static void test_lists(void **state)
     job_free(j);
 }
 
+/* realizations as a mapping: the rule's values, batch defaulting to min, the bounds of the
+ * grid; the same points (hashes) as a fixed count, so the two share realizations. */
+static void test_adaptive_rule(void **state)
+{
+    (void)state;
+    job *a = load("W: 16\nf0: [0, 0.02]\nrealizations: {min: 4, max: 32, target: 0.05, of: "
+                  "sigma_c}\nmeasure: [linear, ramp]\n");
+    assert_int_equal(a->rule.adaptive, 1);
+    assert_int_equal(a->rule.min, 4);
+    assert_int_equal(a->rule.max, 32);
+    assert_int_equal(a->rule.batch, 4);
+    assert_true(a->rule.target == 0.05);
+    assert_int_equal(a->rule.of, JOB_OF_SIGMA_C);
+    assert_string_equal(job_of_names[a->rule.of], "sigma_c");
+    assert_int_equal(a->realizations, 32);
+    assert_int_equal(job_total(a), 64);
+    assert_int_equal(job_total_min(a), 8);
+    job *b = load("W: 16\nf0: [0, 0.02]\nrealizations:\n  min: 2\n  max: 3\n  target: 1e-3\n"
+                  "  of: G\n  batch: 1\nmeasure: [linear, ramp]\n");
+    assert_int_equal(b->rule.batch, 1);
+    assert_int_equal(b->rule.of, JOB_OF_G);
+    job *f = load("W: 16\nf0: [0, 0.02]\nrealizations: 8\nmeasure: [linear, ramp]\n");
+    assert_int_equal(f->rule.adaptive, 0);
+    assert_int_equal(f->rule.min, 8);
+    assert_int_equal(f->rule.max, 8);
+    assert_int_equal(f->rule.batch, 8);
+    for (int i = 0; i < 2; i++) {
+        assert_string_equal(a->points[i].hash, f->points[i].hash);
+        assert_string_equal(b->points[i].hash, f->points[i].hash);
+    }
+    job_free(a);
+    job_free(b);
+    job_free(f);
+}
+
 static void test_defaults_and_name(void **state)
 {
     (void)state;
@@ -282,6 +317,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lists),
         cmocka_unit_test(test_defaults_and_name),
+        cmocka_unit_test(test_adaptive_rule),
         cmocka_unit_test(test_ranges),
         cmocka_unit_test(test_zip),
         cmocka_unit_test(test_settings),

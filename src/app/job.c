@@ -245,14 +245,14 @@ static int check_rule_measured(yaml_ctx *c, yaml_node_t *root, const realize_par
     static const unsigned need[JOB_N_OF] = {MEASURE_LINEAR, MEASURE_LINEAR,
                                             MEASURE_LINEAR | MEASURE_NONAFFINE,
                                             MEASURE_LINEAR | MEASURE_RAMP};
-    static const char *const what[JOB_N_OF] = {"linear", "linear", "linear and nonaffine",
-                                               "linear and ramp (or sigma_c)"};
+    static const char *const what[JOB_N_OF] = {"linear", "linear", "[linear, nonaffine]",
+                                               "[linear, ramp]"};
     if (!j->rule.adaptive || (base->measure & need[j->rule.of]) == need[j->rule.of])
         return 0;
     yaml_node_t *v = yc_lookup(c, yc_lookup(c, root, "realizations", NULL), "of", NULL);
     return YC_FAIL(c, v,
-                   "realizations.of: %s is not measured: it needs measure %s (G is part of "
-                   "every rule: only stable realizations, G >= 0, count)",
+                   "realizations.of: %s is not measured: give measure: %s (the rule counts "
+                   "only stable realizations, G >= 0, so it needs G too)",
                    job_of_names[j->rule.of], what[j->rule.of]);
 }
 

@@ -1,0 +1,165 @@
+#!/bin/sh
+# check_adaptive.sh - adaptive sampling end to end (docs/CAMPAIGNS.md), with $MOTORNET: on a
+# W = 16 grid with f0 = 0 (passive: G/G0 exactly 1), 0.004 (below the dipole threshold: quiet)
+# and 0.02 (above it: noisy) under {min: 2, max: 12, target: 0.2, of: G_G0}, the passive and
+# the quiet point stop at min and the noisy one grows; an SQL query of its own (not the
+# program's) checks that every batch added was called for and that every point ends at the
+# target or at max; the same store on 1 and 2 threads, after SIGKILLs and resumes, and from
+# shards run in rounds and merged; a changed rule is caught up at the next run; status shows
+# the rule and each point's state; idx keeps its seed (the fixed campaign's results). Run
+# from the repository root.
+set -u
+check_name=check_adaptive
+. tests/lib.sh
+
+cat >"$T/a.yaml" <<'EOF'
+name: adapt
+W: 16
+Q: 0.25
+kappa: 1e-3
+rho_M: 0.061
+f0: [0, 0.004, 0.02]
+motor: dipole
+realizations: {min: 2, max: 12, target: 0.2, of: G_G0}
+seed: 1
+measure: [linear]
+preset: fast
+EOF
+
+# Everything but wall times, attempts, dates and who ran it, floats with all their digits.
+dump() {
+    sqlite3 "$1" "SELECT p.f0, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
+        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g', s.G, s.G_fd, s.G0, s.G_aff,
+        s.energy, s.max_force), s.converged, s.n_crosslinks, s.n_motors, s.evaluations
+        FROM realizations r JOIN points p ON p.id = r.point_id
+        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
+}
+# n per point, by f0
+counts() {
+    q "$1" "SELECT group_concat(f0 || ':' || n, ' ') FROM (SELECT p.f0, count(r.id) AS n
+        FROM points p LEFT JOIN realizations r ON r.point_id = p.id GROUP BY p.id ORDER BY p.f0)"
+}
+# The rule checked from the results alone: for each point and each k = min, min + batch, ..
+# n, the relative standard error of the mean of G/G0 over the stable (G >= 0) done
+# realizations with idx < k. Prints "f0 k n usable rse" per line, rse 1e308 below 2 values.
+rse_table() { # DB MIN BATCH
+    q "$1" "WITH RECURSIVE ks(point_id, k, n) AS (
+        SELECT p.id, $2, (SELECT count(*) FROM realizations WHERE point_id = p.id) FROM points p
+        UNION ALL SELECT point_id, k + $3, n FROM ks WHERE k + $3 <= n),
+      v AS (SELECT r.point_id, r.idx, s.G / s.G0 AS x FROM realizations r
+        JOIN results s ON s.realization_id = r.id WHERE r.status = 'done' AND s.G >= 0),
+      m AS (SELECT ks.point_id, ks.k, ks.n, count(v.x) AS u, avg(v.x) AS mean FROM ks
+        LEFT JOIN v ON v.point_id = ks.point_id AND v.idx < ks.k GROUP BY ks.point_id, ks.k)
+      SELECT p.f0, m.k, m.n, m.u, CASE WHEN m.u < 2 THEN 1e308 ELSE
+        sqrt(sum((v.x - m.mean) * (v.x - m.mean)) / (m.u - 1) / m.u) / abs(m.mean) END
+      FROM m JOIN points p ON p.id = m.point_id
+      LEFT JOIN v ON v.point_id = m.point_id AND v.idx < m.k
+      GROUP BY m.point_id, m.k ORDER BY p.f0, m.k"
+}
+# Violations of the rule with target TARGET and max MAX in a rse_table: a batch added
+# although the target was met (k < n, rse <= target), or a point that stopped above the
+# target before max (k = n, rse > target, n < max).
+violations() { # TABLE TARGET MAX
+    awk -F'|' -v t="$2" -v mx="$3" '($2 < $3 && $5 <= t) || ($2 == $3 && $5 > t && $3 < mx) {
+        print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 }' "$1"
+}
+
+# 1. one thread: the passive and the quiet point stop at min, the noisy one grows to 8
+"$M" run "$T/a.yaml" --db "$T/ref.db" --threads 1 >"$T/ref.out" 2>"$T/ref.err" ||
+    { bad "reference run"; cat "$T/ref.err"; }
+dump "$T/ref.db" >"$T/ref.txt"
+c=$(counts "$T/ref.db")
+[ "$c" = "0.0:2 0.004:2 0.02:8" ] && ok "n per point (f0:n): $c" || bad "n per point: $c"
+[ "$(q "$T/ref.db" "SELECT count(*), total(s.G = s.G0) FROM results s JOIN realizations r ON
+    r.id = s.realization_id JOIN points p ON p.id = r.point_id WHERE p.f0 = 0")" = "2|2.0" ] &&
+    ok "passive point: G/G0 exactly 1 in both realizations" || bad "passive G/G0"
+[ "$(q "$T/ref.db" "SELECT count(*) FROM realizations WHERE status != 'done'")" = 0 ] &&
+    [ "$(q "$T/ref.db" "SELECT count(*) FROM points p WHERE (SELECT max(idx) + 1 FROM realizations
+        WHERE point_id = p.id) != (SELECT count(*) FROM realizations WHERE point_id = p.id)")" = 0 ] &&
+    ok "all done, every point's rows idx 0 .. n - 1" || bad "rows not done or not a prefix"
+rse_table "$T/ref.db" 2 2 >"$T/rse.txt"
+cat "$T/rse.txt" | sed 's/^/     f0|k|n|usable|rse: /'
+[ "$(wc -l <"$T/rse.txt")" -eq 6 ] && [ -z "$(violations "$T/rse.txt" 0.2 12)" ] &&
+    ok "SQL: each of the 3 batches added had rse > 0.2; every point ends with rse <= 0.2 or n = 12" ||
+    { bad "rule violated"; violations "$T/rse.txt" 0.2 12; }
+awk -F'|' '$1 == 0.02 && $2 == 8 { exit !($5 > 0.19 && $5 < 0.2) }' "$T/rse.txt" &&
+    ok "the noisy point met the target at n = 8 (rse 0.19..0.2)" || bad "noisy point's final rse"
+grep -q "0.02 dipole .* met (0.194)" "$T/ref.out" && ok "run's closing table shows the state" ||
+    { bad "closing table"; cat "$T/ref.out"; }
+grep -q "3 points x 2..12 realizations (adaptive" "$T/ref.err" && ok "run's plan shows the rule" ||
+    bad "plan: $(head -1 "$T/ref.err")"
+
+# 2. two threads: the same store
+"$M" run "$T/a.yaml" --db "$T/t2.db" --threads 2 --quiet || bad "2-thread run"
+dump "$T/t2.db" | cmp -s - "$T/ref.txt" && ok "2 threads: the same rows and results" ||
+    { bad "2 threads differ"; dump "$T/t2.db" | diff "$T/ref.txt" - | head -5; }
+
+# 3. SIGKILL at random moments, then resume until done: the same store
+kills=0
+for i in 1 2 3; do
+    delay=$(awk -v s="$i$$" 'BEGIN { srand(s); printf "%.2f", 0.3 + 1.2 * rand() }')
+    "$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet 2>/dev/null &
+    pid=$!
+    sleep "$delay"
+    if kill -9 $pid 2>/dev/null; then kills=$((kills + 1)); fi
+    wait $pid 2>/dev/null
+    echo "     kill $i after ${delay}s: $(counts "$T/k.db")"
+done
+"$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet || bad "resume"
+[ $kills -ge 1 ] && ok "killed $kills times, then resumed" || bad "no run was killed"
+dump "$T/k.db" | cmp -s - "$T/ref.txt" && ok "after SIGKILLs and a resume: the same rows and results" ||
+    { bad "killed store differs"; dump "$T/k.db" | diff "$T/ref.txt" - | head -5; }
+
+# 4. status: the rule and each point
+"$M" status --db "$T/ref.db" >"$T/st.out" || bad "status exit"
+grep -q "adaptive: 2..12 realizations per point in batches of 2, until the relative standard error of the mean of G_G0 <= 0.2" "$T/st.out" &&
+    grep -q "points: 3 met the target, 0 reached max, 0 sampling, 0 batch due" "$T/st.out" &&
+    grep -Eq "^ +8  0.194 +met +W=16 .* f0=0.02 " "$T/st.out" &&
+    grep -Eq "^ +2  0 +met +W=16 .* f0=0 " "$T/st.out" &&
+    ok "status: the rule, 3 met, n = 8 and rse 0.194 for f0 = 0.02" || { bad "status"; cat "$T/st.out"; }
+[ "$(q "$T/ref.db" "SELECT adaptive, min, max, batch, target, quantity FROM campaign_rules")" = "1|2|12|2|0.2|G_G0" ] &&
+    ok "the store keeps the rule with the campaign" || bad "campaign_rules"
+
+# 5. a changed rule: the next run catches up (target 0.15, max 10: the noisy point grows to
+# max), the store keeps the new rule, and the runs add nothing more
+cp "$T/ref.db" "$T/r2.db"
+sed 's/max: 12, target: 0.2/max: 10, target: 0.15/' "$T/a.yaml" >"$T/a2.yaml"
+"$M" run "$T/a2.yaml" --db "$T/r2.db" --threads 2 --quiet || bad "changed rule run"
+c=$(counts "$T/r2.db")
+"$M" status --db "$T/r2.db" >"$T/st2.out"
+[ "$c" = "0.0:2 0.004:2 0.02:10" ] && grep -q "2 met the target, 1 reached max" "$T/st2.out" &&
+    dump "$T/r2.db" | grep -F -x -f "$T/ref.txt" | cmp -s - "$T/ref.txt" &&
+    ok "target 0.15, max 10: the noisy point grows to max (n $c), old results kept" ||
+    { bad "changed rule: $c"; cat "$T/st2.out"; }
+rse_table "$T/r2.db" 2 2 >"$T/rse2.txt"
+[ -z "$(violations "$T/rse2.txt" 0.15 10)" ] && ok "SQL: the new rule holds" || bad "new rule violated"
+
+# 6. idx keeps its seed: a fixed campaign of the noisy point has the same first 8 results
+sed -e 's/^name: adapt/name: fixed/' -e 's/^f0: .*/f0: 0.02/' \
+    -e 's/^realizations: .*/realizations: 8/' "$T/a.yaml" >"$T/f.yaml"
+"$M" run "$T/f.yaml" --db "$T/f.db" --threads 2 --quiet || bad "fixed run"
+grep '^0.02|' "$T/ref.txt" >"$T/noisy.txt"
+dump "$T/f.db" | cmp -s - "$T/noisy.txt" && ok "the fixed campaign of 8 realizations: the same 8 seeds and results" ||
+    bad "fixed and adaptive differ"
+
+# 7. shards in rounds: run both shards, merge them, bring the merge back into each shard;
+# each run's catch-up adds the batches the merged results call for. Until nothing is due:
+# then the merged store is the single run's.
+round=0
+while [ $round -lt 8 ]; do
+    round=$((round + 1))
+    for i in 1 2; do
+        "$M" run "$T/a.yaml" --shard $i/2 --db "$T/s$i.db" --threads 1 --quiet || bad "shard $i round $round"
+    done
+    "$M" merge "$T/m.db" "$T/s1.db" "$T/s2.db" --quiet || bad "merge round $round"
+    for i in 1 2; do "$M" merge "$T/s$i.db" "$T/m.db" --quiet || bad "merge back $i"; done
+    "$M" status --db "$T/m.db" >"$T/sm.out"
+    echo "     round $round: $(counts "$T/m.db"); $(grep 'points:' "$T/sm.out")"
+    grep -q " 0 sampling, 0 batch due" "$T/sm.out" && break
+done
+[ $round -eq 4 ] && ok "4 rounds of shards (n = 2, 4, 6, 8 for the noisy point)" || bad "$round rounds"
+dump "$T/m.db" | cmp -s - "$T/ref.txt" && ok "merged shards: the same rows and results as one run" ||
+    { bad "merged shards differ"; dump "$T/m.db" | diff "$T/ref.txt" - | head -5; }
+
+[ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
+[ $fails -eq 0 ]
