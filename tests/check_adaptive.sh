@@ -1,30 +1,18 @@
 #!/bin/sh
-# check_adaptive.sh - adaptive sampling end to end (docs/CAMPAIGNS.md), with $MOTORNET: on a
-# W = 16 grid with f0 = 0 (passive: G/G0 exactly 1), 0.004 (below the dipole threshold: quiet)
-# and 0.02 (above it: noisy) under {min: 2, max: 12, target: 0.2, of: G_G0}, the passive and
-# the quiet point stop at min and the noisy one grows; an SQL query of its own (not the
-# program's) checks that every batch added was called for and that every point ends at the
-# target or at max; the same store on 1 and 2 threads, after SIGKILLs and resumes, and from
-# shards run in rounds and merged; a changed rule is caught up at the next run; status shows
-# the rule and each point's state; idx keeps its seed (the fixed campaign's results). Run
-# from the repository root.
+# check_adaptive.sh - adaptive sampling end to end (docs/CAMPAIGNS.md), with $MOTORNET: on
+# jobs/adaptive.yaml, a W = 16 grid with f0 = 0 (passive: G/G0 exactly 1), 0.004 (below the
+# dipole threshold: quiet) and 0.02 (above it: noisy) under {min: 2, max: 12, target: 0.2, of:
+# G_G0}, the passive and the quiet point stop at min and the noisy one grows; an SQL query of
+# its own (not the program's) checks that every batch added was called for and that every
+# point ends at the target or at max; the same store on 1 and 2 threads, after SIGKILLs and
+# resumes, and from shards run in rounds and merged; a changed rule is caught up at the next
+# run; status shows the rule and each point's state; idx keeps its seed (the fixed
+# campaign's results). Run from the repository root.
 set -u
 check_name=check_adaptive
 . tests/lib.sh
 
-cat >"$T/a.yaml" <<'EOF'
-name: adapt
-W: 16
-Q: 0.25
-kappa: 1e-3
-rho_M: 0.061
-f0: [0, 0.004, 0.02]
-motor: dipole
-realizations: {min: 2, max: 12, target: 0.2, of: G_G0}
-seed: 1
-measure: [linear]
-preset: fast
-EOF
+cp jobs/adaptive.yaml "$T/a.yaml" # {min: 2, max: 12, target: 0.2, of: G_G0}, f0 = 0, 0.004, 0.02
 
 # Everything but wall times, attempts, dates and who ran it, floats with all their digits.
 dump() {
@@ -135,7 +123,7 @@ rse_table "$T/r2.db" 2 2 >"$T/rse2.txt"
 [ -z "$(violations "$T/rse2.txt" 0.15 10)" ] && ok "SQL: the new rule holds" || bad "new rule violated"
 
 # 6. idx keeps its seed: a fixed campaign of the noisy point has the same first 8 results
-sed -e 's/^name: adapt/name: fixed/' -e 's/^f0: .*/f0: 0.02/' \
+sed -e 's/^name: .*/name: fixed/' -e 's/^f0: .*/f0: 0.02/' \
     -e 's/^realizations: .*/realizations: 8/' "$T/a.yaml" >"$T/f.yaml"
 "$M" run "$T/f.yaml" --db "$T/f.db" --threads 2 --quiet || bad "fixed run"
 grep '^0.02|' "$T/ref.txt" >"$T/noisy.txt"
