@@ -1,7 +1,7 @@
 /* test_store.c - the SQLite store: the embedded schema equals schema/NNN_*.sql files, forward
  * migration, refusal of newer, foreign and non-SQLite files (left byte-identical),
- * resubmission, claims, retries, reclaim after a dead runner, the runner lock, and a full
- * database followed by a resume. Run from the repository root. */
+ * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
+ * results, the runner lock, and a full database followed by a resume. Run from the repository root. */
 #include "testutil.h"
 
 #include <string.h>
@@ -365,6 +365,108 @@ static void test_claim_retry_reclaim(void **state)
     store_close(s);
 }
 
+/* The state of the run's points under the rule, via store_status (point order). */
+static void adaptive_states(store *s, store_point_state *ps, int n)
+{
+    store_rows *q;
+    store_status_row row;
+    char err[512];
+    assert_int_equal(store_status(s, "a", &q, err, sizeof err), 0);
+    for (int i = 0; i < n; i++) {
+        assert_int_equal(store_status_next(q, &row, err, sizeof err), 1);
+        assert_int_equal(row.rule.adaptive, 1);
+        ps[i] = row.ad;
+    }
+    assert_int_equal(store_status_next(q, &row, err, sizeof err), 0);
+    store_rows_close(q);
+}
+
+/* Adaptive growth decided by the store from crafted results: point A (f0 = 0) has G = 1,
+ * -5 (unstable: left out), 3 | 1, failed | 3, 2, so its relative s.e. of G is 0.5 at n = 3,
+ * 0.4 at 5 (a failure finishes that batch: the decision commits with it) and 0.2236 at 7 =
+ * max; point B has G = 2 thrice: 0, met at min. Then a larger max, caught up at run start. */
+static void test_adaptive(void **state)
+{
+    (void)state;
+    static const double GA[] = {1, -5, 3, 1, NAN, 3, 2, 4, 4};
+    const char *text = "name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
+                       "realizations: {min: 3, max: 7, target: 0.1, of: G, batch: 2}\n";
+    char p[300], err[512];
+    path_of(p, sizeof p, "adaptive.db");
+    store *s = open_rw(p);
+    job *j = load(text);
+    store_added a;
+    int64_t ids[2];
+    assert_int_equal(store_lock(s, err, sizeof err), 0);
+    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(a.new_realizations, 6); /* min rows at submission */
+    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* nothing finished: nothing due */
+    realize_result r = fake_result(0);
+    store_task t;
+    int n_claims = 0;
+    while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1) {
+        n_claims++;
+        double g = t.point_index == 0 ? GA[t.idx] : 2;
+        if (t.point_index == 0 && t.idx == 2) /* A's first batch not yet finished: no growth */
+            assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 3);
+        if (isnan(g)) {
+            assert_int_equal(store_fail(s, &t, "crafted", 0.1, err, sizeof err), 0);
+            continue;
+        }
+        r.G = g;
+        assert_int_equal(store_write_result(s, &t, &r, err, sizeof err), 0);
+    }
+    assert_int_equal(n_claims, 10);
+    assert_int_equal(store_run_take_grown(s), 4);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 7);
+    assert_int_equal(q1(s, "SELECT max(idx) FROM realizations WHERE point_id = 1"), 6);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 2"), 3);
+    assert_true(q1(s, "SELECT min(seed = (SELECT seed FROM realizations WHERE point_id = 2 AND "
+                      "idx = r.idx)) FROM realizations r WHERE point_id = 1 AND idx < 3") == 1);
+    assert_true((uint64_t)q1(s, "SELECT seed FROM realizations WHERE point_id = 1 AND idx = 6") ==
+                job_seed(j->seed, 8, 0.25, 6));
+    store_point_state ps[2];
+    adaptive_states(s, ps, 2);
+    assert_int_equal(ps[0].state, STORE_MAX_REACHED);
+    assert_int_equal(ps[0].n, 7);
+    assert_int_equal(ps[0].usable, 5);
+    assert_float_equal(ps[0].mean, 2, 1e-15);
+    assert_float_equal(ps[0].rse, 1 / sqrt(5) / 2, 1e-15);
+    assert_int_equal(ps[1].state, STORE_MET);
+    assert_int_equal(ps[1].n, 3);
+    assert_true(ps[1].rse == 0);
+    /* max 9: the catch-up adds A's next batch (7, 8) at once, B stays met */
+    job *j2 = load("name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
+                   "realizations: {min: 3, max: 9, target: 0.1, of: G, batch: 2}\n");
+    assert_int_equal(store_add_campaign(s, j2, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(a.new_realizations, 0);
+    assert_int_equal(q1(s, "SELECT max FROM campaign_rules"), 9);
+    assert_int_equal(store_run_begin(s, j2, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 2);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* idempotent */
+    adaptive_states(s, ps, 2);
+    assert_int_equal(ps[0].state, STORE_SAMPLING);
+    assert_int_equal(ps[0].n, 9);
+    n_claims = 0;
+    while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1) {
+        assert_int_equal(t.point_index, 0);
+        assert_true(t.idx >= 7);
+        r.G = GA[t.idx];
+        assert_int_equal(store_write_result(s, &t, &r, err, sizeof err), 0);
+        n_claims++;
+    }
+    assert_int_equal(n_claims, 2);
+    adaptive_states(s, ps, 2); /* 1, 3, 1, 3, 2, 4, 4: mean 18/7 */
+    assert_int_equal(ps[0].state, STORE_MAX_REACHED);
+    assert_int_equal(ps[0].usable, 7);
+    assert_float_equal(ps[0].mean, 18.0 / 7, 1e-15);
+    realize_result_free(&r);
+    job_free(j);
+    job_free(j2);
+    store_close(s);
+}
+
 static void test_lock(void **state)
 {
     (void)state;
@@ -473,6 +575,7 @@ int main(void)
         cmocka_unit_test(test_refuse),
         cmocka_unit_test(test_resubmit),
         cmocka_unit_test(test_claim_retry_reclaim),
+        cmocka_unit_test(test_adaptive),
         cmocka_unit_test(test_lock),
         cmocka_unit_test(test_full_then_resume),
     };
