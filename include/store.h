@@ -136,8 +136,8 @@ const char *store_state_name(int state);
  * run, of a changed rule and of merged shards. Returns the rows added (>= 0). */
 int store_run_grow(store *s, char *err, size_t errlen);
 
-/* The rows added by adaptive growth (store_run_grow and the results and failures that finish
- * a batch) since the last call. */
+/* The rows added by adaptive growth since the last call: by the results and failures that
+ * finished a batch (store_run_grow returns its own). */
 int store_run_take_grown(store *s);
 
 typedef struct {

@@ -119,19 +119,26 @@ static void print_table(store *s, int adaptive, FILE *f)
     store_rows_close(q);
 }
 
-/* Locks the store, takes back dead runners' rows, submits the job and restricts the run to
- * its points (and shard). Returns 0, or the exit status after printing the error. */
+/* What the start of a run did besides submitting: rows taken back from dead runners, rows
+ * added by the adaptive catch-up. */
+typedef struct {
+    int reclaimed, grown;
+} run_start;
+
+/* Locks the store, takes back dead runners' rows, submits the job, restricts the run to its
+ * points (and shard) and adds the adaptive batches that are due. Returns 0, or the exit
+ * status after printing the error. */
 static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store_added *add,
-                  int *reclaimed)
+                  run_start *rs)
 {
     char err[1024];
     int rc;
     if ((rc = store_lock(s, err, sizeof err)) ||
-        (rc = *reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
+        (rc = rs->reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
         (rc = store_add_campaign(s, j, "motornet " MOTORNET_VERSION, add, ids, err, sizeof err)) ||
         (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
         (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err))) ||
-        (rc = store_run_grow(s, err, sizeof err)) < 0) {
+        (rc = rs->grown = store_run_grow(s, err, sizeof err)) < 0) {
         fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
@@ -140,7 +147,7 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
 
 /* What the run is about to do. */
 static void print_plan(const job *j, const run_opts *o, const store_counts *c,
-                       const store_added *add, int reclaimed)
+                       const store_added *add, const run_start *rs)
 {
     long long to_run = c->total - c->done - c->exhausted;
     if (j->rule.adaptive)
@@ -156,11 +163,16 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                 "%d new realizations)\n",
                 j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
                 add->new_realizations);
-    if (reclaimed)
+    if (rs->reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "
                 "not finish them\n",
-                reclaimed);
+                rs->reclaimed);
+    if (rs->grown)
+        fprintf(stderr,
+                "added %d realizations: the next batches of points whose results call for "
+                "them\n",
+                rs->grown);
     if (o->nshards > 1)
         fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
                 o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
@@ -204,7 +216,7 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
 
 /* The run itself on a submitted store: counts, plan, the engine, table and outcome. */
 static int run_submitted(store *s, const job *j, const run_opts *o, const store_added *add,
-                         int reclaimed)
+                         const run_start *rs)
 {
     char err[1024];
     run_state st;
@@ -229,7 +241,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     st.pg.t0 = st.pg.last = clock_now_s();
     long long to_run = c.total - c.done - c.exhausted, failed0 = c.failed;
     if (!o->quiet)
-        print_plan(j, o, &c, add, reclaimed);
+        print_plan(j, o, &c, add, rs);
     int stopped = to_run > 0 ? runner_run(&st, o->threads) : 0;
     if (st.pg.done > st.pg.done0 || st.pg.failed > failed0)
         progress_show(&st.pg, 1);
@@ -270,13 +282,14 @@ int cmd_run(int argc, char **argv)
         job_free(j);
         return rc == STORE_REFUSED ? 2 : 1;
     }
-    int status = 1, reclaimed = 0;
+    int status = 1;
+    run_start rs = {0, 0};
     store_added add;
     int64_t *ids = malloc((size_t)j->n_points * sizeof *ids);
     if (!ids)
         fprintf(stderr, "motornet run: out of memory\n");
-    else if (!(status = submit(s, j, &o, ids, &add, &reclaimed)))
-        status = run_submitted(s, j, &o, &add, reclaimed);
+    else if (!(status = submit(s, j, &o, ids, &add, &rs)))
+        status = run_submitted(s, j, &o, &add, &rs);
     free(ids);
     store_close(s);
     job_free(j);

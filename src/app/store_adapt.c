@@ -170,12 +170,14 @@ int store_run_grow(store *s, char *err, size_t errlen)
     if (!s->run_job || !s->run_job->rule.adaptive)
         return 0;
     int rc = store_exec(s, "BEGIN IMMEDIATE", "adaptive growth", err, errlen), added = 0;
+    int grown0 = s->n_grown; /* store_run_take_grown counts only the growth of the results */
     for (int i = 0; !rc && i < s->n_run; i++) {
         int a = grow_point(s, i);
         if (a < 0)
             return store_sql_fail(s, -a, "adaptive growth", err, errlen);
         added += a;
     }
+    s->n_grown = grown0;
     if (!rc)
         rc = store_exec(s, "COMMIT", "adaptive growth", err, errlen);
     return rc ? rc : added;
