@@ -207,8 +207,9 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     if (!o->quiet && o->nshards > 1)
         fprintf(stderr,
                 "shard %d/%d of campaign '%s': all its %lld realizations done "
-                "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together)\n",
-                o->shard + 1, o->nshards, j->name, c->total);
+                "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together%s)\n",
+                o->shard + 1, o->nshards, j->name, c->total,
+                j->rule.adaptive ? "; an adaptive campaign grows in rounds: docs/CLUSTER.md" : "");
     else if (!o->quiet)
         fprintf(stderr, "campaign '%s': all %lld realizations done\n", j->name, c->total);
     return 0;
