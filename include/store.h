@@ -121,7 +121,7 @@ enum {
 };
 
 typedef struct {
-    int n; /* its realizations are idx 0 .. n - 1 */
+    int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
     int rows, finished;
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
     double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values) */

@@ -16,18 +16,20 @@
 /* The quantity of a results row s, by JOB_OF_* (G/G0 is NULL where G0 = 0). */
 static const char *const of_sql[JOB_N_OF] = {"s.G", "s.G / s.G0", "s.Gamma", "s.sigma_c"};
 
-/* The rows of the point: n (max idx + 1: they are idx 0 .. n - 1), how many and how many of
- * them are finished. */
-static int count_rows(sqlite3 *db, int64_t point_id, store_point_state *ps)
+/* The rows of the point below max (the rule, as the run, sees only those): n (max idx + 1:
+ * they are idx 0 .. n - 1), how many and how many of them are finished. */
+static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state *ps)
 {
     sqlite3_stmt *st;
-    int rc = sqlite3_prepare_v2(db,
-                                "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
-                                "('done', 'failed')) FROM realizations WHERE point_id = ?1",
-                                -1, &st, NULL);
+    int rc =
+        sqlite3_prepare_v2(db,
+                           "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
+                           "('done', 'failed')) FROM realizations WHERE point_id = ?1 AND idx < ?2",
+                           -1, &st, NULL);
     if (rc != SQLITE_OK)
         return rc;
     sqlite3_bind_int64(st, 1, point_id);
+    sqlite3_bind_int(st, 2, max);
     rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         ps->n = sqlite3_column_int(st, 0);
@@ -40,18 +42,19 @@ static int count_rows(sqlite3 *db, int64_t point_id, store_point_state *ps)
 }
 
 /* Mean and relative standard error of the usable values, summed in idx order. */
-static int quantity_stats(sqlite3 *db, int64_t point_id, int of, store_point_state *ps)
+static int quantity_stats(sqlite3 *db, int64_t point_id, int of, int max, store_point_state *ps)
 {
     char sql[400];
     snprintf(sql, sizeof sql,
              "SELECT %s FROM realizations r JOIN results s ON s.realization_id = r.id WHERE "
-             "r.point_id = ?1 AND r.status = 'done' AND s.G >= 0 ORDER BY r.idx",
+             "r.point_id = ?1 AND r.idx < ?2 AND r.status = 'done' AND s.G >= 0 ORDER BY r.idx",
              of_sql[of]);
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
     if (rc != SQLITE_OK)
         return rc;
     sqlite3_bind_int64(st, 1, point_id);
+    sqlite3_bind_int(st, 2, max);
     double sum = 0, *x = NULL;
     int k = 0, cap = 0;
     while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
@@ -88,9 +91,9 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
     memset(ps, 0, sizeof *ps);
     ps->mean = NAN;
     ps->rse = INFINITY;
-    int rc = count_rows(db, point_id, ps);
+    int rc = count_rows(db, point_id, r->max, ps);
     if (rc == SQLITE_OK && ps->finished == ps->rows)
-        rc = quantity_stats(db, point_id, r->of, ps);
+        rc = quantity_stats(db, point_id, r->of, r->max, ps);
     if (rc != SQLITE_OK)
         return rc;
     if (ps->finished < ps->rows)
