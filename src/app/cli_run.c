@@ -100,18 +100,17 @@ static void print_table(store *s, int adaptive, FILE *f)
             more++;
             continue;
         }
-        char g[40] = "-", gr[80] = "-";
+        char g[40] = "-", gr[40] = "-";
         if (r.has_G)
             snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
         if (r.has_G_G0)
             snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
-        if (r.ad.state) { /* G/G0 padded, then the state */
-            char t[40];
-            snprintf(t, sizeof t, "%s", gr);
-            snprintf(gr, sizeof gr, "%-23s %s (%.3g)", t, store_state_name(r.ad.state), r.ad.rse);
-        }
-        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s %s\n", r.W, r.Q, r.kappa, r.rho_m,
-                r.f0, r.motor, r.n_sub, r.n, g, gr);
+        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s ", r.W, r.Q, r.kappa, r.rho_m, r.f0,
+                r.motor, r.n_sub, r.n, g);
+        if (r.ad.state) /* G/G0 padded, then the state */
+            fprintf(f, "%-23s %s (%.3g)\n", gr, store_state_name(r.ad.state), r.ad.rse);
+        else
+            fprintf(f, "%s\n", gr);
         rows++;
     }
     if (more)
