@@ -52,6 +52,12 @@ violations() { # TABLE TARGET MAX
         print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 }' "$1"
 }
 
+# 0. validate: the grid's range, min to max realizations a point
+"$M" validate "$T/a.yaml" >"$T/v.out" || bad "validate exit"
+grep -q "^3 points x 2..12 realizations (adaptive: batches of 2 until the relative standard error of G_G0 <= 0.2) = 6..36 realizations$" "$T/v.out" &&
+    grep -q "^estimated cost: .* \.\. .* CPU" "$T/v.out" && ok "validate: 6..36 realizations and a cost range" ||
+    { bad "validate"; cat "$T/v.out"; }
+
 # 1. one thread: the passive and the quiet point stop at min, the noisy one grows to 8
 "$M" run "$T/a.yaml" --db "$T/ref.db" --threads 1 >"$T/ref.out" 2>"$T/ref.err" ||
     { bad "reference run"; cat "$T/ref.err"; }
