@@ -90,7 +90,7 @@ static void print_table(store *s, int adaptive, FILE *f)
         fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
         return;
     }
-    fprintf(f, "\n%4s %5s %9s %7s %7s %-10s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
+    fprintf(f, "\n%4s %5s %9s %7s %7s %-17s %5s %4s  %-23s %s\n", "W", "Q", "kappa", "rho_M", "f0",
             "motor", "n_sub", "n", "G +- stderr",
             adaptive ? "G/G0 +- stderr          adaptive (rel. s.e.)" : "G/G0 +- stderr");
     int rows = 0, more = 0;
@@ -105,7 +105,7 @@ static void print_table(store *s, int adaptive, FILE *f)
             snprintf(g, sizeof g, "%.4g +- %.2g", r.G, r.G_se);
         if (r.has_G_G0)
             snprintf(gr, sizeof gr, "%.4g +- %.2g", r.G_G0, r.G_G0_se);
-        fprintf(f, "%4d %5g %9.3g %7g %7g %-10s %5d %4d  %-23s ", r.W, r.Q, r.kappa, r.rho_m, r.f0,
+        fprintf(f, "%4d %5g %9.3g %7g %7g %-17s %5d %4d  %-23s ", r.W, r.Q, r.kappa, r.rho_m, r.f0,
                 r.motor, r.n_sub, r.n, g);
         if (r.ad.state) /* G/G0 padded, then the state */
             fprintf(f, "%-23s %s (%.3g)\n", gr, store_state_name(r.ad.state), r.ad.rse);

@@ -68,11 +68,13 @@ void store_rows_close(store_rows *q)
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
-    int rc = rows_open(s,
-                       "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.n_sub, ps.n, "
-                       "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id FROM point_summary ps "
-                       "JOIN temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
-                       out, err, errlen);
+    int rc = rows_open(
+        s,
+        "SELECT ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor || CASE ps.motor_span WHEN "
+        "'strand' THEN '/strand' ELSE '' END, ps.n_sub, ps.n, "
+        "ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id FROM point_summary ps JOIN "
+        "temp.run_points t ON t.point_id = ps.point_id ORDER BY ps.point_id",
+        out, err, errlen);
     if (rc == 0 && s->run_job)
         (*out)->rule = s->run_job->rule;
     return rc;
@@ -114,10 +116,11 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
         has_rules = sqlite3_step(t) == SQLITE_ROW;
         sqlite3_finalize(t);
     }
-    char sql[1200];
+    char sql[1400];
     snprintf(sql, sizeof sql,
              "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-             "p.motor, p.n_sub, count(*), total(r.status = 'done'), "
+             "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, p.n_sub, "
+             "count(*), total(r.status = 'done'), "
              "total(r.status = 'failed'), total(r.status = 'pending'), "
              "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
              "r.wall_s END), p.id, %s FROM campaigns c JOIN points p ON p.campaign_id = c.id "

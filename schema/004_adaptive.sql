@@ -1,4 +1,4 @@
--- motornet results store, schema version 3: the realizations rule of each campaign, as last
+-- motornet results store, schema version 4: the realizations rule of each campaign, as last
 -- submitted: a fixed count, or an adaptive rule (docs/CAMPAIGNS.md, "Adaptive sampling").
 -- A campaign of an older store has no row here: it is a fixed count.
 
