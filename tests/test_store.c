@@ -1,7 +1,7 @@
 /* test_store.c - the SQLite store: the embedded schema equals schema/NNN_*.sql files, forward
  * migration, refusal of newer, foreign and non-SQLite files (left byte-identical),
- * resubmission, claims, retries, reclaim after a dead runner, the runner lock, and a full
- * database followed by a resume. Run from the repository root. */
+ * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
+ * results, the runner lock, and a full database followed by a resume. Run from the repository root. */
 #include "testutil.h"
 
 #include <string.h>
@@ -109,13 +109,15 @@ static void test_fresh(void **state)
     assert_int_equal(q1(s, "PRAGMA foreign_keys"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM sqlite_schema WHERE name IN ('campaigns', "
                            "'points', 'realizations', 'results', 'curves', 'point_summary', "
-                           "'curve_summary')"), 7);
+                           "'curve_summary')"),
+                     7);
     /* the columns users' scripts rely on */
     assert_int_equal(q1(s, "SELECT count(*) FROM (SELECT id, hash, W, Q, kappa, rho_m, f0, motor "
                            "FROM points UNION ALL SELECT id, point_id, seed, status, 0, 0, 0, 0 "
                            "FROM realizations UNION ALL SELECT realization_id, G, G0, Gamma, "
                            "sigma_c, folded_fraction, 0, 0 FROM results UNION ALL SELECT "
-                           "realization_id, gamma, sigma, K, 0, 0, 0, 0 FROM curves)"), 0);
+                           "realization_id, gamma, sigma, K, 0, 0, 0, 0 FROM curves)"),
+                     0);
     store_close(s);
     /* read-only open of the same file works */
     char err[512];
@@ -135,8 +137,11 @@ static void test_migrate_older(void **state)
     snprintf(pr, sizeof pr, "PRAGMA application_id = %d; PRAGMA user_version = 1;",
              STORE_APPLICATION_ID);
     assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
-    assert_int_equal(sqlite3_exec(db, "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, "
-                                      "'v', 'now')", NULL, NULL, NULL), SQLITE_OK);
+    assert_int_equal(sqlite3_exec(db,
+                                  "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, "
+                                  "'v', 'now')",
+                                  NULL, NULL, NULL),
+                     SQLITE_OK);
     sqlite3_close(db);
     store *s = open_rw(p);
     assert_int_equal(store_version(s), store_n_migrations);
@@ -144,6 +149,56 @@ static void test_migrate_older(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM campaigns WHERE name = 'old'"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM sqlite_schema WHERE name = 'curve_summary'"), 1);
     store_close(s);
+}
+
+/* A version-2 store (before the motor span) with a point, a done realization and its result
+ * opens as version 3: the point is a 'segment' point with its hash, the result keeps its
+ * values and has NULL span columns, point_summary shows the span. */
+static void test_migrate_span(void **state)
+{
+    (void)state;
+    char p[300];
+    path_of(p, sizeof p, "v2.db");
+    sqlite3 *db;
+    assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(sqlite3_exec(db, store_migrations[i].sql, NULL, NULL, NULL), SQLITE_OK);
+    char pr[128];
+    snprintf(pr, sizeof pr, "PRAGMA application_id = %d; PRAGMA user_version = 2;",
+             STORE_APPLICATION_ID);
+    assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
+    assert_int_equal(
+        sqlite3_exec(db,
+                     "INSERT INTO campaigns VALUES (1, 'old', 'x: 1', 'h', 1, 'v', 'now');"
+                     "INSERT INTO points (id, campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
+                     "motor, n_sub, settings, canonical) VALUES (1, 1, '8eecc8f5cae4c9bf', 16, "
+                     "0.25, 0.001, 0.061, 0.01, 0.00061, 'dipole', 2, '{}', 'c');"
+                     "INSERT INTO realizations (id, point_id, idx, seed, status) VALUES (1, 1, "
+                     "0, 7, 'done');"
+                     "INSERT INTO results (realization_id, G, G0, converged, folded_fraction) "
+                     "VALUES (1, 0.5, 0.25, 1, 0.125);",
+                     NULL, NULL, NULL),
+        SQLITE_OK);
+    sqlite3_close(db);
+    store *s = open_rw(p);
+    assert_int_equal(store_version(s), store_n_migrations);
+    assert_true(store_n_migrations >= 3);
+    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "
+                           "'8eecc8f5cae4c9bf'"),
+                     1);
+    assert_int_equal(q1(s, "SELECT count(*) FROM results WHERE G = 0.5 AND folded_fraction = "
+                           "0.125 AND motor_length_mean IS NULL AND folded_m1 IS NULL AND "
+                           "folded_m4 IS NULL"),
+                     1);
+    assert_int_equal(q1(s, "SELECT count(*) FROM point_summary WHERE motor_span = 'segment' AND "
+                           "n = 1 AND G_G0 = 2"),
+                     1);
+    store_close(s);
+    /* the column refuses an unknown span */
+    assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
+    assert_int_equal(sqlite3_exec(db, "UPDATE points SET motor_span = 'rope'", NULL, NULL, NULL),
+                     SQLITE_CONSTRAINT);
+    sqlite3_close(db);
 }
 
 /* Opening must fail with STORE_REFUSED and leave the file as it was. */
@@ -176,23 +231,27 @@ static void test_refuse(void **state)
     /* newer schema */
     path_of(p, sizeof p, "newer.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
-    snprintf(pr, sizeof pr, "CREATE TABLE campaigns (id INTEGER); PRAGMA application_id = %d; "
-                            "PRAGMA user_version = 99;", STORE_APPLICATION_ID);
+    snprintf(pr, sizeof pr,
+             "CREATE TABLE campaigns (id INTEGER); PRAGMA application_id = %d; "
+             "PRAGMA user_version = 99;",
+             STORE_APPLICATION_ID);
     assert_int_equal(sqlite3_exec(db, pr, NULL, NULL, NULL), SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "schema version 99 is newer than this motornet's");
     /* another application's database: tables without our application_id */
     path_of(p, sizeof p, "foreign.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
-    assert_int_equal(sqlite3_exec(db, "CREATE TABLE t (x); INSERT INTO t VALUES (1);", NULL,
-                                  NULL, NULL), SQLITE_OK);
+    assert_int_equal(
+        sqlite3_exec(db, "CREATE TABLE t (x); INSERT INTO t VALUES (1);", NULL, NULL, NULL),
+        SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "not a motornet store");
     /* another application's id, even without tables */
     path_of(p, sizeof p, "foreign_id.db");
     assert_int_equal(sqlite3_open(p, &db), SQLITE_OK);
     assert_int_equal(sqlite3_exec(db, "PRAGMA application_id = 1234; PRAGMA user_version = 1;",
-                                  NULL, NULL, NULL), SQLITE_OK);
+                                  NULL, NULL, NULL),
+                     SQLITE_OK);
     sqlite3_close(db);
     expect_refused(p, "application_id 0x000004d2");
     /* not SQLite at all */
@@ -253,8 +312,10 @@ static void test_resubmit(void **state)
     j = load("name: c\nkappa: 1e-3\nseed: 6\n");
     assert_int_equal(store_add_campaign(s, j, "test", &a, NULL, err, sizeof err), STORE_CONFLICT);
     char want[600];
-    snprintf(want, sizeof want, "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c' "
-             "already in %s: give this job another name", p);
+    snprintf(want, sizeof want,
+             "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c' "
+             "already in %s: give this job another name",
+             p);
     assert_string_equal(err, want);
     assert_non_null(strstr(err, "t.yaml:3:1: seed 6 differs from the seed 5 of the campaign 'c'"));
     assert_int_equal(q1(s, "SELECT count(*) FROM points"), 6);
@@ -359,9 +420,112 @@ static void test_claim_retry_reclaim(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM results"), 11);
     assert_int_equal(q1(s, "SELECT count(*) FROM realizations r LEFT JOIN results s ON "
                            "s.realization_id = r.id WHERE (r.status = 'done') != "
-                           "(s.realization_id IS NOT NULL)"), 0);
+                           "(s.realization_id IS NOT NULL)"),
+                     0);
     realize_result_free(&r);
     job_free(j);
+    store_close(s);
+}
+
+/* The state of the run's points under the rule, via store_status (point order). */
+static void adaptive_states(store *s, store_point_state *ps, int n)
+{
+    store_rows *q;
+    store_status_row row;
+    char err[512];
+    assert_int_equal(store_status(s, "a", &q, err, sizeof err), 0);
+    for (int i = 0; i < n; i++) {
+        assert_int_equal(store_status_next(q, &row, err, sizeof err), 1);
+        assert_int_equal(row.rule.adaptive, 1);
+        ps[i] = row.ad;
+    }
+    assert_int_equal(store_status_next(q, &row, err, sizeof err), 0);
+    store_rows_close(q);
+}
+
+/* Adaptive growth decided by the store from crafted results: point A (f0 = 0) has G = 1,
+ * -5 (unstable: left out), 3 | 1, failed | 3, 2, so its relative s.e. of G is 0.5 at n = 3,
+ * 0.4 at 5 (a failure finishes that batch: the decision commits with it) and 0.2236 at 7 =
+ * max; point B has G = 2 thrice: 0, met at min. Then a larger max, caught up at run start. */
+static void test_adaptive(void **state)
+{
+    (void)state;
+    static const double GA[] = {1, -5, 3, 1, NAN, 3, 2, 4, 4};
+    const char *text = "name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
+                       "realizations: {min: 3, max: 7, target: 0.1, of: G, batch: 2}\n";
+    char p[300], err[512];
+    path_of(p, sizeof p, "adaptive.db");
+    store *s = open_rw(p);
+    job *j = load(text);
+    store_added a;
+    int64_t ids[2];
+    assert_int_equal(store_lock(s, err, sizeof err), 0);
+    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(a.new_realizations, 6); /* min rows at submission */
+    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* nothing finished: nothing due */
+    realize_result r = fake_result(0);
+    store_task t;
+    int n_claims = 0;
+    while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1) {
+        n_claims++;
+        double g = t.point_index == 0 ? GA[t.idx] : 2;
+        if (t.point_index == 0 && t.idx == 2) /* A's first batch not yet finished: no growth */
+            assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 3);
+        if (isnan(g)) {
+            assert_int_equal(store_fail(s, &t, "crafted", 0.1, err, sizeof err), 0);
+            continue;
+        }
+        r.G = g;
+        assert_int_equal(store_write_result(s, &t, &r, err, sizeof err), 0);
+    }
+    assert_int_equal(n_claims, 10);
+    assert_int_equal(store_run_take_grown(s), 4);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 7);
+    assert_int_equal(q1(s, "SELECT max(idx) FROM realizations WHERE point_id = 1"), 6);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 2"), 3);
+    assert_true(q1(s, "SELECT min(seed = (SELECT seed FROM realizations WHERE point_id = 2 AND "
+                      "idx = r.idx)) FROM realizations r WHERE point_id = 1 AND idx < 3") == 1);
+    assert_true((uint64_t)q1(s, "SELECT seed FROM realizations WHERE point_id = 1 AND idx = 6") ==
+                job_seed(j->seed, 8, 0.25, 6));
+    store_point_state ps[2];
+    adaptive_states(s, ps, 2);
+    assert_int_equal(ps[0].state, STORE_MAX_REACHED);
+    assert_int_equal(ps[0].n, 7);
+    assert_int_equal(ps[0].usable, 5);
+    assert_float_equal(ps[0].mean, 2, 1e-15);
+    assert_float_equal(ps[0].rse, 1 / sqrt(5) / 2, 1e-15);
+    assert_int_equal(ps[1].state, STORE_MET);
+    assert_int_equal(ps[1].n, 3);
+    assert_true(ps[1].rse == 0);
+    /* max 9: the catch-up adds A's next batch (7, 8) at once, B stays met */
+    job *j2 = load("name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
+                   "realizations: {min: 3, max: 9, target: 0.1, of: G, batch: 2}\n");
+    assert_int_equal(store_add_campaign(s, j2, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(a.new_realizations, 0);
+    assert_int_equal(q1(s, "SELECT max FROM campaign_rules"), 9);
+    assert_int_equal(store_run_begin(s, j2, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 2);
+    assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* idempotent */
+    adaptive_states(s, ps, 2);
+    assert_int_equal(ps[0].state, STORE_SAMPLING);
+    assert_int_equal(ps[0].n, 9);
+    n_claims = 0;
+    while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1) {
+        assert_int_equal(t.point_index, 0);
+        assert_true(t.idx >= 7);
+        r.G = GA[t.idx];
+        assert_int_equal(store_write_result(s, &t, &r, err, sizeof err), 0);
+        n_claims++;
+    }
+    assert_int_equal(n_claims, 2);
+    adaptive_states(s, ps, 2); /* 1, 3, 1, 3, 2, 4, 4: mean 18/7 */
+    assert_int_equal(ps[0].state, STORE_MAX_REACHED);
+    assert_int_equal(ps[0].usable, 7);
+    assert_float_equal(ps[0].mean, 18.0 / 7, 1e-15);
+    realize_result_free(&r);
+    job_free(j);
+    job_free(j2);
     store_close(s);
 }
 
@@ -470,9 +634,11 @@ int main(void)
         cmocka_unit_test(test_schema_files_match),
         cmocka_unit_test(test_fresh),
         cmocka_unit_test(test_migrate_older),
+        cmocka_unit_test(test_migrate_span),
         cmocka_unit_test(test_refuse),
         cmocka_unit_test(test_resubmit),
         cmocka_unit_test(test_claim_retry_reclaim),
+        cmocka_unit_test(test_adaptive),
         cmocka_unit_test(test_lock),
         cmocka_unit_test(test_full_then_resume),
     };

@@ -57,6 +57,7 @@ void realize_opts_init(realize_opts *o)
     realize_params_default(&o->p);
     snprintf(o->default_method, sizeof o->default_method, "%s", o->p.method);
     o->motor = motor_name(MOTOR_DIPOLE);
+    o->motor_span = span_name(MOTOR_SPAN_SEGMENT);
     o->method = o->default_method;
 }
 
@@ -71,6 +72,8 @@ int realize_opts_table(realize_opts *o, opt *tab)
         {"--rho-m", OPT_DOUBLE, &p->net.rho_m, "motors per unit area (l0^-2)", NULL, NULL},
         {"--f0", OPT_DOUBLE, &p->net.f0, "force per motor (mu), 0 <= f0 <= 1", NULL, NULL},
         {"--motor", OPT_TEXT, &o->motor, "motor model: dipole | restlength", NULL, NULL},
+        {"--motor-span", OPT_TEXT, &o->motor_span,
+         "motor span: segment (one lattice segment) | strand (consecutive crosslinks)", NULL, NULL},
         {"--motor-eps", OPT_DOUBLE, &p->net.motor_eps, "dipole regularization eps (l0)", NULL,
          NULL},
         {"--subdiv", OPT_INT, &p->net.n_sub, "bonds per lattice segment (n_sub)", NULL, NULL},
@@ -104,6 +107,11 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     if (motor_find(o->motor, &p->net.motor)) {
         fprintf(stderr, "motornet %s: --motor must be dipole or restlength (got '%s')\n", cmd,
                 o->motor);
+        return 2;
+    }
+    if (span_find(o->motor_span, &p->net.span) != 0) {
+        fprintf(stderr, "motornet %s: --motor-span must be segment or strand (got '%s')\n", cmd,
+                o->motor_span);
         return 2;
     }
     /* Measurements of an unrelaxed state mean nothing, so --no-relax measures none unless

@@ -35,6 +35,8 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
     s->n_run = j->n_points;
     s->claim_floor = 0;
+    s->run_job = j;
+    s->n_grown = 0;
     free(pairs);
 
     /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
@@ -175,8 +177,9 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
              "INSERT INTO results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, "
              "energy, e_stretch, e_bend, e_motor, bend_fraction, sigma0, max_force, "
              "converged, folded_fraction, n_crosslinks, n_motors, n_filaments, maxwell, "
-             "evaluations) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, "
-             "?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)",
+             "evaluations, motor_length_mean, folded_m1, folded_m2, folded_m3, folded_m4) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
+             "?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26)",
              err, errlen)) ||
         (rc = store_prep(s, &s->ins_curve,
                          "INSERT INTO curves (realization_id, step, gamma, sigma, K, energy, "
@@ -216,6 +219,9 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     sqlite3_bind_int(st, 19, r->n_filaments);
     sqlite3_bind_int(st, 20, r->maxwell);
     sqlite3_bind_int(st, 21, r->evaluations);
+    store_bind_real(st, 22, r->motor_length_mean); /* NAN (NULL) without motors */
+    for (int g = 0; g < 4; g++)
+        store_bind_real(st, 23 + g, r->folded_by_length[g]);
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     for (int i = 0; i < r->n_curve; i++) {
@@ -247,6 +253,8 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                  (long long)t->realization_id);
         return STORE_ERROR;
     }
+    if ((rc = store_grow_after(s, t->point_id)) < 0)
+        return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
     if ((rc = store_exec(s, "COMMIT", "write result", err, errlen)))
         return rc;
     if (sync) {
@@ -265,12 +273,22 @@ int store_fail(store *s, const store_task *t, const char *message, double wall_s
                         err, errlen);
     if (rc)
         return rc;
+    /* a failure may finish a batch: the decision commits with it */
+    int adaptive = s->run_job && s->run_job->rule.adaptive;
+    if (adaptive && (rc = store_exec(s, "BEGIN IMMEDIATE", "record failure", err, errlen)))
+        return rc;
     sqlite3_bind_int64(s->set_failed, 1, t->realization_id);
     store_bind_text(s->set_failed, 2, message);
     store_bind_real(s->set_failed, 3, wall_s);
     rc = sqlite3_step(s->set_failed);
     sqlite3_reset(s->set_failed);
-    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "record failure", err, errlen);
+    if (rc != SQLITE_DONE)
+        return store_sql_fail(s, rc, "record failure", err, errlen);
+    if (!adaptive)
+        return 0;
+    if ((rc = store_grow_after(s, t->point_id)) < 0)
+        return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
+    return store_exec(s, "COMMIT", "record failure", err, errlen);
 }
 
 int store_release(store *s, const store_task *t, char *err, size_t errlen)

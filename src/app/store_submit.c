@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "names.h"
 #include "store_impl.h"
 
 /* A failed step returns the SQLite code (never 0) for store_sql_fail. */
@@ -85,6 +86,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
     sqlite3_bind_int(ins_p, 10, np->n_sub);
     store_bind_text(ins_p, 11, pt->settings);
     store_bind_text(ins_p, 12, pt->canon);
+    store_bind_text(ins_p, 13, span_name(np->span));
     if ((rc = step_done(ins_p)))
         return rc;
     if (sqlite3_changes(s->db) == 1) {
@@ -98,7 +100,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
             return rc ? rc : SQLITE_ERROR;
         *pid = sqlite3_column_int64(sel_p, 0);
     }
-    for (int k = 0; k < j->realizations; k++) {
+    for (int k = 0; k < j->rule.min; k++) { /* an adaptive rule adds the rest as it goes */
         sqlite3_reset(ins_r);
         sqlite3_bind_int64(ins_r, 1, *pid);
         sqlite3_bind_int(ins_r, 2, k);
@@ -117,8 +119,9 @@ static int add_points(store *s, const job *j, store_added *a, int64_t *point_ids
     int rc;
     if (!(rc = prepare(s, &ins_p,
                        "INSERT INTO points (campaign_id, hash, W, Q, kappa, rho_m, f0, sigma_m, "
-                       "motor, n_sub, settings, canonical) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
-                       "?8, ?9, ?10, ?11, ?12) ON CONFLICT (campaign_id, hash) DO NOTHING")) &&
+                       "motor, n_sub, settings, canonical, motor_span) VALUES (?1, ?2, ?3, ?4, "
+                       "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13) ON CONFLICT (campaign_id, hash) "
+                       "DO NOTHING")) &&
         !(rc = prepare(s, &sel_p, "SELECT id FROM points WHERE campaign_id = ?1 AND hash = ?2")) &&
         !(rc = prepare(s, &ins_r,
                        "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, "
@@ -164,6 +167,33 @@ static int add_submission(store *s, const job *j, const char *code_version, cons
     return rc;
 }
 
+/* The campaign's realizations rule: the job's, the latest submitted (campaign_rules). */
+static int set_rule(store *s, const job *j, int64_t campaign_id)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = prepare(s, &st,
+                     "INSERT INTO campaign_rules (campaign_id, adaptive, min, max, batch, target, "
+                     "quantity) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (campaign_id) DO "
+                     "UPDATE SET adaptive = excluded.adaptive, min = excluded.min, max = "
+                     "excluded.max, batch = excluded.batch, target = excluded.target, quantity = "
+                     "excluded.quantity");
+    if (rc)
+        return rc;
+    const job_rule *r = &j->rule;
+    sqlite3_bind_int64(st, 1, campaign_id);
+    sqlite3_bind_int(st, 2, r->adaptive);
+    sqlite3_bind_int(st, 3, r->min);
+    sqlite3_bind_int(st, 4, r->max);
+    sqlite3_bind_int(st, 5, r->batch);
+    if (r->adaptive) {
+        sqlite3_bind_double(st, 6, r->target);
+        store_bind_text(st, 7, job_of_names[r->of]);
+    }
+    rc = step_done(st);
+    sqlite3_finalize(st);
+    return rc;
+}
+
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen)
 {
@@ -175,6 +205,8 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
     rc = find_campaign(s, j, code_version, a, old_hash, err, errlen);
     if (rc == STORE_CONFLICT)
         return rc;
+    if (!rc)
+        rc = set_rule(s, j, a->campaign_id);
     if (!rc)
         rc = add_points(s, j, a, point_ids);
     if (!rc && strcmp(old_hash, j->yaml_hash) != 0)
