@@ -19,6 +19,16 @@ typedef struct {
     /* Optional (NULL if absent): the Hessian at x, valid until the next call. 0 on success. */
     int (*hess)(void *ctx, const double *x, relax_sparse *out);
     void *ctx;
+    /* Optional (NULL: hess): the Hessian of the model that the trust method steps on. It may
+     * differ from hess where a term's exact second-order model cannot be trusted over a step
+     * (a dipole motor's eps-cusp, objective.h); x_prev is the point of the previous call
+     * (NULL at the first), so a term can tell whether it is still moving. Same pattern and
+     * lifetime as hess. */
+    int (*hess_model)(void *ctx, const double *x, const double *x_prev, relax_sparse *out);
+    /* Optional (NULL: none): moves the trial point xt = x + p of a linear step onto the curved
+     * valley it cuts across (objective.h: a folded hairpin turns about its weld instead of
+     * stretching its bonds); changes xt only to second order in p. */
+    void (*retract)(void *ctx, const double *x, double *xt);
 } relax_problem;
 
 typedef enum {
@@ -29,7 +39,7 @@ typedef enum {
     RELAX_NO_PROGRESS,   /* line search / step cannot lower the energy any more */
     RELAX_NOT_FINITE,    /* energy or gradient became NaN or inf */
     RELAX_NO_MEMORY,
-    RELAX_BAD_INPUT      /* unknown method, or a method that needs a Hessian without one */
+    RELAX_BAD_INPUT /* unknown method, or a method that needs a Hessian without one */
 } relax_status;
 
 typedef struct {
@@ -49,6 +59,7 @@ typedef struct {
     /* Runs the method from x (overwritten by the result); fills the report. */
     relax_status (*run)(const relax_problem *p, const relax_settings *s, double *x,
                         relax_report *r);
+    int default_max_iter; /* the iteration cap to use when the caller has none */
 } relax_method;
 
 /* The methods by name ("cg", "fire", ...); NULL if unknown. */

@@ -122,7 +122,7 @@ wait $pid
 nslow=$(q "$T/r.db" "SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'slow'")
 "$M" drop --db "$T/r.db" rho >"$T/d.out" 2>"$T/d.err"; rc=$?
 [ $rc = 0 ] && grep -qx "dropped campaign 'rho' from $T/r.db: 3 points, 6 realizations, 2 results, 0 curve rows" "$T/d.out" &&
-    [ "$(q "$T/r.db" "SELECT (SELECT count(*) FROM campaigns), (SELECT count(*) FROM points), (SELECT count(*) FROM realizations), (SELECT count(*) FROM submissions), (SELECT count(*) FROM results WHERE realization_id NOT IN (SELECT id FROM realizations))")" = "1|2|$nslow|1|0" ] &&
+    [ "$(q "$T/r.db" "SELECT (SELECT count(*) FROM campaigns), (SELECT count(*) FROM points), (SELECT count(*) FROM realizations), (SELECT count(*) FROM submissions), (SELECT count(*) FROM campaign_rules), (SELECT count(*) FROM results WHERE realization_id NOT IN (SELECT id FROM realizations))")" = "1|2|$nslow|1|1|0" ] &&
     [ "$nslow" = 40 ] && [ "$(q "$T/r.db" "PRAGMA foreign_key_check")" = "" ] &&
     ok "drop: campaign 'rho' gone with its rows, 'slow' untouched ($nslow realizations)" || { bad "drop: $rc"; cat "$T/d.out" "$T/d.err"; }
 "$M" drop --db "$T/r.db" rho 2>"$T/e"; rc=$?

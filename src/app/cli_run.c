@@ -81,7 +81,8 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
     return -1;
 }
 
-/* The closing table: the run's points (at most 40 rows), summary_table.h. */
+/* The closing table: the run's points (at most 40 rows) and, under an adaptive rule, where
+ * each stands (summary_table.h). */
 static void print_table(store *s, FILE *f)
 {
     store_rows *q;
@@ -95,18 +96,26 @@ static void print_table(store *s, FILE *f)
     store_rows_close(q);
 }
 
-/* Locks the store, takes back dead runners' rows, submits the job and restricts the run to
- * its points (and shard). Returns 0, or the exit status after printing the error. */
+/* What the start of a run did besides submitting: rows taken back from dead runners, rows
+ * added by the adaptive catch-up. */
+typedef struct {
+    int reclaimed, grown;
+} run_start;
+
+/* Locks the store, takes back dead runners' rows, submits the job, restricts the run to its
+ * points (and shard) and adds the adaptive batches that are due. Returns 0, or the exit
+ * status after printing the error. */
 static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store_added *add,
-                  int *reclaimed)
+                  run_start *rs)
 {
     char err[1024];
     int rc;
     if ((rc = store_lock(s, err, sizeof err)) ||
-        (rc = *reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
+        (rc = rs->reclaimed = store_reclaim(s, err, sizeof err)) < 0 ||
         (rc = store_add_campaign(s, j, "motornet " MOTORNET_VERSION, add, ids, err, sizeof err)) ||
         (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
-        (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err)))) {
+        (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err))) ||
+        (rc = rs->grown = store_run_grow(s, err, sizeof err)) < 0) {
         fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
@@ -115,28 +124,41 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
 
 /* What the run is about to do. */
 static void print_plan(const job *j, const run_opts *o, const store_counts *c,
-                       const store_added *add, int reclaimed)
+                       const store_added *add, const run_start *rs)
 {
     long long to_run = c->total - c->done - c->exhausted;
-    fprintf(stderr,
-            "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
-            "%d new realizations)\n",
-            j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
-            add->new_realizations);
+    if (j->rule.adaptive)
+        fprintf(stderr,
+                "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until the "
+                "relative s.e. of %s <= %g, batches of %d), %lld so far (%d new points, %d new "
+                "realizations)\n",
+                j->name, o->db, j->n_points, j->rule.min, j->rule.max, job_of_names[j->rule.of],
+                j->rule.target, j->rule.batch, c->total, add->new_points, add->new_realizations);
+    else
+        fprintf(stderr,
+                "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
+                "%d new realizations)\n",
+                j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
+                add->new_realizations);
     if (add->new_twins)
         fprintf(stderr,
                 "%d of the new points are new only because their settings differ from points "
                 "already stored under campaign '%s' (same parameters; tell them apart by "
                 "point_summary.settings): stored %s, now %s\n",
                 add->new_twins, j->name, add->twin_old, add->twin_new);
-    if (reclaimed)
+    if (rs->reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "
                 "not finish them\n",
-                reclaimed);
+                rs->reclaimed);
+    if (rs->grown)
+        fprintf(stderr,
+                "added %d realizations: the next batches of points whose results call for "
+                "them\n",
+                rs->grown);
     if (o->nshards > 1)
-        fprintf(stderr, "shard %d/%d: %lld of the %lld realizations of the grid\n", o->shard + 1,
-                o->nshards, c->total, job_total(j));
+        fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
+                o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
     fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
 }
 
@@ -168,8 +190,9 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     if (!o->quiet && o->nshards > 1)
         fprintf(stderr,
                 "shard %d/%d of campaign '%s': all its %lld realizations done "
-                "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together)\n",
-                o->shard + 1, o->nshards, j->name, c->total);
+                "(motornet merge CAMPAIGN.db SHARD.db ... puts the shards together%s)\n",
+                o->shard + 1, o->nshards, j->name, c->total,
+                j->rule.adaptive ? "; an adaptive campaign grows in rounds: docs/CLUSTER.md" : "");
     else if (!o->quiet)
         fprintf(stderr, "campaign '%s': all %lld realizations done\n", j->name, c->total);
     return 0;
@@ -177,7 +200,7 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
 
 /* The run itself on a submitted store: counts, plan, the engine, table and outcome. */
 static int run_submitted(store *s, const job *j, const run_opts *o, const store_added *add,
-                         int reclaimed)
+                         const run_start *rs)
 {
     char err[1024];
     run_state st;
@@ -202,7 +225,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     st.pg.t0 = st.pg.last = clock_now_s();
     long long to_run = c.total - c.done - c.exhausted, failed0 = c.failed;
     if (!o->quiet)
-        print_plan(j, o, &c, add, reclaimed);
+        print_plan(j, o, &c, add, rs);
     int stopped = to_run > 0 ? runner_run(&st, o->threads) : 0;
     if (st.pg.done > st.pg.done0 || st.pg.failed > failed0)
         progress_show(&st.pg, 1);
@@ -243,13 +266,14 @@ int cmd_run(int argc, char **argv)
         job_free(j);
         return rc == STORE_REFUSED ? 2 : 1;
     }
-    int status = 1, reclaimed = 0;
+    int status = 1;
+    run_start rs = {0, 0};
     store_added add;
     int64_t *ids = malloc((size_t)j->n_points * sizeof *ids);
     if (!ids)
         fprintf(stderr, "motornet run: out of memory\n");
-    else if (!(status = submit(s, j, &o, ids, &add, &reclaimed)))
-        status = run_submitted(s, j, &o, &add, reclaimed);
+    else if (!(status = submit(s, j, &o, ids, &add, &rs)))
+        status = run_submitted(s, j, &o, &add, &rs);
     free(ids);
     store_close(s);
     job_free(j);

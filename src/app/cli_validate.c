@@ -131,13 +131,29 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
     char c1[32], c2[32];
     hms(cpu, c1, sizeof c1);
     hms(cpu / threads, c2, sizeof c2);
-    printf("%s: ok\ncampaign '%s', seed %llu\n%d points x %d realizations = %lld realizations\n"
-           "axes (the expanded values):\n",
-           path, j->name, (unsigned long long)j->seed, j->n_points, j->realizations, job_total(j));
-    print_axes(j);
-    printf("estimated cost: %s CPU (h:mm:ss), about %s on %d threads (a rough model: the "
-           "first results give the real rate)\n",
-           c1, c2, threads);
+    printf("%s: ok\ncampaign '%s', seed %llu\n", path, j->name, (unsigned long long)j->seed);
+    if (j->rule.adaptive) {
+        char c0[32], c3[32];
+        double lo = cpu * j->rule.min / j->rule.max;
+        hms(lo, c0, sizeof c0);
+        hms(lo / threads, c3, sizeof c3);
+        printf("%d points x %d..%d realizations (adaptive: batches of %d until the relative "
+               "standard error of %s <= %g) = %lld..%lld realizations\n"
+               "axes (the expanded values):\n",
+               j->n_points, j->rule.min, j->rule.max, j->rule.batch, job_of_names[j->rule.of],
+               j->rule.target, job_total_min(j), job_total(j));
+        print_axes(j);
+        printf("estimated cost: %s .. %s CPU (h:mm:ss), about %s .. %s on %d threads (a rough "
+               "model: the first results give the real rate)\n",
+               c0, c1, c3, c2, threads);
+    } else {
+        printf("%d points x %d realizations = %lld realizations\naxes (the expanded values):\n",
+               j->n_points, j->realizations, job_total(j));
+        print_axes(j);
+        printf("estimated cost: %s CPU (h:mm:ss), about %s on %d threads (a rough model: the "
+               "first results give the real rate)\n",
+               c1, c2, threads);
+    }
     double mem = 0;
     for (int i = 0; i < j->n_points; i++)
         mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));

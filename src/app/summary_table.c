@@ -6,11 +6,12 @@
 #include "canon.h"
 #include "summary_table.h"
 
-enum { N_COLS = 14, CELL = 136 };
+enum { N_COLS = 15, CELL = 136 };
 
 static const char *const HEAD[N_COLS] = {"campaign", "W",     "Q",     "kappa",  "rho_M",
                                          "f0",       "motor", "n_sub", "n",      "n_unstable",
-                                         "G",        "G_se",  "G_G0",  "G_G0_se"};
+                                         "G",        "G_se",  "G_G0",  "G_G0_se",
+                                         "adaptive"};
 
 typedef struct {
     char c[N_COLS][CELL];
@@ -45,17 +46,22 @@ static void fill(table_row *t, const store_point_row *r, int csv)
     num(t->c[11], r->has_G_se, r->G_se, csv, 1);
     num(t->c[12], r->has_G_G0, r->G_G0, csv, 0);
     num(t->c[13], r->has_G_G0_se, r->G_G0_se, csv, 1);
+    /* where the point stands under an adaptive rule (the column is shown only then) */
+    if (r->ad.state)
+        snprintf(t->c[14], CELL, csv ? "%s" : "%s (%.3g)", store_state_name(r->ad.state), r->ad.rse);
+    else
+        snprintf(t->c[14], CELL, "%s", csv ? "" : "-");
 }
 
 /* One line: text columns right-aligned (the motor and campaign names left-aligned), two
  * spaces apart; CSV fields comma-separated (names are [A-Za-z0-9_.-], never quoted). */
-static void line(FILE *f, const char *const *cells, const int *w, int first, int csv)
+static void line(FILE *f, const char *const *cells, const int *w, int first, int ncols, int csv)
 {
-    for (int k = first; k < N_COLS; k++) {
+    for (int k = first; k < ncols; k++) {
         if (csv)
             fprintf(f, "%s%s", k > first ? "," : "", cells[k]);
-        else if (k == 0 || k == 6)
-            fprintf(f, "%s%-*s", k > first ? "  " : "", k == N_COLS - 1 ? 0 : w[k], cells[k]);
+        else if (k == 0 || k == 6 || k == 14)
+            fprintf(f, "%s%-*s", k > first ? "  " : "", k == ncols - 1 ? 0 : w[k], cells[k]);
         else
             fprintf(f, "%s%*s", k > first ? "  " : "", w[k], cells[k]);
     }
@@ -66,11 +72,12 @@ int summary_table_print(FILE *f, store_rows *q, unsigned flags, int max_rows, co
 {
     int csv = (flags & TABLE_CSV) != 0, first = (flags & TABLE_CAMPAIGN) ? 0 : 1;
     table_row *t = NULL;
-    int n = 0, cap = 0, unstable = 0, rc;
+    int n = 0, cap = 0, unstable = 0, adaptive = 0, rc;
     char err[512];
     store_point_row r;
     while ((rc = store_run_summary_next(q, &r, err, sizeof err)) == 1) {
         unstable += r.n_unstable;
+        adaptive |= r.ad.state != 0;
         if (max_rows > 0 && n >= max_rows) {
             n++;
             continue;
@@ -102,12 +109,13 @@ int summary_table_print(FILE *f, store_rows *q, unsigned flags, int max_rows, co
             if ((int)strlen(t[i].c[k]) > w[k])
                 w[k] = (int)strlen(t[i].c[k]);
     }
-    line(f, HEAD, w, first, csv);
+    int ncols = adaptive ? N_COLS : N_COLS - 1;
+    line(f, HEAD, w, first, ncols, csv);
     for (int i = 0; i < shown; i++) {
         const char *cells[N_COLS];
         for (int k = 0; k < N_COLS; k++)
             cells[k] = t[i].c[k];
-        line(f, cells, w, first, csv);
+        line(f, cells, w, first, ncols, csv);
     }
     free(t);
     if (!csv && n > shown)

@@ -2,6 +2,7 @@
 #include "objective.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 static double objective_fdf(void *ctx, const double *x, double *grad)
 {
@@ -26,12 +27,173 @@ static int objective_hess(void *ctx, const double *x, relax_sparse *out)
     return 0;
 }
 
+/* Index of entry (i, j) in the CSR pattern (columns sorted within a row); -1 if absent. */
+static int csr_find(const energy_hessian *h, int i, int j)
+{
+    int lo = h->row_ptr[i], hi = h->row_ptr[i + 1] - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (h->col[mid] == j)
+            return mid;
+        if (h->col[mid] < j)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return -1;
+}
+
+/* The sheared vector from node a to node c with image shift (nx, ny) (energy.c's). */
+static void pair_vector(const net *n, const double *x, double gamma, int a, int c, int nx, int ny,
+                        double *dx, double *dy)
+{
+    *dx = x[2 * c] - x[2 * a] + nx * n->Lx + ny * gamma * n->Ly;
+    *dy = x[2 * c + 1] - x[2 * a + 1] + ny * n->Ly;
+}
+
+/* The motor's vector r between its crosslinks (energy.c's, without the sum of bonds). */
+static void motor_vector(const net *n, const double *x, double gamma, int m, double *rx, double *ry)
+{
+    pair_vector(n, x, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m], rx, ry);
+}
+
+/* Adds D to the (a, a), (c, c) blocks and -D to (a, c), (c, a). */
+static void add_pair_block(energy_hessian *h, int a, int c, const double D[3])
+{
+    const int nd[2] = {a, c};
+    for (int p = 0; p < 2; p++)
+        for (int q = 0; q < 2; q++)
+            for (int u = 0; u < 2; u++)
+                for (int v = 0; v < 2; v++) {
+                    int k = csr_find(h, 2 * nd[p] + u, 2 * nd[q] + v);
+                    if (k >= 0)
+                        h->val[k] += (p == q ? 1 : -1) * D[u + v];
+                }
+}
+
+/* The exact Hessian with each dipole motor's cusp made safe. The motor term f0 rho(r),
+ * rho = sqrt(r^2 + eps^2), has curvature f0/rho across r but only f0 eps^2/rho^3 along it,
+ * so away from the fold (|r| >> eps) Newton's model of it is a cone's: along r it predicts
+ * no stiffening, and a step toward the fold overshoots through it (Newton on sqrt(1 + x^2)
+ * diverges for |x| > 1). Its majorizer f0 (rho_k + (r^2 - r_k^2) / (2 rho_k)), the
+ * Weiszfeld step, has curvature f0/rho in every direction and sends an isolated motor to
+ * its fold in one step. It is used for the motors that are away from their fold
+ * (|r| > 2 eps) and still moving (|r| changed by more than 0.3 eps since x_prev); the
+ * others keep the exact term, so the last iterations are Newton's. Thresholds measured at
+ * W = 32 (docs/PERFORMANCE.md). */
+static int objective_hess_model(void *ctx, const double *x, const double *x_prev, relax_sparse *out)
+{
+    objective *o = ctx;
+    if (objective_hess(ctx, x, out) != 0)
+        return -1;
+    const net *n = o->n;
+    if (n->motor != MOTOR_DIPOLE)
+        return 0;
+    const double eps = n->motor_eps;
+    for (int m = 0; m < n->n_motors; m++) {
+        double rx, ry, px, py;
+        motor_vector(n, x, o->gamma, m, &rx, &ry);
+        double r = hypot(rx, ry);
+        if (r <= 2 * eps)
+            continue;
+        if (x_prev) {
+            motor_vector(n, x_prev, o->gamma, m, &px, &py);
+            if (fabs(hypot(px, py) - r) <= 0.3 * eps)
+                continue;
+        }
+        double rho = sqrt(r * r + eps * eps), c = n->f0 / (rho * rho * rho);
+        const double D[3] = {c * rx * rx, c * rx * ry, c * ry * ry};
+        add_pair_block(o->h, n->motor_i[m], n->motor_j[m], D);
+    }
+    return 0;
+}
+
+/* The nodes with exactly two bonds: the result's [2 k], [2 k + 1] are node k's two bonds, -1
+ * if it has another number of bonds. Built once per objective. */
+static int *two_bond_nodes(const net *n)
+{
+    int *nb = malloc(sizeof(int) * 2 * (size_t)n->n_nodes),
+        *deg = calloc((size_t)n->n_nodes, sizeof(int));
+    if (!nb || !deg) {
+        free(nb);
+        free(deg);
+        return NULL;
+    }
+    for (int b = 0; b < n->n_bonds; b++)
+        for (int e = 0; e < 2; e++) {
+            int k = e ? n->bond_c[b] : n->bond_a[b];
+            if (deg[k] < 2)
+                nb[2 * k + deg[k]] = b;
+            deg[k]++;
+        }
+    for (int k = 0; k < n->n_nodes; k++)
+        if (deg[k] != 2)
+            nb[2 * k] = nb[2 * k + 1] = -1;
+    free(deg);
+    return nb;
+}
+
+/* The vector from node k to the other end of bond b. */
+static void away_vector(const net *n, const double *x, double gamma, int b, int k, double *v)
+{
+    pair_vector(n, x, gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b], &v[0],
+                &v[1]);
+    if (n->bond_a[b] != k) {
+        v[0] = -v[0];
+        v[1] = -v[1];
+    }
+}
+
+/* The retraction of a trial point (relax.h). A closed V: a node with two bonds whose other
+ * ends nearly meet (the tip of a folded motor segment, or a crosslink where two filament ends
+ * have lined up). Turning it about the point where its ends meet is a zero mode at linear
+ * order, and a linear step does it by moving the tip along the tangent, which stretches both
+ * bonds by l phi^2 / 2: the steps are cut, for hundreds of iterations at the end of a
+ * relaxation (docs/PERFORMANCE.md). The retraction puts the tip back at the distance from the
+ * middle of its ends that the linear step predicts (to first order), on the ray through
+ * where the step put it, so a V can swing by a large angle in one step. */
+static void objective_retract(void *ctx, const double *x, double *xt)
+{
+    objective *o = ctx;
+    const net *n = o->n;
+    if (!o->two_bond && !(o->two_bond = two_bond_nodes(n)))
+        return; /* out of memory: the plain linear step */
+    for (int k = 0; k < n->n_nodes; k++) {
+        const int b1 = o->two_bond[2 * k], b2 = o->two_bond[2 * k + 1];
+        if (b1 < 0)
+            continue;
+        double v1[2], v2[2], w1[2], w2[2];
+        away_vector(n, x, o->gamma, b1, k, v1);
+        away_vector(n, x, o->gamma, b2, k, v2);
+        double l1 = hypot(v1[0], v1[1]), l2 = hypot(v2[0], v2[1]);
+        /* u: from the middle of the two ends to the tip, at x and at xt */
+        double ux = -0.5 * (v1[0] + v2[0]), uy = -0.5 * (v1[1] + v2[1]), ul = hypot(ux, uy);
+        if (!((v1[0] * v2[0] + v1[1] * v2[1]) > 0.5 * l1 * l2) ||
+            hypot(v1[0] - v2[0], v1[1] - v2[1]) > 0.2 * ul)
+            continue;
+        away_vector(n, xt, o->gamma, b1, k, w1);
+        away_vector(n, xt, o->gamma, b2, k, w2);
+        double vx = -0.5 * (w1[0] + w2[0]), vy = -0.5 * (w1[1] + w2[1]), vl = hypot(vx, vy);
+        if (!(vl > 0))
+            continue;
+        double L = ul + (ux * (vx - ux) + uy * (vy - uy)) / ul, f = L / vl - 1;
+        xt[2 * k] += f * vx;
+        xt[2 * k + 1] += f * vy;
+    }
+}
+
 relax_problem objective_init(objective *o, const net *n, double gamma)
 {
     o->n = n;
     o->gamma = gamma;
     o->h = NULL;
-    relax_problem p = {2 * n->n_nodes, objective_fdf, objective_hess, o};
+    o->two_bond = NULL;
+    relax_problem p = {.n = 2 * n->n_nodes,
+                       .fdf = objective_fdf,
+                       .hess = objective_hess,
+                       .ctx = o,
+                       .hess_model = objective_hess_model,
+                       .retract = objective_retract};
     return p;
 }
 
@@ -39,4 +201,6 @@ void objective_free(objective *o)
 {
     energy_hessian_free(o->h);
     o->h = NULL;
+    free(o->two_bond);
+    o->two_bond = NULL;
 }
