@@ -88,19 +88,23 @@ grep -q "3 points x 2..12 realizations (adaptive" "$T/ref.err" && ok "run's plan
 dump "$T/t2.db" | cmp -s - "$T/ref.txt" && ok "2 threads: the same rows and results" ||
     { bad "2 threads differ"; dump "$T/t2.db" | diff "$T/ref.txt" - | head -5; }
 
-# 3. SIGKILL at random moments, then resume until done: the same store
+# 3. SIGKILL mid-run, then resume until done: the same store. Each run is killed right after
+# it has recorded 1, 3, 5 more realizations (polled in the store), so the kills land
+# mid-campaign, in the adaptive batches, however fast the machine is (a fixed delay let the
+# whole run finish first on an idle machine).
 kills=0
+ndone() { sqlite3 "$1" "SELECT count(*) FROM realizations WHERE status = 'done'" 2>/dev/null || echo 0; }
 for i in 1 2 3; do
-    delay=$(awk -v s="$i$$" 'BEGIN { srand(s); printf "%.2f", 0.3 + 1.2 * rand() }')
+    before=$(ndone "$T/k.db")
     "$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet 2>/dev/null &
     pid=$!
-    sleep "$delay"
+    while kill -0 $pid 2>/dev/null && [ "$(ndone "$T/k.db")" -le $(( ${before:-0} + 2 * (i - 1) )) ]; do sleep 0.01; done
     if kill -9 $pid 2>/dev/null; then kills=$((kills + 1)); fi
     wait $pid 2>/dev/null
-    echo "     kill $i after ${delay}s: $(counts "$T/k.db")"
+    echo "     kill $i after $(( $(ndone "$T/k.db") - ${before:-0} )) more done: $(counts "$T/k.db")"
 done
 "$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet || bad "resume"
-[ $kills -ge 1 ] && ok "killed $kills times, then resumed" || bad "no run was killed"
+[ $kills -ge 2 ] && ok "killed $kills times mid-run, then resumed" || bad "only $kills runs were killed mid-run"
 dump "$T/k.db" | cmp -s - "$T/ref.txt" && ok "after SIGKILLs and a resume: the same rows and results" ||
     { bad "killed store differs"; dump "$T/k.db" | diff "$T/ref.txt" - | head -5; }
 
