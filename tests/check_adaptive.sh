@@ -80,6 +80,10 @@ awk -F'|' '$1 == 0.02 && $2 == 8 { exit !($5 > 0.19 && $5 < 0.2) }' "$T/rse.txt"
     ok "the noisy point met the target at n = 8 (rse 0.19..0.2)" || bad "noisy point's final rse"
 grep -Eq "0.02 +dipole .* met \(0.194\)" "$T/ref.out" && ok "run's closing table shows the state" ||
     { bad "closing table"; cat "$T/ref.out"; }
+"$M" summary --db "$T/ref.db" >"$T/sum.out" && grep -Eq "0.02 +dipole .* met \(0.194\)" "$T/sum.out" &&
+    grep -Eq "0.004 +dipole .* met \(0.00194\)" "$T/sum.out" &&
+    ok "summary shows each point's state under the campaign's stored rule" ||
+    { bad "summary"; cat "$T/sum.out"; }
 grep -q "3 points x 2..12 realizations (adaptive" "$T/ref.err" && ok "run's plan shows the rule" ||
     bad "plan: $(head -1 "$T/ref.err")"
 

@@ -152,7 +152,7 @@ static void test_migrate_older(void **state)
 }
 
 /* A version-2 store (before the motor span) with a point, a done realization and its result
- * opens as version 3: the point is a 'segment' point with its hash, the result keeps its
+ * opens, even for reading, as the newest version: the point is a 'segment' point with its hash, the result keeps its
  * values and has NULL span columns, point_summary shows the span. */
 static void test_migrate_span(void **state)
 {
@@ -180,7 +180,10 @@ static void test_migrate_span(void **state)
                      NULL, NULL, NULL),
         SQLITE_OK);
     sqlite3_close(db);
-    store *s = open_rw(p);
+    /* opened for reading (status, summary): an older store is migrated first, rows kept */
+    store *s = NULL;
+    char err[512];
+    assert_int_equal(store_open(p, STORE_READONLY, &s, err, sizeof err), 0);
     assert_int_equal(store_version(s), store_n_migrations);
     assert_true(store_n_migrations >= 3);
     assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "

@@ -195,6 +195,22 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
             store_close(s);
             return STORE_REFUSED;
         }
+        if (ver < store_n_migrations) {
+            /* a store of an older motornet: its readers' queries need the newer views, so it
+             * is migrated first (in one transaction, every row kept) where it can be written */
+            store_close(s);
+            if (access(path, W_OK) != 0) {
+                snprintf(err, errlen,
+                         "%s: schema version %lld is older than this motornet's %d and the file "
+                         "cannot be written to migrate it: copy it somewhere writable",
+                         path, ver, store_n_migrations);
+                return STORE_REFUSED;
+            }
+            int rc = store_open(path, STORE_READWRITE, out, err, errlen);
+            if (rc == 0)
+                (*out)->readonly = 1;
+            return rc;
+        }
         return *out = s, 0;
     }
     char mode_s[16] = "";

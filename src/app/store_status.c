@@ -9,7 +9,8 @@
 struct store_rows {
     sqlite3 *db;
     sqlite3_stmt *st;
-    job_rule rule; /* of the run (store_run_summary) */
+    job_rule rule;    /* of the run (store_run_summary), or of the row's campaign */
+    int per_row_rule; /* store_summary: the rule is read with each row */
 };
 
 /* The adaptive state of the row's point into *ps (rule r), or 0 with ps->state 0 if fixed. */
@@ -69,25 +70,66 @@ void store_rows_close(store_rows *q)
 #define SUMMARY_COLS                                                                               \
     "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor || CASE ps.motor_span "   \
     "WHEN 'strand' THEN '/strand' ELSE '' END, ps.n_sub, ps.n, "                                   \
-    "ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id FROM point_summary ps "
+    "ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id "
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
     int rc = rows_open(s,
-                       SUMMARY_COLS "JOIN temp.run_points t ON t.point_id = ps.point_id ORDER BY "
-                                    "ps.point_id",
+                       SUMMARY_COLS "FROM point_summary ps JOIN temp.run_points t ON "
+                                    "t.point_id = ps.point_id ORDER BY ps.point_id",
                        out, err, errlen);
     if (rc == 0 && s->run_job)
         (*out)->rule = s->run_job->rule;
     return rc;
 }
 
+/* The columns of the rule of campaign c (a store older than campaign_rules: fixed). */
+#define RULE_COLS "cr.adaptive, cr.min, cr.max, cr.batch, cr.target, cr.quantity"
+#define RULE_NONE "NULL, NULL, NULL, NULL, NULL, NULL"
+
+/* 1 if the store has the adaptive rules' table (a store older than schema 4 has not). */
+static int has_rules_table(store *s)
+{
+    sqlite3_stmt *t;
+    int has = 0;
+    if (sqlite3_prepare_v2(store_db(s), "SELECT 1 FROM sqlite_schema WHERE name = 'campaign_rules'",
+                           -1, &t, NULL) == SQLITE_OK) {
+        has = sqlite3_step(t) == SQLITE_ROW;
+        sqlite3_finalize(t);
+    }
+    return has;
+}
+
+/* The rule in the six RULE_COLS columns from col on (all NULL: a fixed count). */
+static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
+{
+    memset(u, 0, sizeof *u);
+    u->adaptive = sqlite3_column_int(st, col) == 1;
+    u->min = sqlite3_column_int(st, col + 1);
+    u->max = sqlite3_column_int(st, col + 2);
+    u->batch = sqlite3_column_int(st, col + 3);
+    u->target = sqlite3_column_double(st, col + 4);
+    const char *of = (const char *)sqlite3_column_text(st, col + 5);
+    for (int k = 0; of && job_of_names[k]; k++)
+        if (!strcmp(of, job_of_names[k]))
+            u->of = k;
+}
+
 int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int rc = rows_open(s, SUMMARY_COLS "WHERE ?1 IS NULL OR ps.campaign = ?1 ORDER BY ps.point_id",
-                       out, err, errlen);
-    if (rc == 0 && campaign)
-        sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_TRANSIENT);
+    int rules = has_rules_table(s);
+    char sql[1400];
+    snprintf(sql, sizeof sql,
+             SUMMARY_COLS ", %s FROM point_summary ps %s WHERE ?1 IS NULL OR ps.campaign = ?1 "
+                          "ORDER BY ps.point_id",
+             rules ? RULE_COLS : RULE_NONE,
+             rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = ps.campaign_id" : "");
+    int rc = rows_open(s, sql, out, err, errlen);
+    if (rc == 0) {
+        (*out)->per_row_rule = 1;
+        if (campaign)
+            sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_TRANSIENT);
+    }
     return rc;
 }
 
@@ -118,22 +160,14 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
     r->G_se = opt_real(st, 11, &r->has_G_se);
     r->G_G0 = opt_real(st, 12, &r->has_G_G0);
     r->G_G0_se = opt_real(st, 13, &r->has_G_G0_se);
+    if (q->per_row_rule) /* summary: each campaign's own rule */
+        read_rule(st, 15, &q->rule);
     return eval(q, sqlite3_column_int64(st, 14), &q->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }
 
-/* The columns of the rule of campaign c (a store older than campaign_rules: fixed). */
-#define RULE_COLS "cr.adaptive, cr.min, cr.max, cr.batch, cr.target, cr.quantity"
-#define RULE_NONE "NULL, NULL, NULL, NULL, NULL, NULL"
-
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    sqlite3_stmt *t;
-    int has_rules = 0;
-    if (sqlite3_prepare_v2(s->db, "SELECT 1 FROM sqlite_schema WHERE name = 'campaign_rules'", -1,
-                           &t, NULL) == SQLITE_OK) {
-        has_rules = sqlite3_step(t) == SQLITE_ROW;
-        sqlite3_finalize(t);
-    }
+    int has_rules = has_rules_table(s);
     char sql[1400];
     snprintf(sql, sizeof sql,
              "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
@@ -141,7 +175,8 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
              "count(*), total(r.status = 'done'), "
              "total(r.status = 'failed'), total(r.status = 'pending'), "
              "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1) FROM campaigns c "
+             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1) FROM "
+             "campaigns c "
              "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
              "LEFT JOIN results s ON s.realization_id = r.id %s WHERE ?1 IS NULL OR c.name = "
              "?1 GROUP BY p.id ORDER BY c.id, p.id",
@@ -174,18 +209,8 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
     r->has_wall = sqlite3_column_type(st, 15) != SQLITE_NULL;
     r->wall = sqlite3_column_double(st, 15);
     r->unstable = sqlite3_column_int64(st, 23);
-    job_rule *u = &r->rule;
-    memset(u, 0, sizeof *u);
-    u->adaptive = sqlite3_column_int(st, 17) == 1;
-    u->min = sqlite3_column_int(st, 18);
-    u->max = sqlite3_column_int(st, 19);
-    u->batch = sqlite3_column_int(st, 20);
-    u->target = sqlite3_column_double(st, 21);
-    const char *of = (const char *)sqlite3_column_text(st, 22);
-    for (int k = 0; of && job_of_names[k]; k++)
-        if (!strcmp(of, job_of_names[k]))
-            u->of = k;
-    return eval(q, sqlite3_column_int64(st, 16), u, &r->ad, err, errlen) ? STORE_ERROR : 1;
+    read_rule(st, 17, &r->rule);
+    return eval(q, sqlite3_column_int64(st, 16), &r->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }
 
 int store_find_realization(store *s, long long rid, long long pid, int idx, store_realization *out,
