@@ -34,7 +34,10 @@ extern const int store_n_migrations; /* == the current schema version */
 
 typedef struct store store;
 
-enum { STORE_READWRITE = 0, STORE_READONLY = 1 };
+/* STORE_READ_CURRENT: for reading through this build's views (status, summary): an older
+ * store is migrated first where the file can be written, else refused with the reason.
+ * STORE_READONLY never writes (merge's shards are read as they are). */
+enum { STORE_READWRITE = 0, STORE_READONLY = 1, STORE_READ_CURRENT = 2 };
 
 /* Opens (and with STORE_READWRITE creates) the database at path, refusing a file that is not
  * SQLite, a SQLite file of another application (application_id, or tables without it) and a
@@ -201,7 +204,7 @@ typedef struct {
     long long count[5]; /* realizations: total, done, failed, pending, running */
     int has_wall;       /* a done realization exists: wall is their mean wall time */
     double wall;
-    long long unstable; /* done realizations unstable to shear (G < 0) */
+    long long unstable;   /* done realizations unstable to shear (G < 0) */
     job_rule rule;        /* the campaign's (rule.adaptive 0 for a fixed count) */
     store_point_state ad; /* under an adaptive rule (ad.state 0 for a fixed count) */
 } store_status_row;

@@ -121,7 +121,7 @@ static void test_fresh(void **state)
     store_close(s);
     /* read-only open of the same file works */
     char err[512];
-    assert_int_equal(store_open(p, STORE_READONLY, &s, err, sizeof err), 0);
+    assert_int_equal(store_open(p, STORE_READ_CURRENT, &s, err, sizeof err), 0);
     store_close(s);
 }
 
@@ -183,7 +183,7 @@ static void test_migrate_span(void **state)
     /* opened for reading (status, summary): an older store is migrated first, rows kept */
     store *s = NULL;
     char err[512];
-    assert_int_equal(store_open(p, STORE_READONLY, &s, err, sizeof err), 0);
+    assert_int_equal(store_open(p, STORE_READ_CURRENT, &s, err, sizeof err), 0);
     assert_int_equal(store_version(s), store_n_migrations);
     assert_true(store_n_migrations >= 3);
     assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "

@@ -39,7 +39,7 @@ int cmd_summary(int argc, char **argv)
     }
     char err[1024];
     store *s = NULL;
-    if ((rc = store_open(db, STORE_READONLY, &s, err, sizeof err))) {
+    if ((rc = store_open(db, STORE_READ_CURRENT, &s, err, sizeof err))) {
         fprintf(stderr, "motornet summary: %s\n", err);
         return rc == STORE_REFUSED ? 2 : 1;
     }

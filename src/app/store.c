@@ -151,7 +151,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return STORE_ERROR;
     }
     s->lock_fd = -1;
-    s->readonly = mode == STORE_READONLY;
+    s->readonly = mode != STORE_READWRITE;
     snprintf(s->path, sizeof s->path, "%s", path);
     int flags = s->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &s->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
@@ -195,7 +195,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
             store_close(s);
             return STORE_REFUSED;
         }
-        if (ver < store_n_migrations) {
+        if (mode == STORE_READ_CURRENT && ver < store_n_migrations) {
             /* a store of an older motornet: its readers' queries need the newer views, so it
              * is migrated first (in one transaction, every row kept) where it can be written */
             store_close(s);
