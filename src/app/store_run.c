@@ -171,8 +171,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
     return 0;
 }
 
-int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
-                       size_t errlen)
+/* The three statements of a result, prepared once per store. */
+static int prep_result(store *s, char *err, size_t errlen)
 {
     int rc;
     if ((rc = store_prep(
@@ -196,11 +196,12 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
              "WHERE id = ?1 AND status = 'running'",
              err, errlen)))
         return rc;
-    int sync = clock_now_s() - s->last_sync > SYNC_INTERVAL;
-    if (sync && (rc = store_exec(s, "PRAGMA synchronous = FULL", "write result", err, errlen)))
-        return rc;
-    if ((rc = store_exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
-        return rc;
+    return 0;
+}
+
+/* The results row's values into the prepared insert. */
+static void bind_result(store *s, const store_task *t, const realize_result *r)
+{
     sqlite3_stmt *st = s->ins_result;
     sqlite3_bind_int64(st, 1, t->realization_id);
     store_bind_real(st, 2, r->G);
@@ -231,8 +232,14 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     else
         sqlite3_bind_null(st, 27);
     store_bind_real(st, 28, r->Gamma0);
-    if ((rc = sqlite3_step(st)) != SQLITE_DONE)
-        return store_sql_fail(s, rc, "write result", err, errlen);
+}
+
+/* The ramp's rows, one per step. */
+static int insert_curves(store *s, const store_task *t, const realize_result *r, char *err,
+                         size_t errlen)
+{
+    sqlite3_stmt *st;
+    int rc;
     for (int i = 0; i < r->n_curve; i++) {
         const curve_point *c = &r->curve[i];
         st = s->ins_curve;
@@ -247,7 +254,16 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
         if ((rc = sqlite3_step(st)) != SQLITE_DONE)
             return store_sql_fail(s, rc, "write curve", err, errlen);
     }
-    st = s->set_done;
+    return 0;
+}
+
+/* The realization 'done' with its run facts; STORE_ERROR (rolled back) if it was no longer
+ * 'running' (reclaimed by another runner meanwhile). */
+static int mark_done(store *s, const store_task *t, const realize_result *r, char *err,
+                     size_t errlen)
+{
+    sqlite3_stmt *st = s->set_done;
+    int rc;
     sqlite3_bind_int64(st, 1, t->realization_id);
     store_bind_real(st, 2, r->wall_s);
     sqlite3_bind_int(st, 3, r->iterations);
@@ -262,6 +278,25 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
                  (long long)t->realization_id);
         return STORE_ERROR;
     }
+    return 0;
+}
+
+int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
+                       size_t errlen)
+{
+    int rc;
+    if ((rc = prep_result(s, err, errlen)))
+        return rc;
+    int sync = clock_now_s() - s->last_sync > SYNC_INTERVAL;
+    if (sync && (rc = store_exec(s, "PRAGMA synchronous = FULL", "write result", err, errlen)))
+        return rc;
+    if ((rc = store_exec(s, "BEGIN IMMEDIATE", "write result", err, errlen)))
+        return rc;
+    bind_result(s, t, r);
+    if ((rc = sqlite3_step(s->ins_result)) != SQLITE_DONE)
+        return store_sql_fail(s, rc, "write result", err, errlen);
+    if ((rc = insert_curves(s, t, r, err, errlen)) || (rc = mark_done(s, t, r, err, errlen)))
+        return rc;
     if ((rc = store_grow_after(s, t->point_id)) < 0)
         return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
     if ((rc = store_exec(s, "COMMIT", "write result", err, errlen)))
