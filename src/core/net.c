@@ -181,13 +181,7 @@ void net_free(net *n)
     free(n->motor_ny);
     free(n->motor_strand);
     free(n->motor_len);
-    free(n->strand_ptr);
-    free(n->strand_bonds);
-    free(n->strand_i);
-    free(n->strand_j);
-    free(n->strand_nx);
-    free(n->strand_ny);
-    free(n->strand_len);
+    net_strands_clear(n);
     free(n);
 }
 

@@ -69,4 +69,7 @@ int lattice_prune(lattice *L, int n_sub);
 /* Numbers the pieces (seg_fil[seg] = piece id, -1 for absent segments); returns their count. */
 int lattice_piece_ids(lattice *L, int *seg_fil);
 
+/* Frees a net's strand table (net_strand.c), leaving it empty: net_free and net_strands_find. */
+void net_strands_clear(net *n);
+
 #endif

@@ -6,8 +6,9 @@
 #include <string.h>
 
 #include "net.h"
+#include "net_impl.h"
 
-static void strands_clear(net *n)
+void net_strands_clear(net *n)
 {
     free(n->strand_ptr);
     free(n->strand_bonds);
@@ -49,7 +50,7 @@ static void strand_walk(net *n, const int *succ, unsigned char *used, int b, int
 
 int net_strands_find(net *n)
 {
-    strands_clear(n);
+    net_strands_clear(n);
     const int B = n->n_bonds;
     size_t nb1 = (size_t)B + 1;
     int *succ = malloc(nb1 * sizeof *succ);
@@ -66,7 +67,7 @@ int net_strands_find(net *n)
         free(succ);
         free(has_pred);
         free(used);
-        strands_clear(n);
+        net_strands_clear(n);
         return -1;
     }
     for (int b = 0; b < B; b++)
