@@ -3,6 +3,8 @@
 #ifndef MOTORNET_NET_IMPL_H
 #define MOTORNET_NET_IMPL_H
 
+#include "net.h"
+
 /* The lattice during generation. Vertex v = j W + i; segment 3 v + d runs from v to
  * nb[3 v + d]. Each vertex has two node "keys": 2 v is its crosslink node (shared by the two
  * non-phantom directions), 2 v + 1 its phantom node. */
