@@ -32,6 +32,21 @@ void chol_free(chol *c)
     free(c);
 }
 
+/* The fill-reducing orderings to try; CHOLMOD keeps the one with the least fill. CHOLMOD's
+ * default tries METIS's nested dissection only where AMD's fill is extreme, which these 2D
+ * lattices never reach, yet from W = 32 on it cuts the flops of a factorization 1.6-2.4x
+ * (W = 32: 1.0e7 -> 6.3e6; 64: 7.2e7 -> 3.2e7; 128: 6.6e8 -> 2.7e8). Below ~5000 unknowns
+ * (W <= 24) the gain is nil and the second analysis costs more than it saves. */
+static void choose_orderings(cholmod_common *cc, int m)
+{
+    cc->nmethods = 1;
+    cc->method[0].ordering = CHOLMOD_AMD;
+    if (m >= 5000) {
+        cc->nmethods = 2;
+        cc->method[1].ordering = CHOLMOD_METIS;
+    }
+}
+
 chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, int n_pinned)
 {
     chol *c = calloc(1, sizeof *c);
@@ -83,6 +98,7 @@ chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, i
             }
     }
     Ap[m] = (int)k;
+    choose_orderings(&c->cc, m);
     c->L = cholmod_analyze(c->A, &c->cc);
     if (!c->L)
         goto fail;
