@@ -5,11 +5,12 @@
 
 #include <cholmod.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct chol {
-    int n, m;         /* full and reduced sizes */
-    int *map;         /* full dof -> reduced index, -1 if pinned */
-    int *src;         /* per reduced entry: index into the caller's val */
+    int n, m; /* full and reduced sizes */
+    int *map; /* full dof -> reduced index, -1 if pinned */
+    int *src; /* per reduced entry: index into the caller's val */
     cholmod_common cc;
     cholmod_sparse *A;
     cholmod_factor *L;
@@ -45,6 +46,92 @@ static void choose_orderings(cholmod_common *cc, int m)
         cc->nmethods = 2;
         cc->method[1].ordering = CHOLMOD_METIS;
     }
+}
+
+/* The upper triangle (CSC) of the reduced matrix with its rows and columns renumbered by
+ * pos (reduced index -> new index): entry (i, j) goes to (min, max) of (pos[i], pos[j]), rows
+ * sorted in each column (what cholmod_rowfac reads, as cholmod_transpose would give); src
+ * follows. NULL on allocation failure. */
+static cholmod_sparse *permuted_upper(cholmod_sparse *A, const int *pos, int *src,
+                                      cholmod_common *cc)
+{
+    const int m = (int)A->ncol, *Ap = A->p, *Ai = A->i;
+    const size_t nz = (size_t)Ap[m];
+    cholmod_sparse *B = cholmod_allocate_sparse(m, m, nz, 1, 1, 1, CHOLMOD_REAL, cc);
+    int *tmp = malloc(sizeof(int) * (nz ? nz : 1));
+    if (!B || !tmp) {
+        cholmod_free_sparse(&B, cc);
+        free(tmp);
+        return NULL;
+    }
+    int *Bp = B->p, *Bi = B->i;
+    memset(Bp, 0, sizeof(int) * (size_t)(m + 1));
+    for (int j = 0; j < m; j++)
+        for (int q = Ap[j]; q < Ap[j + 1]; q++) {
+            int a = pos[Ai[q]], b = pos[j];
+            Bp[(a > b ? a : b) + 1]++;
+        }
+    for (int j = 0; j < m; j++)
+        Bp[j + 1] += Bp[j];
+    int *next = malloc(sizeof(int) * (size_t)(m ? m : 1));
+    if (!next) {
+        cholmod_free_sparse(&B, cc);
+        free(tmp);
+        return NULL;
+    }
+    memcpy(next, Bp, sizeof(int) * (size_t)m);
+    for (int j = 0; j < m; j++)
+        for (int q = Ap[j]; q < Ap[j + 1]; q++) {
+            int a = pos[Ai[q]], b = pos[j], k = next[a > b ? a : b]++;
+            Bi[k] = a < b ? a : b;
+            tmp[k] = src[q];
+        }
+    free(next);
+    for (int j = 0; j < m; j++) /* insertion sort: a column has a few dozen entries */
+        for (int k = Bp[j] + 1; k < Bp[j + 1]; k++)
+            for (int q = k; q > Bp[j] && Bi[q - 1] > Bi[q]; q--) {
+                int r = Bi[q], t = tmp[q];
+                Bi[q] = Bi[q - 1], tmp[q] = tmp[q - 1];
+                Bi[q - 1] = r, tmp[q - 1] = t;
+            }
+    memcpy(src, tmp, sizeof(int) * nz);
+    free(tmp);
+    return B;
+}
+
+/* Orders the reduced matrix (AMD, or the better of AMD and METIS), then stores it already
+ * permuted and analyzes that with the natural ordering: cholmod_factorize_p then factors the
+ * stored matrix as it is, where with a fill-reducing ordering it builds A(p,p) by two
+ * transposes at every factorization (7 % of an active W = 64 relaxation). The same pivots in
+ * the same order: the factor is the same to the bit. map absorbs the permutation. */
+static int order_and_permute(chol *c)
+{
+    choose_orderings(&c->cc, c->m);
+    cholmod_factor *L0 = cholmod_analyze(c->A, &c->cc);
+    int *pos = malloc(sizeof(int) * (size_t)(c->m ? c->m : 1));
+    if (!L0 || !pos) {
+        cholmod_free_factor(&L0, &c->cc);
+        free(pos);
+        return -1;
+    }
+    const int *perm = L0->Perm;
+    for (int k = 0; k < c->m; k++)
+        pos[perm[k]] = k;
+    cholmod_free_factor(&L0, &c->cc);
+    cholmod_sparse *B = permuted_upper(c->A, pos, c->src, &c->cc);
+    for (int i = 0; i < c->n; i++)
+        if (c->map[i] >= 0)
+            c->map[i] = pos[c->map[i]];
+    free(pos);
+    if (!B)
+        return -1;
+    cholmod_free_sparse(&c->A, &c->cc);
+    c->A = B;
+    c->cc.nmethods = 1;
+    c->cc.method[0].ordering = CHOLMOD_NATURAL;
+    c->cc.postorder = 0;
+    c->L = cholmod_analyze(c->A, &c->cc);
+    return c->L ? 0 : -1;
 }
 
 chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, int n_pinned)
@@ -98,9 +185,7 @@ chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, i
             }
     }
     Ap[m] = (int)k;
-    choose_orderings(&c->cc, m);
-    c->L = cholmod_analyze(c->A, &c->cc);
-    if (!c->L)
+    if (order_and_permute(c) != 0)
         goto fail;
     return c;
 fail:
