@@ -85,6 +85,7 @@ bench: deps build/motornet
 	sh tools/bench.sh
 
 # The paper's figures: the figure campaigns into out/figures.db, then the plots (docs/REPRODUCTION.md).
+# `make figures SCALE=paper`: the W = 64 campaigns into docs/data/figures.db (tools/figures.sh).
 figures: deps build/motornet
 	sh tools/figures.sh
 

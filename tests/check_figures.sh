@@ -24,18 +24,24 @@ within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v != "" && v + 0 
 for j in jobs/fig*_ci.yaml; do
     if "$M" run "$j" --db "$T/ci.db" --threads 2 --quiet; then ok "ran $j"; else bad "run $j"; fi
 done
+# the paper-size jobs (too long to run here) validate: grammar, ranges, networks buildable
+for j in jobs/*_paper.yaml; do
+    "$M" validate "$j" >"$T/validate.out" 2>&1 && ok "validate $j" ||
+        { bad "validate $j"; cat "$T/validate.out"; }
+done
 [ "$(q "SELECT count(*) FROM realizations WHERE status != 'done'")" = 0 ] &&
     ok "every realization done" || bad "realizations not done"
 
-# 1b. docs/REPRODUCTION.md's SQL (printed against out/figures.db) runs as printed on this store,
-# its campaign names mapped to the _ci companions (fig4_nsub and fig4_perturb_check have none:
-# their queries run and return no rows), all blocks in one session (act and active_sigma_c
-# are views of the store)
+# 1b. docs/REPRODUCTION.md's SQL (printed against docs/data/figures.db and out/figures.db)
+# runs as printed on this store, its campaign names (W = 32 and the _paper ones at W = 64)
+# mapped to the _ci companions (fig4_nsub, fig4_perturb_check, the _strand campaigns and
+# finite_size have none: their queries run and return no rows), all blocks in one session
+# (act and active_sigma_c are views of the store)
 mkdir -p "$T/blocks"
 awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION.md
 for b in "$T"/blocks/[0-9]*.sql; do
     echo ".print -- block docs/REPRODUCTION.md:${b##*_}" | sed 's/\.sql$//'
-    sed "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
+    sed -e "s/'\(fig[0-9]_[a-z_]*\)_paper'/'\1'/g" -e "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
 done >"$T/repro.sql"
 nb=$(grep -c '^\.print -- block' "$T/repro.sql")
 if sqlite3 -bail "$T/ci.db" <"$T/repro.sql" >"$T/repro.out" 2>&1 && [ "$nb" -ge 8 ]; then

@@ -5,8 +5,12 @@
 # missing realizations run. docs/REPRODUCTION.md reads its numbers from the same store.
 #   sh tools/figures.sh            full size (W = 32; about 0.9 CPU hours here)
 #   SCALE=ci sh tools/figures.sh   the *_ci companions (W = 16, seconds)
-# Environment: MOTORNET (build/motornet), DB (out/figures.db or out/figures_ci.db), OUT
-# (out/figures or out/figures_ci), THREADS (all cores), PYTHON (/usr/bin/python3), PLOT_ONLY=1
+#   SCALE=paper sh tools/figures.sh   the *_paper jobs (W = 64, 8 realizations, dipole motors
+#                                  on both spans, and finite_size_paper: W = 32 and 96) into
+#                                  docs/data/figures.db (tens of CPU hours: run it in parts)
+# Environment: MOTORNET (build/motornet), DB (out/figures.db, out/figures_ci.db or
+# docs/data/figures.db), OUT (out/figures, out/figures_ci or docs/figures/w64), THREADS (all
+# cores), PYTHON (/usr/bin/python3), PLOT_ONLY=1
 # (draw and plot from the existing store; a binary whose relaxer defaults changed would
 # otherwise add new points, with those settings, to every campaign).
 set -eu
@@ -14,12 +18,13 @@ M=${MOTORNET:-build/motornet}
 PY=${PYTHON:-/usr/bin/python3}
 SCALE=${SCALE:-full}
 case $SCALE in
-full) suffix= ; ci= ; W=32 ;;
-ci) suffix=_ci ; ci=--ci ; W=16 ;;
-*) echo "figures.sh: SCALE must be full or ci (got '$SCALE')" >&2; exit 2 ;;
+full) suffix= ; W=32 ; db=out/figures.db ; out=out/figures ;;
+ci) suffix=_ci ; W=16 ; db=out/figures_ci.db ; out=out/figures_ci ;;
+paper) suffix=_paper ; W=64 ; db=docs/data/figures.db ; out=docs/figures/w64 ;;
+*) echo "figures.sh: SCALE must be full, ci or paper (got '$SCALE')" >&2; exit 2 ;;
 esac
-DB=${DB:-out/figures$suffix.db}
-OUT=${OUT:-out/figures$suffix}
+DB=${DB:-$db}
+OUT=${OUT:-$out}
 threads=${THREADS:+--threads $THREADS}
 mkdir -p "$(dirname "$DB")" "$OUT"
 
@@ -28,6 +33,11 @@ mkdir -p "$(dirname "$DB")" "$OUT"
 jobs="fig7_nonaffine fig2_passive_kappa fig3_passive_length fig4_motor_density
       fig5_motor_kappa fig6_motor_length"
 [ "$SCALE" = full ] && jobs="$jobs fig4_perturb_check fig4_nsub"
+# At the paper's size the claims in question first (Figs. 7 and 4, both spans, and the finite
+# size of their headline points), the long passive ramps last.
+[ "$SCALE" = paper ] && jobs="fig7_nonaffine fig7_nonaffine_strand fig4_motor_density
+      fig4_motor_density_strand finite_size fig5_motor_kappa fig5_motor_kappa_strand
+      fig6_motor_length fig6_motor_length_strand fig2_passive_kappa fig3_passive_length"
 [ "${PLOT_ONLY:-0}" = 1 ] && jobs=
 for j in $jobs; do
     f=jobs/$j$suffix.yaml
@@ -52,6 +62,6 @@ f0=$(sqlite3 "$DB" "SELECT max(f0) FROM points p JOIN campaigns c ON c.id = p.ca
     --out "$OUT/fig1_network.svg" >"$OUT/fig1_network.json"
 
 # shellcheck disable=SC2086
-"$PY" tools/plot_figures.py --db "$DB" --out "$OUT" $ci --dump \
+"$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale "$SCALE" --dump \
     --field "$OUT/fig7a_passive.xyz" "$OUT/fig7b_motors.xyz"
 echo "figures.sh: figures in $OUT, data in $DB"

@@ -3,10 +3,12 @@
 
 Reads only the database (tables points/realizations/results/curves, views point_summary and
 curve_summary; docs/CAMPAIGNS.md), never runs the simulation. Figure N reads the campaign(s)
-of jobs/figN_*.yaml by name (with --ci the *_ci companions). With --dump every plotted series
+of jobs/figN_*.yaml by name (--scale ci or --ci: the *_ci companions; --scale paper: the
+*_paper jobs at W = 64). With --dump every plotted series
 is also written as DIR/figN.json, so a test can compare a plotted value with a direct query.
 
-  /usr/bin/python3 tools/plot_figures.py --db out/figures.db --out out/figures [--ci] [--dump]
+  /usr/bin/python3 tools/plot_figures.py --db out/figures.db --out out/figures
+      [--scale full|ci|paper] [--dump]
       [--only 2,5] [--field PASSIVE.xyz ACTIVE.xyz]
 
 Active sigma_c (MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
@@ -61,15 +63,17 @@ def logspace(a, b, n):
 
 
 class Store:
-    def __init__(self, path, ci):
+    SUFFIX = {"full": "", "ci": "_ci", "paper": "_paper"}
+
+    def __init__(self, path, scale):
         if not os.path.exists(path):
             sys.exit("plot_figures: no database '%s'" % path)
         self.db = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
         self.db.row_factory = sqlite3.Row
-        self.ci = ci
+        self.suffix = self.SUFFIX[scale]
 
     def name(self, base):
-        return base + "_ci" if self.ci else base
+        return base + self.suffix
 
     def has(self, base):
         return self.db.execute("SELECT 1 FROM campaigns WHERE name = ?",
@@ -434,13 +438,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--db", required=True, help="the motornet SQLite store")
     ap.add_argument("--out", required=True, help="directory for figN.png / figN.svg")
-    ap.add_argument("--ci", action="store_true", help="read the *_ci campaigns")
+    ap.add_argument("--scale", choices=sorted(Store.SUFFIX), default="full",
+                    help="which campaigns: full (jobs/figN_*.yaml), ci (*_ci), paper (*_paper)")
+    ap.add_argument("--ci", action="store_true", help="the same as --scale ci")
     ap.add_argument("--dump", action="store_true", help="also write figN.json (the series)")
     ap.add_argument("--only", default="2,3,4,5,6,7", help="comma-separated figure numbers")
     ap.add_argument("--field", nargs=2, metavar=("PASSIVE.xyz", "ACTIVE.xyz"),
                     help="non-affine fields from motornet draw --field --xyz for Fig. 7")
     a = ap.parse_args()
-    figs = Figures(Store(a.db, a.ci), a.out, a.dump)
+    figs = Figures(Store(a.db, "ci" if a.ci else a.scale), a.out, a.dump)
     for k in a.only.split(","):
         k = k.strip()
         if k == "7":

@@ -1,0 +1,19 @@
+# fig6_motor_length_strand_paper.yaml - jobs/fig6_motor_length_strand.yaml at the paper's size
+# (issue 12): W = 64, 8 realizations a point, dipole motors (the default model), motor_span:
+# strand (the runner-up of docs/REPRODUCTION.md's motor-span table). The fast preset of
+# docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer: 2-5x faster than newton on
+# these folding networks at W = 64 (docs/PERFORMANCE.md). `make figures SCALE=paper` runs it
+# into docs/data/figures.db; docs/REPRODUCTION.md reads it.
+name: fig6_motor_length_strand_paper
+W: 64
+Q: [0.333333333333333, 0.25, 0.166666666666667, 0.1]
+kappa: 1e-3
+rho_M: 0.061
+f0: {logspace: [1e-3, 1e-1, 7]}
+motor: dipole
+motor_span: strand
+realizations: 8
+seed: 1
+measure: [linear]
+preset: fast
+relax: {method: trust}
