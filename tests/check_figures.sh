@@ -51,6 +51,28 @@ else
     tail -n 5 "$T/repro.out"
 fi
 
+# 1c. the shipped W = 64 store (docs/data/figures.db): every SQL block of REPRODUCTION.md that
+# reads a _paper campaign runs on it read-only and prints exactly the ```text block that
+# follows it in the document (its numbers are the store's, not copied by hand)
+SHIPPED=docs/data/figures.db
+if [ -f "$SHIPPED" ]; then
+    np=0
+    for b in "$T"/blocks/[0-9]*.sql; do
+        grep -q "_paper'" "$b" || continue
+        np=$((np + 1))
+        w=${b##*_}; w=${w%.sql}
+        k=$(basename "$b" | cut -c1-3)
+        txt=$(ls "$T"/blocks/"$(printf %03d "$(expr "$k" + 1)")"_*.text 2>/dev/null)
+        if [ -z "$txt" ]; then bad "REPRODUCTION.md:$w: a _paper query without its printed output"
+            continue; fi
+        sqlite3 -readonly -header -column "$SHIPPED" <"$b" >"$T/shipped.out" 2>&1
+        if diff -b "$txt" "$T/shipped.out" >"$T/shipped.diff"; then
+            ok "REPRODUCTION.md:$w on $SHIPPED prints what the document prints"
+        else bad "REPRODUCTION.md:$w on $SHIPPED differs from the document:"; head -20 "$T/shipped.diff"; fi
+    done
+    [ $np -ge 1 ] && ok "$np queries of the W = 64 store checked" || bad "no _paper query in REPRODUCTION.md"
+fi
+
 # 2. passive G ~ kappa at low kappa: least-squares slope of ln G vs ln kappa, kappa <= 1e-3
 slope=$(q "WITH d AS (SELECT ln(kappa) AS x, ln(G) AS y FROM point_summary
            WHERE campaign = 'fig2_passive_kappa_ci' AND kappa <= 1.0001e-3 AND G > 0)

@@ -5,8 +5,10 @@
 # (NNN counts blocks over all files, in order; "/" in FILE becomes "_"), with LANG sh, sql or
 # python; a block whose info string has a second word `norun` becomes ...LANG.norun. The
 # fence's info string must be one of: sh, sql, python (run), text (output, not run), each
-# optionally followed by `norun`. Anything else, a bare ``` included, goes to DIR/errors as
-# "FILE:LINE: ..." so that a command can not hide from the check in an unmarked block.
+# optionally followed by `norun`; a text block is written too (...text), for the check that
+# compares printed output with a query's (check_figures.sh). Anything else, a bare ```
+# included, goes to DIR/errors as "FILE:LINE: ..." so that a command can not hide from the
+# check in an unmarked block.
 # Indented code blocks (a formula in CAMPAIGNS.md) are not commands and are ignored.
 FNR == 1 {
     if (inb) printf "%s: a fence is not closed\n", prev > (out "/errors")
@@ -23,7 +25,6 @@ FNR == 1 {
                FILENAME, FNR, $0 > (out "/errors")
         next
     }
-    if (lang == "text") next
     n++
     dest = sprintf("%s/%03d_%s_%d.%s%s", out, n, name, FNR, lang, mod == "" ? "" : ".norun")
     printf "" > dest
