@@ -64,4 +64,7 @@ f0=$(sqlite3 "$DB" "SELECT max(f0) FROM points p JOIN campaigns c ON c.id = p.ca
 # shellcheck disable=SC2086
 "$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale "$SCALE" --dump \
     --field "$OUT/fig7a_passive.xyz" "$OUT/fig7b_motors.xyz"
+# the motor-span runner-up, where its campaigns exist (W = 32 and the paper's size)
+[ "$SCALE" != ci ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT/strand" --scale "$SCALE" \
+    --span strand --dump --only 4,5,6,7
 echo "figures.sh: figures in $OUT, data in $DB"

@@ -8,7 +8,7 @@ of jobs/figN_*.yaml by name (--scale ci or --ci: the *_ci companions; --scale pa
 is also written as DIR/figN.json, so a test can compare a plotted value with a direct query.
 
   /usr/bin/python3 tools/plot_figures.py --db out/figures.db --out out/figures
-      [--scale full|ci|paper] [--dump]
+      [--scale full|ci|paper] [--span segment|strand] [--dump]
       [--only 2,5] [--field PASSIVE.xyz ACTIVE.xyz]
 
 Active sigma_c (MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
@@ -65,15 +65,19 @@ def logspace(a, b, n):
 class Store:
     SUFFIX = {"full": "", "ci": "_ci", "paper": "_paper"}
 
-    def __init__(self, path, scale):
+    def __init__(self, path, scale, span="segment"):
         if not os.path.exists(path):
             sys.exit("plot_figures: no database '%s'" % path)
         self.db = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
         self.db.row_factory = sqlite3.Row
         self.suffix = self.SUFFIX[scale]
+        self.span = span
 
     def name(self, base):
-        return base + self.suffix
+        # the motor campaigns of the strand span are their own (jobs/fig*_strand*.yaml); the
+        # passive ramps (Figs. 2, 3) have one campaign for both
+        strand = self.span == "strand" and not base.startswith(("fig2_", "fig3_"))
+        return base + ("_strand" if strand else "") + self.suffix
 
     def has(self, base):
         return self.db.execute("SELECT 1 FROM campaigns WHERE name = ?",
@@ -146,6 +150,9 @@ class Figures:
         self.written = []
 
     def save(self, fig, name, data):
+        # the campaign the figure was read from, in small print (scale and motor span)
+        fig.text(0.995, 0.003, "campaign " + data.get("campaign", "?"), ha="right", va="bottom",
+                 fontsize=6, color="0.4")
         for ext in ("png", "svg"):
             path = os.path.join(self.out, "%s.%s" % (name, ext))
             fig.savefig(path, dpi=110)
@@ -441,12 +448,14 @@ def main():
     ap.add_argument("--scale", choices=sorted(Store.SUFFIX), default="full",
                     help="which campaigns: full (jobs/figN_*.yaml), ci (*_ci), paper (*_paper)")
     ap.add_argument("--ci", action="store_true", help="the same as --scale ci")
+    ap.add_argument("--span", choices=("segment", "strand"), default="segment",
+                    help="the motor campaigns of this motor span (Figs. 4-7)")
     ap.add_argument("--dump", action="store_true", help="also write figN.json (the series)")
     ap.add_argument("--only", default="2,3,4,5,6,7", help="comma-separated figure numbers")
     ap.add_argument("--field", nargs=2, metavar=("PASSIVE.xyz", "ACTIVE.xyz"),
                     help="non-affine fields from motornet draw --field --xyz for Fig. 7")
     a = ap.parse_args()
-    figs = Figures(Store(a.db, "ci" if a.ci else a.scale), a.out, a.dump)
+    figs = Figures(Store(a.db, "ci" if a.ci else a.scale, a.span), a.out, a.dump)
     for k in a.only.split(","):
         k = k.strip()
         if k == "7":
