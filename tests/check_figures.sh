@@ -24,18 +24,24 @@ within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v != "" && v + 0 
 for j in jobs/fig*_ci.yaml; do
     if "$M" run "$j" --db "$T/ci.db" --threads 2 --quiet; then ok "ran $j"; else bad "run $j"; fi
 done
+# the paper-size jobs (too long to run here) validate: grammar, ranges, networks buildable
+for j in jobs/*_paper.yaml; do
+    "$M" validate "$j" >"$T/validate.out" 2>&1 && ok "validate $j" ||
+        { bad "validate $j"; cat "$T/validate.out"; }
+done
 [ "$(q "SELECT count(*) FROM realizations WHERE status != 'done'")" = 0 ] &&
     ok "every realization done" || bad "realizations not done"
 
-# 1b. docs/REPRODUCTION.md's SQL (printed against out/figures.db) runs as printed on this store,
-# its campaign names mapped to the _ci companions (fig4_nsub and fig4_perturb_check have none:
-# their queries run and return no rows), all blocks in one session (act and active_sigma_c
-# are views of the store)
+# 1b. docs/REPRODUCTION.md's SQL (printed against docs/data/figures.db and out/figures.db)
+# runs as printed on this store, its campaign names (W = 32 and the _paper ones at W = 64)
+# mapped to the _ci companions (fig4_nsub, fig4_perturb_check, the _strand campaigns and
+# finite_size have none: their queries run and return no rows), all blocks in one session
+# (act and active_sigma_c are views of the store)
 mkdir -p "$T/blocks"
 awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION.md
 for b in "$T"/blocks/[0-9]*.sql; do
     echo ".print -- block docs/REPRODUCTION.md:${b##*_}" | sed 's/\.sql$//'
-    sed "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
+    sed -e "s/'\(fig[0-9]_[a-z_]*\)_paper'/'\1'/g" -e "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
 done >"$T/repro.sql"
 nb=$(grep -c '^\.print -- block' "$T/repro.sql")
 if sqlite3 -bail "$T/ci.db" <"$T/repro.sql" >"$T/repro.out" 2>&1 && [ "$nb" -ge 8 ]; then
@@ -43,6 +49,28 @@ if sqlite3 -bail "$T/ci.db" <"$T/repro.sql" >"$T/repro.out" 2>&1 && [ "$nb" -ge 
 else
     bad "docs/REPRODUCTION.md SQL ($nb blocks) fails in $(grep '^-- block' "$T/repro.out" | tail -1):"
     tail -n 5 "$T/repro.out"
+fi
+
+# 1c. the shipped W = 64 store (docs/data/figures.db): every SQL block of REPRODUCTION.md that
+# reads a _paper campaign runs on it read-only and prints exactly the ```text block that
+# follows it in the document (its numbers are the store's, not copied by hand)
+SHIPPED=docs/data/figures.db
+if [ -f "$SHIPPED" ]; then
+    np=0
+    for b in "$T"/blocks/[0-9]*.sql; do
+        grep -q "_paper'" "$b" || continue
+        np=$((np + 1))
+        w=${b##*_}; w=${w%.sql}
+        k=$(basename "$b" | cut -c1-3)
+        txt=$(ls "$T"/blocks/"$(printf %03d "$(expr "$k" + 1)")"_*.text 2>/dev/null)
+        if [ -z "$txt" ]; then bad "REPRODUCTION.md:$w: a _paper query without its printed output"
+            continue; fi
+        sqlite3 -readonly -header -column "$SHIPPED" <"$b" >"$T/shipped.out" 2>&1
+        if diff -b "$txt" "$T/shipped.out" >"$T/shipped.diff"; then
+            ok "REPRODUCTION.md:$w on $SHIPPED prints what the document prints"
+        else bad "REPRODUCTION.md:$w on $SHIPPED differs from the document:"; head -20 "$T/shipped.diff"; fi
+    done
+    [ $np -ge 1 ] && ok "$np queries of the W = 64 store checked" || bad "no _paper query in REPRODUCTION.md"
 fi
 
 # 2. passive G ~ kappa at low kappa: least-squares slope of ln G vs ln kappa, kappa <= 1e-3
