@@ -90,6 +90,21 @@ static double motor_r(const net *n, const double *x, int m)
     return hypot(rx, ry);
 }
 
+/* 1 if node k is an inner node of motor m's strand (a node of its bonds other than its two
+ * ends; net.h: strand motor_strand[m], -1 on a hand-built motor without one). */
+static int motor_inner(const net *n, int m, int k)
+{
+    int s = n->motor_strand[m];
+    if (s < 0 || k == n->motor_i[m] || k == n->motor_j[m])
+        return 0;
+    for (int q = n->strand_ptr[s]; q < n->strand_ptr[s + 1]; q++) {
+        int b = n->strand_bonds[q];
+        if (n->bond_a[b] == k || n->bond_c[b] == k)
+            return 1;
+    }
+    return 0;
+}
+
 static void dump(const net *n, const double *x, const double *g, int k)
 {
     printf("node %d force (%.3e, %.3e) crosslink %d\n", k, g[2 * k], g[2 * k + 1],
@@ -114,10 +129,9 @@ static void dump(const net *n, const double *x, const double *g, int k)
         }
     }
     for (int m = 0; m < n->n_motors; m++)
-        for (int b = 0; b < n->n_sub; b++)
-            if (n->bond_c[n->motor_bond0[m] + b] == k || n->motor_i[m] == k || n->motor_j[m] == k)
-                printf("  motor %d: %d -> %d, r/eps %.4f\n", m, n->motor_i[m], n->motor_j[m],
-                       motor_r(n, x, m) / n->motor_eps);
+        if (motor_inner(n, m, k) || n->motor_i[m] == k || n->motor_j[m] == k)
+            printf("  motor %d: %d -> %d, r/eps %.4f\n", m, n->motor_i[m], n->motor_j[m],
+                   motor_r(n, x, m) / n->motor_eps);
 }
 
 static int tr_hess(void *ctx, const double *x, relax_sparse *out)
@@ -179,9 +193,8 @@ static int tr_hess(void *ctx, const double *x, relax_sparse *out)
     for (int m = 0; m < t->n->n_motors; m++) {
         if (t->n->motor_i[m] == kmax || t->n->motor_j[m] == kmax)
             kind = "motor_end", rk = motor_r(t->n, x, m) / t->n->motor_eps;
-        for (int b = 0; b < t->n->n_sub; b++)
-            if (t->n->bond_c[t->n->motor_bond0[m] + b] == kmax && b + 1 < t->n->n_sub)
-                kind = "motor_mid", rk = motor_r(t->n, x, m) / t->n->motor_eps;
+        if (motor_inner(t->n, m, kmax))
+            kind = "motor_mid", rk = motor_r(t->n, x, m) / t->n->motor_eps;
     }
     if (!t->quiet)
         printf(
