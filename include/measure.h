@@ -11,11 +11,14 @@ typedef struct {
     double shift;      /* diagonal shift the factorization needed (0 at a proper minimum) */
     int cg_iterations; /* refinement iterations of the preconditioned CG */
     double residual;   /* final relative residual of H v = -E_ug */
+    int null_modes;    /* zero modes beyond the two translations projected out of v */
 } measure_linear_info;
 
 /* Exact linear response at (pos, gamma): the differential modulus K, and (if du_dgamma is
- * not NULL, 2 n_nodes entries) the node velocities v = -H^+ E_ug, minimum norm with respect
- * to the translations (mean over all nodes zero). Returns 0, or -1 with a message. */
+ * not NULL, 2 n_nodes entries) the node velocities v = -H^+ E_ug, the minimum-norm solution:
+ * orthogonal to the translations (mean over all nodes zero) and to the other numerical zero
+ * modes of H (nullspace.h; |Rayleigh quotient| < 1e-11 max diag H), K from that v. Without
+ * such modes v is the pinned solution minus its mean. Returns 0, or -1 with a message. */
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
                    double *du_dgamma, char *err, size_t errlen);
 
@@ -31,8 +34,7 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
  * displacement removed (MODEL.md), from v = du/dgamma. If field is not NULL it receives
  * (x, y, dx, dy) per crosslink (4 n_crosslinks entries), dx, dy the non-affine part per unit
  * strain. Returns Gamma (NAN without crosslinks). */
-double measure_nonaffinity(const net *n, const double *pos, const double *du_dgamma,
-                           double *field);
+double measure_nonaffinity(const net *n, const double *pos, const double *du_dgamma, double *field);
 
 /* The affine reference at strain gamma for dilution Q (mu = l0 = 1): energy per area, its
  * first derivative sigma_aff and second derivative K_aff. G_aff = K_aff(0). */

@@ -3,6 +3,9 @@
 # reproduce, key by key and to the last bit, the JSON that motornet printed before the span
 # existed (tests/golden/span_segment/N.json, written by commit 667e59e (main + structure, before the span) from the arguments on
 # line N of args.txt: both motor models, n_sub 2..4, ramps, sheared states); bad spans fail.
+# The minimum-norm linear response (branch nullmodes: zero modes projected out of H^+ E_ug)
+# rewrote them: G, G0, sigma_c and the curve's K moved by 7e-13 to 2.8e-6 relative, Gamma
+# and the field of set 1 by 25 %; every other key is still 667e59e's to the bit.
 check_name=span
 . tests/lib.sh
 G=tests/golden/span_segment

@@ -5,7 +5,9 @@
  * reduced system is factored by CHOLMOD. If that matrix is not positive definite (floppy
  * modes, or a state that is not a minimum) a small diagonal shift makes it so, and the shifted
  * factor then only preconditions a CG on the unshifted system. The pinned solution differs
- * from the minimum-norm one by a translation, which is removed at the end. */
+ * from the minimum-norm one by a translation, and by whatever the solve put along the other
+ * zero modes (mechanisms: a factor of a singular matrix has a tiny pivot, and v a huge
+ * component along the mode); both are projected out at the end (null_modes_remove). */
 #include "measure.h"
 
 #include <math.h>
@@ -14,6 +16,7 @@
 #include <string.h>
 
 #include "chol.h"
+#include "nullspace.h"
 #include "vec.h"
 
 /* y = H x with the pinned rows and columns removed (x and y zero there). */
@@ -22,6 +25,17 @@ static void reduced_mul(const energy_hessian *h, const int *pin, double *x, doub
     x[pin[0]] = x[pin[1]] = 0;
     energy_hessian_mul(h, x, y);
     y[pin[0]] = y[pin[1]] = 0;
+}
+
+typedef struct {
+    const energy_hessian *h;
+    const int *pin;
+} reduced_op;
+
+static void reduced_op_mul(void *ctx, double *x, double *y)
+{
+    const reduced_op *op = ctx;
+    reduced_mul(op->h, op->pin, x, y);
 }
 
 /* Preconditioned CG on H v = b (reduced), preconditioner M = factor of H + shift I.
@@ -104,6 +118,63 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     return rc;
 }
 
+/* The numerical null space of the pinned H: Ritz vectors with |Rayleigh quotient| below
+ * MEASURE_NULL_TOL * (max diagonal of H, 6.0 at n_sub = 2). The number comes from the low end
+ * of the spectrum (64 Ritz values, block inverse iteration) at W = 64, Q = 1/4, trust,
+ * ftol 1e-8, relative to that diagonal: the zero modes (free hinges, mechanisms, some a
+ * little stiffened by the residual forces) lie below 2e-13 to 3e-11 (below 2e-16 for most
+ * of them at ftol 1e-12), the softest physical modes above 1.4e-8 at kappa = 1e-3 and
+ * 1.4e-10 at kappa = 1e-5 (they soften as kappa, and with W). Two modes of seed
+ * 8491439254375995328 at 3e-13, which stay there at ftol 1e-12 and couple to the shear
+ * (z . E_ug ~ 1e-7), are such mechanisms: along them v was 2e4 to 7e4 per unit strain. */
+#define MEASURE_NULL_TOL 1e-11
+
+/* v (pinned solution, 2 N entries) -> du, the minimum-norm solution: v minus its projection
+ * on the translations and on the null modes z (m of them, reduced, zero where pinned), which
+ * are first made orthonormal to the translations and each other (twice: MGS). Overwrites z. */
+static void null_modes_remove(int N, const double *v, double *z, int m, double *du)
+{
+    const int n2 = 2 * N;
+    for (int k = 0; k < m; k++) {
+        double *q = z + (size_t)k * n2;
+        for (int pass = 0; pass < 2; pass++) {
+            double mx = 0, my = 0;
+            for (int i = 0; i < N; i++) {
+                mx += q[2 * i];
+                my += q[2 * i + 1];
+            }
+            for (int i = 0; i < N; i++) {
+                q[2 * i] -= mx / N;
+                q[2 * i + 1] -= my / N;
+            }
+            for (int j = 0; j < k; j++) {
+                const double *qj = z + (size_t)j * n2;
+                double d = vec_dot(n2, q, qj);
+                for (int i = 0; i < n2; i++)
+                    q[i] -= d * qj[i];
+            }
+        }
+        double s = 1 / sqrt(vec_dot(n2, q, q));
+        for (int i = 0; i < n2; i++)
+            q[i] *= s;
+    }
+    double mx = 0, my = 0;
+    for (int i = 0; i < N; i++) {
+        mx += v[2 * i];
+        my += v[2 * i + 1];
+    }
+    for (int i = 0; i < N; i++) {
+        du[2 * i] = v[2 * i] - mx / N;
+        du[2 * i + 1] = v[2 * i + 1] - my / N;
+    }
+    for (int k = 0; k < m; k++) {
+        const double *q = z + (size_t)k * n2;
+        double d = vec_dot(n2, du, q);
+        for (int i = 0; i < n2; i++)
+            du[i] -= d * q[i];
+    }
+}
+
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
                    double *du_dgamma, char *err, size_t errlen)
 {
@@ -139,8 +210,25 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
         goto fail;
     }
     info->cg_iterations = it;
-    info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
-    if (du_dgamma) {
+    reduced_op op = {h, pin};
+    double *z = NULL;
+    if (nullspace_find(n2, reduced_op_mul, &op, c, v, MEASURE_NULL_TOL * dmax, n2 / 4, &z,
+                       &info->null_modes) != 0) {
+        snprintf(err, errlen, "linear response: out of memory for the null space");
+        goto fail;
+    }
+    if (info->null_modes > 0) {
+        /* v's null components cost no energy but are no response: K from the projected v
+         * (b = v + n2 holds 2 n2 entries: v is the second half, the first is free now). */
+        null_modes_remove(N, v, z, info->null_modes, b);
+        free(z);
+        info->K = (h->e_gg + vec_dot(n2, h->e_ug, b)) / net_area(n);
+        if (du_dgamma)
+            memcpy(du_dgamma, b, sizeof(double) * n2);
+    } else {
+        info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
+    }
+    if (du_dgamma && info->null_modes == 0) {
         double mx = 0, my = 0;
         for (int i = 0; i < N; i++) {
             mx += v[2 * i];
