@@ -4,8 +4,8 @@
 # existed (tests/golden/span_segment/N.json, written by commit 667e59e (main + structure, before the span) from the arguments on
 # line N of args.txt: both motor models, n_sub 2..4, ramps, sheared states); bad spans fail.
 # The minimum-norm linear response (branch nullmodes: zero modes projected out of H^+ E_ug)
-# rewrote them: G, G0, sigma_c and the curve's K moved by 7e-13 to 2.8e-6 relative, Gamma
-# and the field of set 1 by 25 %; every other key is still 667e59e's to the bit.
+# rewrote them: G, G0, sigma_c and the curve's K moved by 3e-11 to 2.4e-7 relative (set 5's
+# G by 5.4e-5), Gamma and the field of set 1 by 25 %; every other key is still 667e59e's.
 check_name=span
 . tests/lib.sh
 G=tests/golden/span_segment

@@ -27,15 +27,9 @@ static void reduced_mul(const energy_hessian *h, const int *pin, double *x, doub
     y[pin[0]] = y[pin[1]] = 0;
 }
 
-typedef struct {
-    const energy_hessian *h;
-    const int *pin;
-} reduced_op;
-
-static void reduced_op_mul(void *ctx, double *x, double *y)
+static void full_mul(void *ctx, double *x, double *y)
 {
-    const reduced_op *op = ctx;
-    reduced_mul(op->h, op->pin, x, y);
+    energy_hessian_mul(ctx, x, y);
 }
 
 /* Preconditioned CG on H v = b (reduced), preconditioner M = factor of H + shift I.
@@ -129,50 +123,93 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
  * (z . E_ug ~ 1e-7), are such mechanisms: along them v was 2e4 to 7e4 per unit strain. */
 #define MEASURE_NULL_TOL 1e-11
 
-/* v (pinned solution, 2 N entries) -> du, the minimum-norm solution: v minus its projection
- * on the translations and on the null modes z (m of them, reduced, zero where pinned), which
- * are first made orthonormal to the translations and each other (twice: MGS). Overwrites z. */
-static void null_modes_remove(int N, const double *v, double *z, int m, double *du)
+/* The zero modes beyond the translations (nullspace.h with the pinned factor c: for a
+ * vector orthogonal to the translations its solve is H^+ of it plus a translation, so the
+ * modes are those of the full H, as the pseudo-inverse needs). z (m of them, malloc'd): they
+ * are orthonormal and orthogonal to the translations. Returns 0, or -1 out of memory. */
+static int null_modes_find(const energy_hessian *h, chol *c, const double *v, double tol,
+                           double **z, int *m)
+{
+    const int n2 = h->n;
+    double *t = calloc(2 * (size_t)n2, sizeof(double));
+    if (!t)
+        return -1;
+    for (int i = 0; i < n2 / 2; i++)
+        t[2 * i] = t[n2 + 2 * i + 1] = 1 / sqrt(n2 / 2.0);
+    int rc = nullspace_find(n2, full_mul, (void *)h, c, v, t, 2, tol, n2 / 4, z, m);
+    free(t);
+    return rc;
+}
+
+/* x <- P x, P the projector orthogonal to the translations (the mean over all nodes) and
+ * to the modes z (m of them, orthonormal, orthogonal to the translations). */
+static void project(int N, const double *z, int m, double *x)
 {
     const int n2 = 2 * N;
-    for (int k = 0; k < m; k++) {
-        double *q = z + (size_t)k * n2;
-        for (int pass = 0; pass < 2; pass++) {
-            double mx = 0, my = 0;
-            for (int i = 0; i < N; i++) {
-                mx += q[2 * i];
-                my += q[2 * i + 1];
-            }
-            for (int i = 0; i < N; i++) {
-                q[2 * i] -= mx / N;
-                q[2 * i + 1] -= my / N;
-            }
-            for (int j = 0; j < k; j++) {
-                const double *qj = z + (size_t)j * n2;
-                double d = vec_dot(n2, q, qj);
-                for (int i = 0; i < n2; i++)
-                    q[i] -= d * qj[i];
-            }
-        }
-        double s = 1 / sqrt(vec_dot(n2, q, q));
-        for (int i = 0; i < n2; i++)
-            q[i] *= s;
-    }
     double mx = 0, my = 0;
     for (int i = 0; i < N; i++) {
-        mx += v[2 * i];
-        my += v[2 * i + 1];
+        mx += x[2 * i];
+        my += x[2 * i + 1];
     }
     for (int i = 0; i < N; i++) {
-        du[2 * i] = v[2 * i] - mx / N;
-        du[2 * i + 1] = v[2 * i + 1] - my / N;
+        x[2 * i] -= mx / N;
+        x[2 * i + 1] -= my / N;
     }
     for (int k = 0; k < m; k++) {
         const double *q = z + (size_t)k * n2;
-        double d = vec_dot(n2, du, q);
+        double d = vec_dot(n2, x, q);
         for (int i = 0; i < n2; i++)
-            du[i] -= d * q[i];
+            x[i] -= d * q[i];
     }
+}
+
+/* CG on P H P u = P b (b = -E_ug, full, nothing pinned) from u (already P u), preconditioned
+ * by P M^-1 P: on the range of P, H is positive definite and M^-1 (the pinned, perhaps
+ * shifted factor) is H^+ up to the shift, so this converges in a few iterations even where
+ * the pinned CG had to stop (p . H p <= 0 along a null direction of a shifted factor). */
+static int pcg_deflated(const energy_hessian *h, chol *M, const double *z, int m, double *u,
+                        double tol, int max_it, double *rel_res)
+{
+    const int n2 = h->n, N = n2 / 2;
+    double *b = malloc(sizeof(double) * 5 * (size_t)n2);
+    if (!b)
+        return -1;
+    double *r = b + n2, *w = b + 2 * n2, *p = b + 3 * n2, *q = b + 4 * n2;
+    for (int i = 0; i < n2; i++)
+        b[i] = -h->e_ug[i];
+    project(N, z, m, b);
+    energy_hessian_mul(h, u, q);
+    for (int i = 0; i < n2; i++)
+        r[i] = b[i] - q[i];
+    project(N, z, m, r);
+    chol_solve(M, r, w);
+    project(N, z, m, w);
+    memcpy(p, w, sizeof(double) * n2);
+    double bn = sqrt(vec_dot(n2, b, b)), rw = vec_dot(n2, r, w), rn = sqrt(vec_dot(n2, r, r));
+    int it = 0;
+    while (rn > tol * bn && it < max_it) {
+        energy_hessian_mul(h, p, q);
+        project(N, z, m, q);
+        double pq = vec_dot(n2, p, q);
+        if (!(pq > 0))
+            break; /* not positive on p: the state is not a minimum; keep what we have */
+        double a = rw / pq;
+        for (int i = 0; i < n2; i++) {
+            u[i] += a * p[i];
+            r[i] -= a * q[i];
+        }
+        chol_solve(M, r, w);
+        project(N, z, m, w);
+        double rw1 = vec_dot(n2, r, w);
+        for (int i = 0; i < n2; i++)
+            p[i] = w[i] + (rw1 / rw) * p[i];
+        rw = rw1;
+        rn = sqrt(vec_dot(n2, r, r));
+        it++;
+    }
+    *rel_res = bn > 0 ? rn / bn : 0;
+    free(b);
+    return it;
 }
 
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
@@ -210,18 +247,24 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
         goto fail;
     }
     info->cg_iterations = it;
-    reduced_op op = {h, pin};
     double *z = NULL;
-    if (nullspace_find(n2, reduced_op_mul, &op, c, v, MEASURE_NULL_TOL * dmax, n2 / 4, &z,
-                       &info->null_modes) != 0) {
+    if (null_modes_find(h, c, v, MEASURE_NULL_TOL * dmax, &z, &info->null_modes) != 0) {
         snprintf(err, errlen, "linear response: out of memory for the null space");
         goto fail;
     }
     if (info->null_modes > 0) {
-        /* v's null components cost no energy but are no response: K from the projected v
-         * (b = v + n2 holds 2 n2 entries: v is the second half, the first is free now). */
-        null_modes_remove(N, v, z, info->null_modes, b);
+        /* v's null components cost no energy but are no response: the minimum-norm solution
+         * is P v, refined on the range of P; K from it. (b holds 2 n2 entries, v the second
+         * half; the first is free now.) */
+        memcpy(b, v, sizeof(double) * n2);
+        project(N, z, info->null_modes, b);
+        it = pcg_deflated(h, c, z, info->null_modes, b, 1e-12, 2000, &info->residual);
         free(z);
+        if (it < 0) {
+            snprintf(err, errlen, "linear response: out of memory");
+            goto fail;
+        }
+        info->cg_iterations += it;
         info->K = (h->e_gg + vec_dot(n2, h->e_ug, b)) / net_area(n);
         if (du_dgamma)
             memcpy(du_dgamma, b, sizeof(double) * n2);

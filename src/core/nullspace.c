@@ -59,6 +59,7 @@ static void orthonormalize(int n, double *X, int k, const double *Z, int m, chol
                 break;
             }
             fill_random(n, (*seed)++, x);
+            remove_along(n, x, Z, m);
             chol_solve(M, x, x);
         }
     }
@@ -111,20 +112,27 @@ static int ritz_null(int n, nullspace_mul mul, void *ctx, double *X, double *AX,
     return found;
 }
 
-int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *start, double tol,
-                   int max_modes, double **z, int *m)
+int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *start,
+                   const double *known, int n_known, double tol, int max_modes, double **z, int *m)
 {
     const int k = NULLSPACE_BLOCK;
     *z = NULL;
     *m = 0;
-    double *X = malloc(sizeof(double) * 2 * (size_t)k * n), *Z = NULL;
-    if (!X)
+    /* Z holds the known directions first, then the modes found (moved to its front at the
+     * end), so that every block is kept orthogonal to both. */
+    double *X = malloc(sizeof(double) * 2 * (size_t)k * n);
+    double *Z = malloc(sizeof(double) * (size_t)(n_known + k) * n);
+    if (!X || !Z) {
+        free(X);
+        free(Z);
         return -1;
+    }
+    memcpy(Z, known, sizeof(double) * (size_t)n_known * n);
     double *AX = X + (size_t)k * n;
     uint64_t seed = 1;
     int nm = 0, rc = 0;
     for (int block = 0; nm < max_modes; block++) {
-        double *Z1 = realloc(Z, sizeof(double) * (size_t)(nm + k) * n);
+        double *Z1 = realloc(Z, sizeof(double) * (size_t)(n_known + nm + k) * n);
         if (!Z1) {
             rc = -1;
             break;
@@ -133,15 +141,15 @@ int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *s
         memcpy(X, start, sizeof(double) * n);
         for (int j = 1; j < k; j++)
             fill_random(n, seed++, X + (size_t)j * n);
-        for (int it = 0; it < NULLSPACE_ITERS; it++) {
+        orthonormalize(n, X, k, Z, n_known + nm, M, &seed);
+        for (int it = 0; it < NULLSPACE_ITERS && rc == 0; it++) {
             for (int j = 0; j < k; j++)
                 if (chol_solve(M, X + (size_t)j * n, X + (size_t)j * n) != 0)
                     rc = -1;
-            orthonormalize(n, X, k, Z, nm, M, &seed);
+            orthonormalize(n, X, k, Z, n_known + nm, M, &seed);
         }
-        if (rc != 0)
-            break;
-        int found = ritz_null(n, mul, ctx, X, AX, k, tol, Z, nm, max_modes);
+        int found =
+            rc ? -1 : ritz_null(n, mul, ctx, X, AX, k, tol, Z + (size_t)n_known * n, nm, max_modes);
         if (found < 0) {
             rc = -1;
             break;
@@ -155,6 +163,7 @@ int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *s
         free(Z);
         return rc;
     }
+    memmove(Z, Z + (size_t)n_known * n, sizeof(double) * (size_t)nm * n);
     *z = Z;
     *m = nm;
     return 0;
