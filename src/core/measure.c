@@ -112,8 +112,8 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     return rc;
 }
 
-/* The numerical null space of the pinned H: Ritz vectors with |Rayleigh quotient| below
- * MEASURE_NULL_TOL * (max diagonal of H, 6.0 at n_sub = 2). The number comes from the low end
+/* The numerical null space of H beyond the translations: Ritz vectors with |Rayleigh quotient|
+ * below MEASURE_NULL_TOL * (max diagonal of H, 6.0 at n_sub = 2). The number comes from the low end
  * of the spectrum (64 Ritz values, block inverse iteration) at W = 64, Q = 1/4, trust,
  * ftol 1e-8, relative to that diagonal: the zero modes (free hinges, mechanisms, some a
  * little stiffened by the residual forces) lie below 2e-13 to 3e-11 (below 2e-16 for most
