@@ -32,49 +32,6 @@ static void full_mul(void *ctx, double *x, double *y)
     energy_hessian_mul(ctx, x, y);
 }
 
-/* Preconditioned CG on H v = b (reduced), preconditioner M = factor of H + shift I.
- * Starts from v = M b; at shift 0 that is already the solution and CG only confirms it. */
-static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b, double *v,
-               double tol, int max_it, double *rel_res)
-{
-    const int n = h->n;
-    double *r = malloc(sizeof(double) * 4 * (size_t)n);
-    if (!r)
-        return -1;
-    double *z = r + n, *p = r + 2 * n, *q = r + 3 * n;
-    double bn = sqrt(vec_dot(n, b, b));
-    chol_solve(M, b, v);
-    reduced_mul(h, pin, v, q);
-    for (int i = 0; i < n; i++)
-        r[i] = b[i] - q[i];
-    r[pin[0]] = r[pin[1]] = 0;
-    chol_solve(M, r, z);
-    memcpy(p, z, sizeof(double) * n);
-    double rz = vec_dot(n, r, z), rn = sqrt(vec_dot(n, r, r));
-    int it = 0;
-    while (rn > tol * bn && it < max_it) {
-        reduced_mul(h, pin, p, q);
-        double pq = vec_dot(n, p, q);
-        if (!(pq > 0))
-            break; /* not positive on p: the state is not a minimum; keep what we have */
-        double a = rz / pq;
-        for (int i = 0; i < n; i++) {
-            v[i] += a * p[i];
-            r[i] -= a * q[i];
-        }
-        chol_solve(M, r, z);
-        double rz1 = vec_dot(n, r, z);
-        for (int i = 0; i < n; i++)
-            p[i] = z[i] + (rz1 / rz) * p[i];
-        rz = rz1;
-        rn = sqrt(vec_dot(n, r, r));
-        it++;
-    }
-    *rel_res = bn > 0 ? rn / bn : 0;
-    free(r);
-    return it;
-}
-
 /* The crosslink held fixed to remove the translations (any node of a connected network
  * would do). */
 static int pinned_node(const net *n)
@@ -163,33 +120,64 @@ static void project(int N, const double *z, int m, double *x)
     }
 }
 
-/* CG on P H P u = P b (b = -E_ug, full, nothing pinned) from u (already P u), preconditioned
- * by P M^-1 P: on the range of P, H is positive definite and M^-1 (the pinned, perhaps
- * shifted factor) is H^+ up to the shift, so this converges in a few iterations even where
- * the pinned CG had to stop (p . H p <= 0 along a null direction of a shifted factor). */
-static int pcg_deflated(const energy_hessian *h, chol *M, const double *z, int m, double *u,
-                        double tol, int max_it, double *rel_res)
+/* The space a CG of the linear response works in: the pinned one (pin: the two fixed dofs,
+ * zero there) or, with pin NULL, the range of P (orthogonal to the translations and the m
+ * null modes z). M is the pinned, perhaps shifted, factor. */
+typedef struct {
+    const energy_hessian *h;
+    chol *M;
+    const int *pin;
+    const double *z;
+    int m;
+} cg_space;
+
+static void cg_restrict(const cg_space *s, double *x)
 {
-    const int n2 = h->n, N = n2 / 2;
-    double *b = malloc(sizeof(double) * 5 * (size_t)n2);
-    if (!b)
+    if (s->pin)
+        x[s->pin[0]] = x[s->pin[1]] = 0;
+    else
+        project(s->h->n / 2, s->z, s->m, x);
+}
+
+static void cg_mul(const cg_space *s, double *x, double *y)
+{
+    if (s->pin)
+        reduced_mul(s->h, s->pin, x, y);
+    else
+        energy_hessian_mul(s->h, x, y);
+}
+
+static void cg_precondition(const cg_space *s, const double *r, double *w)
+{
+    chol_solve(s->M, r, w);
+    cg_restrict(s, w);
+}
+
+/* Preconditioned CG on H u = b in the space s (b in it), from u (in it). Pinned, with M the
+ * unshifted factor and u = M^-1 b, u is already the solution and CG only confirms it; with
+ * a shifted factor M preconditions the unshifted system. On the range of P, H is positive
+ * definite and M^-1 is H^+ up to the shift, so the deflated CG converges in a few iterations
+ * even where the pinned one had to stop (p . H p <= 0 along a null direction of a shifted
+ * factor). Returns the iterations, or -1 out of memory. */
+static int cg_solve(const cg_space *s, const double *b, double *u, double tol, int max_it,
+                    double *rel_res)
+{
+    const int n2 = s->h->n;
+    double *r = malloc(sizeof(double) * 4 * (size_t)n2);
+    if (!r)
         return -1;
-    double *r = b + n2, *w = b + 2 * n2, *p = b + 3 * n2, *q = b + 4 * n2;
-    for (int i = 0; i < n2; i++)
-        b[i] = -h->e_ug[i];
-    project(N, z, m, b);
-    energy_hessian_mul(h, u, q);
+    double *w = r + n2, *p = r + 2 * n2, *q = r + 3 * n2;
+    cg_mul(s, u, q);
     for (int i = 0; i < n2; i++)
         r[i] = b[i] - q[i];
-    project(N, z, m, r);
-    chol_solve(M, r, w);
-    project(N, z, m, w);
+    cg_restrict(s, r);
+    cg_precondition(s, r, w);
     memcpy(p, w, sizeof(double) * n2);
     double bn = sqrt(vec_dot(n2, b, b)), rw = vec_dot(n2, r, w), rn = sqrt(vec_dot(n2, r, r));
     int it = 0;
     while (rn > tol * bn && it < max_it) {
-        energy_hessian_mul(h, p, q);
-        project(N, z, m, q);
+        cg_mul(s, p, q);
+        cg_restrict(s, q);
         double pq = vec_dot(n2, p, q);
         if (!(pq > 0))
             break; /* not positive on p: the state is not a minimum; keep what we have */
@@ -198,8 +186,7 @@ static int pcg_deflated(const energy_hessian *h, chol *M, const double *z, int m
             u[i] += a * p[i];
             r[i] -= a * q[i];
         }
-        chol_solve(M, r, w);
-        project(N, z, m, w);
+        cg_precondition(s, r, w);
         double rw1 = vec_dot(n2, r, w);
         for (int i = 0; i < n2; i++)
             p[i] = w[i] + (rw1 / rw) * p[i];
@@ -208,7 +195,7 @@ static int pcg_deflated(const energy_hessian *h, chol *M, const double *z, int m
         it++;
     }
     *rel_res = bn > 0 ? rn / bn : 0;
-    free(b);
+    free(r);
     return it;
 }
 
@@ -241,7 +228,9 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
     for (int i = 0; i < n2; i++)
         b[i] = -h->e_ug[i];
     b[pin[0]] = b[pin[1]] = 0;
-    int it = pcg(h, c, pin, b, v, 1e-12, 2000, &info->residual);
+    chol_solve(c, b, v);
+    const cg_space pinned = {h, c, pin, NULL, 0};
+    int it = cg_solve(&pinned, b, v, 1e-12, 2000, &info->residual);
     if (it < 0) {
         snprintf(err, errlen, "linear response: out of memory");
         goto fail;
@@ -256,9 +245,14 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
         /* v's null components cost no energy but are no response: the minimum-norm solution
          * is P v, refined on the range of P; K from it. (b holds 2 n2 entries, v the second
          * half; the first is free now.) */
-        memcpy(b, v, sizeof(double) * n2);
-        project(N, z, info->null_modes, b);
-        it = pcg_deflated(h, c, z, info->null_modes, b, 1e-12, 2000, &info->residual);
+        double *u = b, *rhs = v; /* u = P v; v is not needed after, so it holds P b */
+        memcpy(u, v, sizeof(double) * n2);
+        project(N, z, info->null_modes, u);
+        for (int i = 0; i < n2; i++)
+            rhs[i] = -h->e_ug[i];
+        project(N, z, info->null_modes, rhs);
+        const cg_space deflated = {h, c, NULL, z, info->null_modes};
+        it = cg_solve(&deflated, rhs, u, 1e-12, 2000, &info->residual);
         free(z);
         if (it < 0) {
             snprintf(err, errlen, "linear response: out of memory");
@@ -272,15 +266,8 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
         info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
     }
     if (du_dgamma && info->null_modes == 0) {
-        double mx = 0, my = 0;
-        for (int i = 0; i < N; i++) {
-            mx += v[2 * i];
-            my += v[2 * i + 1];
-        }
-        for (int i = 0; i < N; i++) {
-            du_dgamma[2 * i] = v[2 * i] - mx / N;
-            du_dgamma[2 * i + 1] = v[2 * i + 1] - my / N;
-        }
+        memcpy(du_dgamma, v, sizeof(double) * n2);
+        project(N, NULL, 0, du_dgamma); /* the translation of the pinned solution */
     }
     chol_free(c);
     energy_hessian_free(h);
