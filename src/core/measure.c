@@ -5,7 +5,9 @@
  * reduced system is factored by CHOLMOD. If that matrix is not positive definite (floppy
  * modes, or a state that is not a minimum) a small diagonal shift makes it so, and the shifted
  * factor then only preconditions a CG on the unshifted system. The pinned solution differs
- * from the minimum-norm one by a translation, which is removed at the end. */
+ * from the minimum-norm one by a translation, and by whatever the solve put along the other
+ * zero modes (mechanisms: a factor of a singular matrix has a tiny pivot, and v a huge
+ * component along the mode); both are projected out at the end (null_modes_remove). */
 #include "measure.h"
 
 #include <math.h>
@@ -14,6 +16,7 @@
 #include <string.h>
 
 #include "chol.h"
+#include "nullspace.h"
 #include "vec.h"
 
 /* y = H x with the pinned rows and columns removed (x and y zero there). */
@@ -24,47 +27,9 @@ static void reduced_mul(const energy_hessian *h, const int *pin, double *x, doub
     y[pin[0]] = y[pin[1]] = 0;
 }
 
-/* Preconditioned CG on H v = b (reduced), preconditioner M = factor of H + shift I.
- * Starts from v = M b; at shift 0 that is already the solution and CG only confirms it. */
-static int pcg(const energy_hessian *h, chol *M, const int *pin, const double *b, double *v,
-               double tol, int max_it, double *rel_res)
+static void full_mul(void *ctx, double *x, double *y)
 {
-    const int n = h->n;
-    double *r = malloc(sizeof(double) * 4 * (size_t)n);
-    if (!r)
-        return -1;
-    double *z = r + n, *p = r + 2 * n, *q = r + 3 * n;
-    double bn = sqrt(vec_dot(n, b, b));
-    chol_solve(M, b, v);
-    reduced_mul(h, pin, v, q);
-    for (int i = 0; i < n; i++)
-        r[i] = b[i] - q[i];
-    r[pin[0]] = r[pin[1]] = 0;
-    chol_solve(M, r, z);
-    memcpy(p, z, sizeof(double) * n);
-    double rz = vec_dot(n, r, z), rn = sqrt(vec_dot(n, r, r));
-    int it = 0;
-    while (rn > tol * bn && it < max_it) {
-        reduced_mul(h, pin, p, q);
-        double pq = vec_dot(n, p, q);
-        if (!(pq > 0))
-            break; /* not positive on p: the state is not a minimum; keep what we have */
-        double a = rz / pq;
-        for (int i = 0; i < n; i++) {
-            v[i] += a * p[i];
-            r[i] -= a * q[i];
-        }
-        chol_solve(M, r, z);
-        double rz1 = vec_dot(n, r, z);
-        for (int i = 0; i < n; i++)
-            p[i] = z[i] + (rz1 / rz) * p[i];
-        rz = rz1;
-        rn = sqrt(vec_dot(n, r, r));
-        it++;
-    }
-    *rel_res = bn > 0 ? rn / bn : 0;
-    free(r);
-    return it;
+    energy_hessian_mul(ctx, x, y);
 }
 
 /* The crosslink held fixed to remove the translations (any node of a connected network
@@ -104,6 +69,136 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     return rc;
 }
 
+/* The numerical null space of H beyond the translations: Ritz vectors with |Rayleigh quotient|
+ * below MEASURE_NULL_TOL * (max diagonal of H, 6.0 at n_sub = 2). The number comes from the low end
+ * of the spectrum (64 Ritz values, block inverse iteration) at W = 64, Q = 1/4, trust,
+ * ftol 1e-8, relative to that diagonal: the zero modes (free hinges, mechanisms, some a
+ * little stiffened by the residual forces) lie below 2e-13 to 3e-11 (below 2e-16 for most
+ * of them at ftol 1e-12), the softest physical modes above 1.4e-8 at kappa = 1e-3 and
+ * 1.4e-10 at kappa = 1e-5 (they soften as kappa, and with W). Two modes of seed
+ * 8491439254375995328 at 3e-13, which stay there at ftol 1e-12 and couple to the shear
+ * (z . E_ug ~ 1e-7), are such mechanisms: along them v was 2e4 to 7e4 per unit strain. */
+#define MEASURE_NULL_TOL 1e-11
+
+/* The zero modes beyond the translations (nullspace.h with the pinned factor c: for a
+ * vector orthogonal to the translations its solve is H^+ of it plus a translation, so the
+ * modes are those of the full H, as the pseudo-inverse needs). z (m of them, malloc'd): they
+ * are orthonormal and orthogonal to the translations. Returns 0, or -1 out of memory. */
+static int null_modes_find(const energy_hessian *h, chol *c, const double *v, double tol,
+                           double **z, int *m)
+{
+    const int n2 = h->n;
+    double *t = calloc(2 * (size_t)n2, sizeof(double));
+    if (!t)
+        return -1;
+    for (int i = 0; i < n2 / 2; i++)
+        t[2 * i] = t[n2 + 2 * i + 1] = 1 / sqrt(n2 / 2.0);
+    int rc = nullspace_find(n2, full_mul, (void *)h, c, v, t, 2, tol, n2 / 4, z, m);
+    free(t);
+    return rc;
+}
+
+/* x <- P x, P the projector orthogonal to the translations (the mean over all nodes) and
+ * to the modes z (m of them, orthonormal, orthogonal to the translations). */
+static void project(int N, const double *z, int m, double *x)
+{
+    const int n2 = 2 * N;
+    double mx = 0, my = 0;
+    for (int i = 0; i < N; i++) {
+        mx += x[2 * i];
+        my += x[2 * i + 1];
+    }
+    for (int i = 0; i < N; i++) {
+        x[2 * i] -= mx / N;
+        x[2 * i + 1] -= my / N;
+    }
+    for (int k = 0; k < m; k++) {
+        const double *q = z + (size_t)k * n2;
+        double d = vec_dot(n2, x, q);
+        for (int i = 0; i < n2; i++)
+            x[i] -= d * q[i];
+    }
+}
+
+/* The space a CG of the linear response works in: the pinned one (pin: the two fixed dofs,
+ * zero there) or, with pin NULL, the range of P (orthogonal to the translations and the m
+ * null modes z). M is the pinned, perhaps shifted, factor. */
+typedef struct {
+    const energy_hessian *h;
+    chol *M;
+    const int *pin;
+    const double *z;
+    int m;
+} cg_space;
+
+static void cg_restrict(const cg_space *s, double *x)
+{
+    if (s->pin)
+        x[s->pin[0]] = x[s->pin[1]] = 0;
+    else
+        project(s->h->n / 2, s->z, s->m, x);
+}
+
+static void cg_mul(const cg_space *s, double *x, double *y)
+{
+    if (s->pin)
+        reduced_mul(s->h, s->pin, x, y);
+    else
+        energy_hessian_mul(s->h, x, y);
+}
+
+static void cg_precondition(const cg_space *s, const double *r, double *w)
+{
+    chol_solve(s->M, r, w);
+    cg_restrict(s, w);
+}
+
+/* Preconditioned CG on H u = b in the space s (b in it), from u (in it). Pinned, with M the
+ * unshifted factor and u = M^-1 b, u is already the solution and CG only confirms it; with
+ * a shifted factor M preconditions the unshifted system. On the range of P, H is positive
+ * definite and M^-1 is H^+ up to the shift, so the deflated CG converges in a few iterations
+ * even where the pinned one had to stop (p . H p <= 0 along a null direction of a shifted
+ * factor). Returns the iterations, or -1 out of memory. */
+static int cg_solve(const cg_space *s, const double *b, double *u, double tol, int max_it,
+                    double *rel_res)
+{
+    const int n2 = s->h->n;
+    double *r = malloc(sizeof(double) * 4 * (size_t)n2);
+    if (!r)
+        return -1;
+    double *w = r + n2, *p = r + 2 * n2, *q = r + 3 * n2;
+    cg_mul(s, u, q);
+    for (int i = 0; i < n2; i++)
+        r[i] = b[i] - q[i];
+    cg_restrict(s, r);
+    cg_precondition(s, r, w);
+    memcpy(p, w, sizeof(double) * n2);
+    double bn = sqrt(vec_dot(n2, b, b)), rw = vec_dot(n2, r, w), rn = sqrt(vec_dot(n2, r, r));
+    int it = 0;
+    while (rn > tol * bn && it < max_it) {
+        cg_mul(s, p, q);
+        cg_restrict(s, q);
+        double pq = vec_dot(n2, p, q);
+        if (!(pq > 0))
+            break; /* not positive on p: the state is not a minimum; keep what we have */
+        double a = rw / pq;
+        for (int i = 0; i < n2; i++) {
+            u[i] += a * p[i];
+            r[i] -= a * q[i];
+        }
+        cg_precondition(s, r, w);
+        double rw1 = vec_dot(n2, r, w);
+        for (int i = 0; i < n2; i++)
+            p[i] = w[i] + (rw1 / rw) * p[i];
+        rw = rw1;
+        rn = sqrt(vec_dot(n2, r, r));
+        it++;
+    }
+    *rel_res = bn > 0 ? rn / bn : 0;
+    free(r);
+    return it;
+}
+
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
                    double *du_dgamma, char *err, size_t errlen)
 {
@@ -133,23 +228,46 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
     for (int i = 0; i < n2; i++)
         b[i] = -h->e_ug[i];
     b[pin[0]] = b[pin[1]] = 0;
-    int it = pcg(h, c, pin, b, v, 1e-12, 2000, &info->residual);
+    chol_solve(c, b, v);
+    const cg_space pinned = {h, c, pin, NULL, 0};
+    int it = cg_solve(&pinned, b, v, 1e-12, 2000, &info->residual);
     if (it < 0) {
         snprintf(err, errlen, "linear response: out of memory");
         goto fail;
     }
     info->cg_iterations = it;
-    info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
-    if (du_dgamma) {
-        double mx = 0, my = 0;
-        for (int i = 0; i < N; i++) {
-            mx += v[2 * i];
-            my += v[2 * i + 1];
+    double *z = NULL;
+    if (null_modes_find(h, c, v, MEASURE_NULL_TOL * dmax, &z, &info->null_modes) != 0) {
+        snprintf(err, errlen, "linear response: out of memory for the null space");
+        goto fail;
+    }
+    if (info->null_modes > 0) {
+        /* v's null components cost no energy but are no response: the minimum-norm solution
+         * is P v, refined on the range of P; K from it. (b holds 2 n2 entries, v the second
+         * half; the first is free now.) */
+        double *u = b, *rhs = v; /* u = P v; v is not needed after, so it holds P b */
+        memcpy(u, v, sizeof(double) * n2);
+        project(N, z, info->null_modes, u);
+        for (int i = 0; i < n2; i++)
+            rhs[i] = -h->e_ug[i];
+        project(N, z, info->null_modes, rhs);
+        const cg_space deflated = {h, c, NULL, z, info->null_modes};
+        it = cg_solve(&deflated, rhs, u, 1e-12, 2000, &info->residual);
+        free(z);
+        if (it < 0) {
+            snprintf(err, errlen, "linear response: out of memory");
+            goto fail;
         }
-        for (int i = 0; i < N; i++) {
-            du_dgamma[2 * i] = v[2 * i] - mx / N;
-            du_dgamma[2 * i + 1] = v[2 * i + 1] - my / N;
-        }
+        info->cg_iterations += it;
+        info->K = (h->e_gg + vec_dot(n2, h->e_ug, b)) / net_area(n);
+        if (du_dgamma)
+            memcpy(du_dgamma, b, sizeof(double) * n2);
+    } else {
+        info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
+    }
+    if (du_dgamma && info->null_modes == 0) {
+        memcpy(du_dgamma, v, sizeof(double) * n2);
+        project(N, NULL, 0, du_dgamma); /* the translation of the pinned solution */
     }
     chol_free(c);
     energy_hessian_free(h);
