@@ -30,6 +30,14 @@ final=$DIR/shard_$I.db
 work=${TMPDIR:-/tmp/$SLURM_JOB_ID}/motornet_${SLURM_ARRAY_JOB_ID:-$SLURM_JOB_ID}_shard_$I
 db=$work/shard_$I.db
 log() { echo "[$(date '+%F %T')] shard $I/$N on $(hostname -s): $*"; }
+# Only a requeued task (SLURM_RESTART_COUNT > 0) may continue what it finds there: a first
+# start that finds the directory sees a dead run's leftovers under a reused job id (a cluster
+# whose job ids started again, as the test cluster's do), whose results may come from another
+# binary; its DIR/shard_I.db, if any, is the state to resume from.
+if [ "${SLURM_RESTART_COUNT:-0}" = 0 ] && [ -d "$work" ]; then
+    log "removing $work: left by an earlier run under the same job id, not a requeue"
+    rm -rf "$work"
+fi
 mkdir -p "$work" || { log "cannot create $work"; exit 1; }
 
 # A consistent snapshot of the live database (merge reads it in one read transaction) copied
