@@ -119,6 +119,32 @@ cmp -s "$T/ref.txt" "$T/merged.txt" && ok "merged results identical to the singl
     { bad "merged results differ"; diff "$T/ref.txt" "$T/merged.txt" | head -5; }
 max_att=$(q "$T/camp/campaign.db" "SELECT max(attempts) FROM realizations")
 echo "     most attempts of one realization: $max_att (2 = in progress at the cancel)"
+
+# 4. a fresh submission whose job id a dead run used before (job ids start again with a new
+# cluster state): task 1's node-local directory of that run holds a whole store with every G
+# doubled; a first start must not continue from it (only a requeue may). The next array job
+# id is not known before sbatch, so the leftovers are planted under the next 40 ids, in a
+# scratch TMPDIR the tasks inherit (the script's node-local directory is under TMPDIR).
+mkdir -p "$T/scratch"
+for k in $(seq $((id2 + 1)) $((id2 + 40))); do
+    mkdir -p "$T/scratch/motornet_${k}_shard_1"
+    cp "$T/camp/campaign.db" "$T/scratch/motornet_${k}_shard_1/shard_1.db"
+    sqlite3 "$T/scratch/motornet_${k}_shard_1/shard_1.db" "UPDATE results SET G = 2 * G"
+done
+out=$(TMPDIR=$T/scratch sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp3" --time 10) ||
+    bad "submit 3: $out"
+id3=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
+jobs_all="$id1 $id2 $id3"
+if [ -n "$id3" ] && [ "$id3" -le $((id2 + 40)) ]; then
+    wait_queue "$id3" 240 || bad "job $id3 not finished after 240 s"
+    "$M" merge "$T/camp3/campaign.db" "$T"/camp3/shard_*.db 2>"$T/merge3.err" || { bad "merge 3"; cat "$T/merge3.err"; }
+    dump "$T/camp3/campaign.db" >"$T/merged3.txt"
+    cmp -s "$T/ref.txt" "$T/merged3.txt" && grep -q "removing .*motornet_${id3}_shard_1" "$T"/camp3/logs/shard_1.out &&
+        ok "job $id3: a dead run's leftovers under its job id were removed, not continued" ||
+        { bad "job $id3 continued a dead run's store:"; diff "$T/ref.txt" "$T/merged3.txt" | head -3; }
+else
+    bad "job id '$id3' beyond the 40 planted ones: the stale-directory check did not run"
+fi
 echo "check_slurm: $(($(date +%s) - t0)) s"
 echo "$fails failed"
 [ $fails -eq 0 ]
