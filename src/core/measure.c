@@ -42,16 +42,6 @@ static int pinned_node(const net *n)
     return 0;
 }
 
-static double max_diagonal(const energy_hessian *h)
-{
-    double dmax = 0;
-    for (int r = 0; r < h->n; r++)
-        for (int q = h->row_ptr[r]; q < h->row_ptr[r + 1]; q++)
-            if (h->col[q] == r)
-                dmax = fmax(dmax, fabs(h->val[q]));
-    return dmax;
-}
-
 int measure_is_minimum(const net *n, const double *pos, double gamma, double tol)
 {
     const int p0 = pinned_node(n);
@@ -215,7 +205,7 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
     }
     double *v = b + n2;
     energy_hessian_eval(n, pos, gamma, h);
-    const double dmax = max_diagonal(h);
+    const double dmax = csr_max_diagonal(h->n, h->row_ptr, h->col, h->val);
     int st = chol_factor(c, h->val, 0.0);
     for (double shift = 1e-13 * dmax; st == 1 && shift < dmax; shift *= 10) {
         st = chol_factor(c, h->val, shift);

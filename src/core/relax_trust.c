@@ -28,6 +28,7 @@
 
 #include "chol.h"
 #include "relax_impl.h"
+#include "vec.h"
 
 #define BACKTRACK 3 /* halvings of a rejected step before the region shrinks */
 
@@ -46,11 +47,7 @@ typedef struct {
 /* The largest |diagonal entry| of H: the scale of the floor under lambda (H has zero modes). */
 static double diag_max(const relax_sparse *H)
 {
-    double dmax = 0;
-    for (int i = 0; i < H->n; i++)
-        for (int q = H->row_ptr[i]; q < H->row_ptr[i + 1]; q++)
-            if (H->col[q] == i)
-                dmax = fmax(dmax, fabs(H->val[q]));
+    double dmax = csr_max_diagonal(H->n, H->row_ptr, H->col, H->val);
     return dmax > 0 ? dmax : 1;
 }
 
