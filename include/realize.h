@@ -21,6 +21,9 @@ typedef struct {
     double perturb;     /* symmetry-breaking amplitude (1e-3 l0) */
     int relax;          /* 0: evaluate the perturbed affine state only (--no-relax) */
     char method[16];    /* relaxer name (relax.h: "newton", "cg", ...) */
+    int fallback;       /* 1 (default): a relaxation by another method than newton that stops
+                           on its budget (max_iter, no_progress) goes on with newton from the
+                           state it reached; 0: none (relax.fallback: none) */
     double ftol;        /* max force tolerance (mu) */
     int max_iter;       /* per relaxation */
     double max_seconds; /* per realization, 0: none */
@@ -39,8 +42,8 @@ void realize_params_default(realize_params *p);
 #define REALIZE_RAMP_MAX_STEPS 100000
 
 /* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
- * ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB, a finite
- * gamma, fd_dgamma >= 0 and, with MEASURE_RAMP, REALIZE_RAMP_MIN_STEPS <= steps <=
+ * fallback 0 or 1, ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB,
+ * a finite gamma, fd_dgamma >= 0 and, with MEASURE_RAMP, REALIZE_RAMP_MIN_STEPS <= steps <=
  * REALIZE_RAMP_MAX_STEPS, 0 <= min < max (min > 0 with log spacing) and sigma_c_factor > 1.
  * Returns 0, or -1 with one line naming the parameter in err. */
 int realize_params_check(const realize_params *p, char *err, size_t errlen);
@@ -83,6 +86,7 @@ typedef struct {
                              failure) or REALIZE_SADDLE, REALIZE_NOT_RELAXED */
     char stop_reason[24]; /* realize_stop_name(stop) */
     int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
+    int relax_fallback;   /* relaxations that fell back to newton (realize_params.fallback) */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
     double Gamma0; /* Gamma of the motor-free twin (G0's network) */

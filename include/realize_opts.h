@@ -12,7 +12,7 @@ typedef struct {
     realize_params p;
     int no_relax;
     char default_method[sizeof((realize_params *)0)->method];
-    const char *motor, *motor_span, *measure, *method, *ramp;
+    const char *motor, *motor_span, *measure, *method, *ramp, *fallback;
 } realize_opts;
 
 /* The most rows a subcommand's table has (shared ones plus its own). */
@@ -24,8 +24,8 @@ void realize_opts_init(realize_opts *o);
 /* Writes the shared rows (--W ... --fd-dgamma) into tab, pointing into o; returns how many. */
 int realize_opts_table(realize_opts *o, opt *tab);
 
-/* Finishes o->p from the texts (motor, measure, ramp, method, relax) and checks every value.
- * default_measure is used when --measure was not given and the state is relaxed. Returns 0,
+/* Finishes o->p from the texts (motor, measure, ramp, method, fallback, relax) and checks every
+ * value. default_measure is used when --measure was not given and the state is relaxed. Returns 0,
  * or 2 after printing "motornet CMD: ..." on stderr. */
 int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure);
 

@@ -104,6 +104,11 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
     KV_D("ftol", p->ftol);
     KV_I("max_iter", p->max_iter);
     KV_D("max_seconds", p->max_seconds > 0 ? p->max_seconds : 0);
+    /* The fallback joins the canonical text only when it is off, so the points of stores made
+     * before it existed keep their hashes: it changes only the realizations whose relaxation
+     * stopped on its budget (failures, or results with converged = 0 and no_progress). */
+    if (!p->fallback)
+        KV_S("fallback", "none");
     f[n].key = "measure";
     canon_measure_text(p->measure, f[n].val, sizeof f[n].val);
     n++;
@@ -132,11 +137,12 @@ void canon_point_settings(const realize_params *p, char *buf, size_t len)
     char a[32], b[32], c[32], d[32], e[32], m[40];
     int n = snprintf(buf, len,
                      "{\"measure\":\"%s\",\"perturb\":%s,\"relax\":{\"method\":\"%s\","
-                     "\"ftol\":%s,\"max_iter\":%d,\"max_seconds\":%s}",
+                     "\"ftol\":%s,\"max_iter\":%d,\"max_seconds\":%s%s}",
                      canon_measure_text(p->measure, m, sizeof m),
                      job_format_double(p->perturb, a, sizeof a), p->method,
                      job_format_double(p->ftol, b, sizeof b), p->max_iter,
-                     job_format_double(p->max_seconds > 0 ? p->max_seconds : 0, c, sizeof c));
+                     job_format_double(p->max_seconds > 0 ? p->max_seconds : 0, c, sizeof c),
+                     p->fallback ? "" : ",\"fallback\":\"none\"");
     if (n < 0 || (size_t)n >= len)
         return;
     if (p->measure & MEASURE_RAMP)

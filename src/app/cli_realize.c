@@ -62,6 +62,8 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "max_force", r->max_force, 1);
     fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ", r->converged ? "true" : "false",
             r->stop_reason);
+    if (r->relax_fallback > 0) /* only then: the output of every other run stays as it was */
+        fprintf(f, "\"relax_fallback\": %d, ", r->relax_fallback);
     if (p->measure & MEASURE_RAMP) {
         fputs("\"curve\": [", f);
         for (int k = 0; k < r->n_curve; k++) {

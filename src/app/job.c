@@ -101,7 +101,9 @@ static int apply_preset(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 
 static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 {
-    static const char *const names[] = {"method", "ftol", "max_iter", "max_seconds", NULL};
+    static const char *const names[] = {"method",      "ftol",     "max_iter",
+                                        "max_seconds", "fallback", NULL};
+    static const char *const fallbacks[] = {"newton", "none", NULL};
     if (yc_need_mapping(c, n, "relax") || yc_check_keys(c, n, "relax key", names))
         return -1;
     yaml_node_t *v;
@@ -146,6 +148,12 @@ static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
         if (!(p->max_seconds >= 0))
             return YC_FAIL(c, v, "relax.max_seconds: %s is out of range (>= 0; 0 means none)",
                            yc_stext(v));
+    }
+    int fb;
+    if ((v = yc_lookup(c, n, "fallback", NULL))) {
+        if (yc_get_choice(c, v, "relax.fallback", fallbacks, &fb))
+            return -1;
+        p->fallback = fb == 0;
     }
     return 0;
 }

@@ -85,6 +85,9 @@ int realize_opts_table(realize_opts *o, opt *tab)
          "none | linear,ramp,nonaffine, comma-separated (linear; none with --no-relax)", NULL,
          NULL},
         {"--method", OPT_TEXT, &o->method, "relaxer (see motornet realize --help)", NULL, NULL},
+        {"--fallback", OPT_TEXT, &o->fallback,
+         "newton | none: a relaxation by another method stopped on its budget goes on with newton",
+         NULL, "newton"},
         {"--ftol", OPT_DOUBLE, &p->ftol, "max force per node at convergence (mu)", NULL, NULL},
         {"--max-iter", OPT_INT, &p->max_iter, "iteration cap per relaxation (0: method default)",
          NULL, NULL},
@@ -137,6 +140,13 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
         return 2;
     }
     snprintf(p->method, sizeof p->method, "%s", o->method);
+    if (o->fallback && strcmp(o->fallback, "newton") && strcmp(o->fallback, "none")) {
+        fprintf(stderr, "motornet %s: --fallback must be newton or none (got '%s')\n", cmd,
+                o->fallback);
+        return 2;
+    }
+    if (o->fallback)
+        p->fallback = !strcmp(o->fallback, "newton");
     p->relax = !o->no_relax;
     char err[256];
     if (realize_params_check(p, err, sizeof err) != 0) {

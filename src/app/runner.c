@@ -96,21 +96,25 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
 {
+    char fb[64] = "";
+    if (r->relax_fallback > 0)
+        snprintf(fb, sizeof fb, ", %d relaxation%s continued by newton", r->relax_fallback,
+                 r->relax_fallback > 1 ? "s" : "");
     if (r->stop == RELAX_MAX_ITER)
         snprintf(msg, len,
-                 "over budget: relax.max_iter = %d%s reached (%d iterations in all, max "
+                 "over budget: relax.max_iter = %d%s reached (%d iterations in all%s, max "
                  "force %.3g > ftol %.3g, %.3g s): not an equilibrium, nothing stored",
-                 p->max_iter, p->max_iter ? "" : " (the method's default)", r->iterations,
+                 p->max_iter, p->max_iter ? "" : " (the method's default)", r->iterations, fb,
                  r->max_force, p->ftol, wall);
     else if (r->stop == RELAX_TIMEOUT)
         snprintf(msg, len,
-                 "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations, "
+                 "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations%s, "
                  "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
-                 p->max_seconds, wall, r->iterations, r->max_force, p->ftol);
+                 p->max_seconds, wall, r->iterations, fb, r->max_force, p->ftol);
     else if (r->stop == RELAX_NOT_FINITE || r->stop == RELAX_NO_MEMORY ||
              r->stop == RELAX_BAD_INPUT)
-        snprintf(msg, len, "relaxation failed: %s (%d iterations, %.3g s): nothing stored",
-                 realize_stop_name(r->stop), r->iterations, wall);
+        snprintf(msg, len, "relaxation failed: %s (%d iterations%s, %.3g s): nothing stored",
+                 realize_stop_name(r->stop), r->iterations, fb, wall);
     else
         return 0;
     return 1;

@@ -121,11 +121,13 @@ static const struct {
                    "m.mid JOIN shard.realizations sr ON sr.id = m.sid WHERE r.seed != sr.seed"},
     {"new realizations",
      "INSERT INTO main.realizations (point_id, idx, seed, status, attempts, error, runner, "
-     "started, finished, wall_s, iterations, n_nodes, n_bonds, stop_reason) SELECT m.mpoint, "
+     "started, finished, wall_s, iterations, n_nodes, n_bonds, stop_reason, relax_fallback) "
+     "SELECT m.mpoint, "
      "m.idx, sr.seed, CASE WHEN sr.status = 'running' THEN 'pending' ELSE sr.status END, "
      "sr.attempts, sr.error, CASE WHEN sr.status = 'running' THEN NULL ELSE sr.runner END, CASE "
      "WHEN sr.status = 'running' THEN NULL ELSE sr.started END, sr.finished, sr.wall_s, "
-     "sr.iterations, sr.n_nodes, sr.n_bonds, sr.stop_reason FROM temp.merge_map m JOIN "
+     "sr.iterations, sr.n_nodes, sr.n_bonds, sr.stop_reason, sr.relax_fallback FROM "
+     "temp.merge_map m JOIN "
      "shard.realizations sr ON sr.id = m.sid WHERE m.mid IS NULL ORDER BY m.mpoint, m.idx"},
     {NULL, "UPDATE temp.merge_map SET mid = (SELECT r.id FROM main.realizations r WHERE "
            "r.point_id = merge_map.mpoint AND r.idx = merge_map.idx), mrank = 0 WHERE mid IS "
@@ -134,7 +136,8 @@ static const struct {
      "UPDATE main.realizations AS r SET status = sr.status, attempts = sr.attempts, error = "
      "sr.error, runner = sr.runner, started = sr.started, finished = sr.finished, wall_s = "
      "sr.wall_s, iterations = sr.iterations, n_nodes = sr.n_nodes, n_bonds = sr.n_bonds, "
-     "stop_reason = sr.stop_reason FROM temp.merge_map m JOIN shard.realizations sr ON sr.id = "
+     "stop_reason = sr.stop_reason, relax_fallback = sr.relax_fallback FROM temp.merge_map m "
+     "JOIN shard.realizations sr ON sr.id = "
      "m.sid WHERE r.id = m.mid AND m.mrank > 0 AND m.srank > m.mrank"},
     {"results",
      "INSERT INTO main.results (realization_id, G, G_fd, G0, G_aff, Gamma, sigma_c, energy, "

@@ -192,8 +192,8 @@ static int prep_result(store *s, char *err, size_t errlen)
         (rc = store_prep(
              s, &s->set_done,
              "UPDATE realizations SET status = 'done', error = NULL, finished = " NOW
-             ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, stop_reason = ?6 "
-             "WHERE id = ?1 AND status = 'running'",
+             ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, stop_reason = ?6, "
+             "relax_fallback = ?7 WHERE id = ?1 AND status = 'running'",
              err, errlen)))
         return rc;
     return 0;
@@ -270,6 +270,7 @@ static int mark_done(store *s, const store_task *t, const realize_result *r, cha
     sqlite3_bind_int(st, 4, r->n_nodes);
     sqlite3_bind_int(st, 5, r->n_bonds);
     store_bind_text(st, 6, r->stop_reason);
+    sqlite3_bind_int(st, 7, r->relax_fallback);
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     if (sqlite3_changes(s->db) != 1) {

@@ -22,6 +22,7 @@ void realize_params_default(realize_params *p)
     p->perturb = 1e-3;
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", "newton");
+    p->fallback = 1;
     p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
@@ -54,27 +55,68 @@ typedef struct {
     int out_of_time; /* the time budget is used up: measure nothing more */
 } run_state;
 
-/* One relaxation of pos at gamma, folded into the realization's totals. */
-static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
+/* The wall-time left of the realization's budget into s->max_seconds (0: no budget); -1, with
+ * out_of_time set, when it is used up. */
+static int time_left(run_state *rs, relax_settings *s)
 {
     const realize_params *p = rs->p;
-    realize_result *r = rs->r;
-    objective o;
-    relax_problem prob = objective_init(&o, n, gamma);
-    const relax_method *m = relax_method_find(p->method); /* checked by realize_run */
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
+    s->max_seconds = 0;
     if (p->max_seconds > 0) {
-        s.max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
-        if (s.max_seconds <= 0) {
+        s->max_seconds = p->max_seconds - (clock_now_s() - rs->t0);
+        if (s->max_seconds <= 0) {
             rs->out_of_time = 1;
-            return RELAX_TIMEOUT;
+            return -1;
         }
     }
-    relax_report rep;
-    relax_status st = relax_run(p->method, &prob, &s, pos, &rep);
+    return 0;
+}
+
+/* Runs method on pos from a fresh objective (so that a method runs exactly as it would from
+ * that state alone) with the realization's settings and method's iteration cap. */
+static relax_status relax_method_at(run_state *rs, const net *n, double *pos, double gamma,
+                                    const char *method, relax_report *rep)
+{
+    const realize_params *p = rs->p;
+    const relax_method *m = relax_method_find(method); /* checked by realize_run */
+    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
+    if (time_left(rs, &s)) {
+        rep->iterations = rep->evaluations = 0;
+        rep->max_force = NAN;
+        return rep->status = RELAX_TIMEOUT;
+    }
+    objective o;
+    relax_problem prob = objective_init(&o, n, gamma);
+    relax_status st = relax_run(method, &prob, &s, pos, rep);
     if (st == RELAX_TIMEOUT)
         rs->out_of_time = 1;
     objective_free(&o);
+    return st;
+}
+
+/* Whether a relaxation by the realization's method that stopped with st goes on with newton:
+ * a method other than newton stopped by its budget (its iteration cap, or no step that lowers
+ * the energy: trust near its floor, cg at the rounding floor) leaves a state newton can take
+ * to the minimum; a broken run (not_finite, no_memory, bad_input) or a used-up time budget
+ * does not. The methods are deterministic, so a retry would stop the same way. */
+static int falls_back(const realize_params *p, relax_status st)
+{
+    return p->fallback && strcmp(p->method, "newton") != 0 &&
+           (st == RELAX_MAX_ITER || st == RELAX_NO_PROGRESS);
+}
+
+/* One relaxation of pos at gamma (with newton's fallback), folded into the realization's
+ * totals: iterations and evaluations of both runs, the max force where it ended. */
+static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
+{
+    realize_result *r = rs->r;
+    relax_report rep;
+    relax_status st = relax_method_at(rs, n, pos, gamma, rs->p->method, &rep);
+    if (falls_back(rs->p, st)) {
+        r->iterations += rep.iterations;
+        r->evaluations += rep.evaluations;
+        r->relax_fallback++;
+        st = relax_method_at(rs, n, pos, gamma, "newton", &rep);
+    }
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);

@@ -34,6 +34,8 @@ int realize_params_check(const realize_params *p, char *err, size_t errlen)
     if (!relax_method_find(p->method))
         err_set(err, errlen, "method must be one of %s (got '%.15s')", relax_method_names(),
                 p->method);
+    else if (p->fallback != 0 && p->fallback != 1)
+        err_set(err, errlen, "fallback: %d is out of range (1: newton, 0: none)", p->fallback);
     else if (!isfinite(p->gamma))
         err_set(err, errlen, "gamma: %g is not a finite strain", p->gamma);
     else if (!(p->ftol > 0) || !isfinite(p->ftol))
