@@ -5,7 +5,9 @@
 # the job's max_memory override it; the estimate is above the measured peak RSS of a real
 # realization (not under ASan, which inflates RSS). Budget: realizations stopped by
 # relax.max_iter or relax.max_seconds are recorded 'failed' with the reason and no results,
-# none is left 'running', the run exits 1; a realization within its budget is 'done'.
+# none is left 'running', the run exits 1; a realization within its budget is 'done'. Fallback:
+# a relaxation by another method stopped on its budget goes on with newton, counted in
+# realizations.relax_fallback (relax.fallback: none keeps the stop, under another point hash).
 set -u
 : "${MOTORNET:?set MOTORNET to the motornet binary}"
 case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
@@ -83,5 +85,22 @@ printf 'name: fine\nW: 8\nrealizations: 2\nrelax: {max_iter: 2000, max_seconds: 
 "$M" run "$T/fine.yaml" --db "$T/b.db" --quiet &&
     [ "$(q "$T/b.db" "SELECT count(*) FROM results s JOIN realizations r ON r.id = s.realization_id WHERE r.status = 'done' AND s.converged = 1")" = 2 ] &&
     ok "within budget: done and converged" || bad "within budget"
+
+# ---- fallback to newton: gsl-cg stalls (no_progress) above ftol 1e-12 on passive W = 8
+# networks; newton converges from there, in 2 of the 3 relaxations (the state, G_fd's two)
+printf 'name: fb\nW: 8\nkappa: 1e-3\nrealizations: 2\nrelax: {method: gsl-cg, ftol: 1e-12}\n' >"$T/fb.yaml"
+sed -e 's/name: fb/name: fb_none/' -e 's/}/, fallback: none}/' "$T/fb.yaml" >"$T/fb_none.yaml"
+"$M" run "$T/fb.yaml" --db "$T/f.db" --quiet && "$M" run "$T/fb_none.yaml" --db "$T/f.db" --quiet
+fb=$(q "$T/f.db" "SELECT group_concat(c.name || ':' || r.status || ':' || r.stop_reason || ':' || r.relax_fallback || ':' || s.converged || ':' || (s.max_force <= 1e-12), ' ') FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id JOIN results s ON s.realization_id = r.id ORDER BY c.name, r.idx")
+[ "$fb" = "fb:done:converged:2:1:1 fb:done:converged:2:1:1 fb_none:done:no_progress:0:0:0 fb_none:done:no_progress:0:0:0" ] &&
+    ok "gsl-cg's no_progress continued by newton (2 relaxations each, converged), not with fallback: none: $fb" ||
+    bad "fallback: $fb"
+[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || total(settings LIKE '%\"fallback\":\"none\"%') FROM points")" = "2 1.0" ] &&
+    ok "fallback: none is another point, its settings say so" || bad "fallback points: $(q "$T/f.db" "SELECT hash, settings FROM points")"
+printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nrelax: {method: trust, max_iter: 2}\n' >"$T/fbfail.yaml"
+"$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet --max-attempts 1 2>/dev/null
+[ "$(q "$T/f.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND relax_fallback IS NULL AND error LIKE 'over budget: relax.max_iter = 2 reached (16 iterations in all, 4 relaxations continued by newton,%'")" = 1 ] &&
+    ok "trust and then newton over budget in all 4 relaxations (state, G_fd's two, the twin): failed, $(q "$T/f.db" "SELECT error FROM realizations WHERE status = 'failed'")" ||
+    bad "fallback over budget: $(q "$T/f.db" "SELECT status, relax_fallback, error FROM realizations WHERE status != 'done'")"
 echo "limits: $fails failed"
 [ $fails -eq 0 ]

@@ -2,7 +2,8 @@
 # check_realize.sh - `motornet realize` from the outside, with $MOTORNET (the binary under
 # test): every bad parameter gives a message naming it on stderr, nothing on stdout and a
 # non-zero exit; the same parameters and seed give byte-identical JSON in two processes
-# (only the timing "wall_s" stripped); the JSON carries the keys of issues 2 and 3.
+# (only the timing "wall_s" stripped); the JSON carries the keys of issues 2 and 3, and
+# relax_fallback when newton continued a relaxation.
 # Run from the repository root.
 set -u
 : "${MOTORNET:?set MOTORNET to the motornet binary}"
@@ -70,6 +71,7 @@ bad_param "--ramp 0.01:1:5:cubic" ramp
 bad_param "--method nope" method
 bad_param "--method" method
 bad_param "--measure linear,bogus" measure
+bad_param "--method trust --fallback newtn" fallback
 
 # Determinism: two processes, same parameters and seed (motors, a ramp, the non-affine
 # field; and a passive cg run), identical JSON once the wall time is gone.
@@ -123,6 +125,19 @@ if $M realize --W 10 --Q 0.25 --kappa 1e-3 --seed 3 --measure linear,nonaffine \
 else
     bad "relaxed with a ramp: $msg $(cat "$T/r.err")"
 fi
+
+# Fallback: trust capped at 100 iterations (it needs 160 on this network) stops max_iter; newton
+# goes on from there and converges, and the JSON says so; with --fallback none it stops, and
+# without a fallback the key is absent (the output of such runs is what it was before).
+FB="--W 16 --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 --method trust --max-iter 100 --measure none"
+# shellcheck disable=SC2086
+$M realize $FB >"$T/fb.json" && $M realize $FB --fallback none >"$T/fbn.json" &&
+    fb=$(python3 -c 'import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+print(a["stop_reason"], a["converged"], a.get("relax_fallback"), a["iterations"], a["max_force"] <= 1e-9,
+      b["stop_reason"], b.get("relax_fallback"), b["iterations"])' "$T/fb.json" "$T/fbn.json")
+[ "${fb:-}" = "converged True 1 164 True max_iter None 100" ] &&
+    ok "trust at its cap continued by newton: $fb" || bad "fallback JSON: ${fb:-}"
 
 echo "check_realize: $fails failed"
 [ $fails -eq 0 ]

@@ -166,6 +166,29 @@ static void test_settings(void **state)
     job_free(j);
 }
 
+/* relax.fallback: newton (the default) leaves the point's canonical text, hash and settings as
+ * they were before the key existed; none sets it off and is another point. */
+static void test_fallback_setting(void **state)
+{
+    (void)state;
+    job *a = load("W: 16\nrelax: {method: trust}\n");
+    job *b = load("W: 16\nrelax: {method: trust, fallback: newton}\n");
+    job *c = load("W: 16\nrelax: {fallback: none, method: trust}\n");
+    assert_int_equal(a->points[0].p.fallback, 1);
+    assert_int_equal(b->points[0].p.fallback, 1);
+    assert_int_equal(c->points[0].p.fallback, 0);
+    assert_string_equal(a->points[0].hash, b->points[0].hash);
+    assert_string_equal(a->points[0].settings, b->points[0].settings);
+    assert_null(strstr(a->points[0].canon, "fallback"));
+    assert_null(strstr(a->points[0].settings, "fallback"));
+    assert_string_not_equal(a->points[0].hash, c->points[0].hash);
+    assert_non_null(strstr(c->points[0].canon, "fallback=none;"));
+    assert_non_null(strstr(c->points[0].settings, "\"max_seconds\":0,\"fallback\":\"none\"}"));
+    job_free(a);
+    job_free(b);
+    job_free(c);
+}
+
 static void test_canonical_hash_stable(void **state)
 {
     (void)state;
@@ -357,6 +380,7 @@ int main(void)
         cmocka_unit_test(test_zip),
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_canonical_hash_stable),
+        cmocka_unit_test(test_fallback_setting),
         cmocka_unit_test(test_hash_functions_pinned),
         cmocka_unit_test(test_motor_span_axis),
         cmocka_unit_test(test_seeds_common_random_numbers),

@@ -1,7 +1,8 @@
 /* test_store.c - the SQLite store: the embedded schema equals schema/NNN_*.sql files, forward
  * migration, refusal of newer, foreign and non-SQLite files (left byte-identical),
  * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
- * results, the runner lock, and a full database followed by a resume. Run from the repository root. */
+ * results, the runner lock, and a full database followed by a resume. Run from the repository root.
+ */
 #include "testutil.h"
 
 #include <string.h>
@@ -152,8 +153,9 @@ static void test_migrate_older(void **state)
 }
 
 /* A version-2 store (before the motor span) with a point, a done realization and its result
- * opens, even for reading, as the newest version: the point is a 'segment' point with its hash, the result keeps its
- * values and has NULL span columns, point_summary shows the span. */
+ * opens, even for reading, as the newest version: the point is a 'segment' point with its hash, the
+ * result keeps its values and has NULL span columns, point_summary shows the span; the realization
+ * has a NULL relax_fallback. */
 static void test_migrate_span(void **state)
 {
     (void)state;
@@ -195,6 +197,10 @@ static void test_migrate_span(void **state)
                      1);
     assert_int_equal(q1(s, "SELECT count(*) FROM point_summary WHERE motor_span = 'segment' AND "
                            "n = 1 AND G_G0 = 2"),
+                     1);
+    /* version 6: a row from before the fallback existed has none recorded (NULL, not 0) */
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE status = 'done' AND "
+                           "relax_fallback IS NULL"),
                      1);
     store_close(s);
     /* the column refuses an unknown span */
