@@ -154,6 +154,17 @@ else
     cmpv "fig7 passive Gamma" "$pv" "$(q "SELECT printf('%.17g', Gamma) FROM point_summary WHERE campaign = 'fig7_nonaffine_ci' AND rho_m = 0")"
     pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); s=d["series"][0]; print(repr(s["K"][0]))' "$T/figs/fig2.json")
     cmpv "fig2 K at the first ramp step of the smallest kappa" "$pv" "$(q "SELECT printf('%.17g', avg(c.K)) FROM curves c JOIN realizations r ON r.id = c.realization_id JOIN point_summary p ON p.point_id = r.point_id WHERE p.campaign = 'fig2_passive_kappa_ci' AND c.step = 0 AND p.kappa = (SELECT min(kappa) FROM point_summary WHERE campaign = 'fig2_passive_kappa_ci')")"
+    # the finite-size figure of the shipped W = 64 store: its W = 64 point of the segment
+    # rho_M = 0.12, f0 = 0.01 series and its G0 at W = 64, against direct queries
+    if [ -f "$SHIPPED" ]; then
+        "$PY" tools/plot_figures.py --db "$SHIPPED" --out "$T/figs_w64" --scale paper --only W \
+            --dump >"$T/plotw.out" 2>&1 || { bad "plot_figures.py --only W failed"; cat "$T/plotw.out"; }
+        sq() { sqlite3 -readonly "$SHIPPED" "$1"; }
+        pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); s=[s for s in d["series"] if s["span"]=="segment" and s["rho_m"]==0.12 and abs(s["f0"]-0.01)<1e-9][0]; print(repr(s["G_G0"][s["W"].index(64)]))' "$T/figs_w64/finite_size.json")
+        cmpv "finite size: segment rho_M 0.12 f0 0.01 G/G0 at W = 64" "$pv" "$(sq "SELECT printf('%.17g', G_G0) FROM point_summary WHERE campaign = 'fig4_motor_density_paper' AND rho_m = 0.12 AND abs(f0 - 0.01) < 1e-9")"
+        pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1]))["G0"]; print(repr(d["G0"][d["W"].index(64)]))' "$T/figs_w64/finite_size.json")
+        cmpv "finite size: passive G0 at W = 64" "$pv" "$(sq "SELECT printf('%.17g', avg(s.G0)) FROM results s JOIN realizations r ON r.id = s.realization_id JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig4_motor_density_paper' AND r.status = 'done' AND p.rho_m = 0.061 AND abs(p.f0 - 0.01) < 1e-9")"
+    fi
 fi
 
 echo "$fails failed"

@@ -67,4 +67,6 @@ f0=$(sqlite3 "$DB" "SELECT max(f0) FROM points p JOIN campaigns c ON c.id = p.ca
 # the motor-span runner-up, where its campaigns exist (W = 32 and the paper's size)
 [ "$SCALE" != ci ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT/strand" --scale "$SCALE" \
     --span strand --dump --only 4,5,6,7
+# the finite size of the headline points (W = 32, 64, 96), at the paper's size only
+[ "$SCALE" = paper ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale paper --dump --only W
 echo "figures.sh: figures in $OUT, data in $DB"

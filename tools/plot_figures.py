@@ -412,6 +412,71 @@ class Figures:
         self.save(fig, "fig7", data)
 
 
+    # The finite-size figure (issue 12): the headline points of jobs/finite_size_paper.yaml
+    # at W = 32 and 96, with W = 64 from the same points of the Fig. 4 campaigns (the same
+    # networks), per motor span; the last panel is their passive G0 per size.
+    def finite_size(self):
+        s = self.s
+        if not s.has("fig4_motor_density") or s.suffix != "_paper":
+            print("plot_figures: finite size: only at --scale paper (finite_size_paper)")
+            return
+        spans = ("segment", "strand")
+        fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.8), squeeze=False)
+        data = {"figure": "finite_size", "campaign": "finite_size_paper + fig4 (W = 64)",
+                "series": [], "G0": []}
+        q = """SELECT * FROM point_summary WHERE n > 0 AND motor = 'dipole' AND motor_span = ?
+               AND rho_m IN (0.061, 0.12) AND f0 > 0.002 AND f0 < 0.011
+               AND (campaign = 'finite_size_paper' OR campaign = ?) ORDER BY rho_m, f0, W"""
+        for ax, span in zip(axes[0], spans):
+            base = "fig4_motor_density" + ("_strand" if span == "strand" else "") + "_paper"
+            rows = [dict(r) for r in s.db.execute(q, (span, base))]
+            for key, g in sorted(series_by(rows, ("rho_m", "f0")).items()):
+                xs = [p["W"] for p in g]
+                ys = [p["G_G0"] for p in g]
+                es = [p["G_G0_se"] for p in g]
+                lab = r"$\rho_M$ = %g, $f_0$ = %.3g ($\sigma_M$ = %.2g)" % (
+                    key[0], key[1], g[0]["sigma_m"])
+                self.errorbar(ax, xs, ys, es, fmt="o-", label=lab)
+                data["series"].append({"span": span, "rho_m": key[0], "f0": key[1], "W": xs,
+                                       "G_G0": ys, "G_G0_se": es, "n": [p["n"] for p in g]})
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xticks([32, 64, 96])
+            ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+            ax.set_xlabel("W")
+            ax.set_ylabel(r"$G/G_0$")
+            ax.set_title("finite size, dipole motors, %s span: Q = 1/4, $\kappa$ = 1e-3" % span,
+                         fontsize=9)
+            ax.legend(fontsize=7, loc="upper left")
+        # one point per size, so that each network counts once (docs/REPRODUCTION.md, pW)
+        g0 = """SELECT p.W, count(*) AS n, avg(s.G0) AS G0, avg(s.G0 * s.G0) AS G02
+                FROM results s JOIN realizations r ON r.id = s.realization_id
+                JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id
+                WHERE c.name IN ('finite_size_paper', 'fig4_motor_density_paper')
+                AND r.status = 'done' AND p.motor_span = 'segment' AND p.rho_m = 0.061
+                AND abs(p.f0 - 0.01) < 1e-9 GROUP BY p.W ORDER BY p.W"""
+        rows = list(s.db.execute(g0))
+        xs = [r["W"] for r in rows]
+        ys = [r["G0"] for r in rows]
+        es = [math.sqrt(max(r["G02"] - r["G0"] ** 2, 0) / (r["n"] - 1)) if r["n"] > 1 else 0.0
+              for r in rows]
+        ax = axes[0][2]
+        self.errorbar(ax, xs, ys, es, fmt="s-", color="0.3", label=r"passive $G_0$")
+        data["G0"] = {"W": xs, "G0": ys, "G0_se": es, "n": [r["n"] for r in rows]}
+        ax.set_xscale("log")
+        ax.set_xticks([32, 64, 96])
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_xlabel("W")
+        ax.set_ylabel(r"$G_0$ ($\mu$)")
+        ax.set_title(r"the passive networks: Q = 1/4, $\kappa$ = 1e-3", fontsize=9)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        self.save(fig, "finite_size", data)
+
+
 def read_xyz(path):
     """Crosslinks (x, y) with their non-affine vectors, and motor ends, from draw --xyz."""
     with open(path) as f:
@@ -451,7 +516,7 @@ def main():
     ap.add_argument("--span", choices=("segment", "strand"), default="segment",
                     help="the motor campaigns of this motor span (Figs. 4-7)")
     ap.add_argument("--dump", action="store_true", help="also write figN.json (the series)")
-    ap.add_argument("--only", default="2,3,4,5,6,7", help="comma-separated figure numbers")
+    ap.add_argument("--only", default="2,3,4,5,6,7", help="comma-separated figure numbers (and W: the finite-size figure, --scale paper)")
     ap.add_argument("--field", nargs=2, metavar=("PASSIVE.xyz", "ACTIVE.xyz"),
                     help="non-affine fields from motornet draw --field --xyz for Fig. 7")
     a = ap.parse_args()
@@ -460,10 +525,12 @@ def main():
         k = k.strip()
         if k == "7":
             figs.fig7(a.field)
+        elif k == "W":
+            figs.finite_size()
         elif k in ("2", "3", "4", "5", "6"):
             getattr(figs, "fig" + k)()
         else:
-            sys.exit("plot_figures: no figure %s (2-7)" % k)
+            sys.exit("plot_figures: no figure %s (2-7, W)" % k)
     for path in figs.written:
         print(path)
 
