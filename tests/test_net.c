@@ -70,8 +70,14 @@ static void uf_join(int *parent, int a, int b)
         parent[a < b ? b : a] = a < b ? a : b;
 }
 
-/* Invariants any built network must satisfy, recomputed from the bond list alone. */
-static void check_structure(const net *n)
+/* The bond list's incidence, recomputed for check_structure: each bond's lattice direction,
+ * and per node and direction the bond leaving it (out) and the one arriving (in), or -1. */
+typedef struct {
+    int *dir, *out, *in;
+} incidence;
+
+/* Counts and positions that follow from the sizes alone. */
+static void check_counts(const net *n)
 {
     int N = n->n_nodes, B = n->n_bonds, ns = n->n_sub;
     assert_int_equal(B, n->n_segments * ns);
@@ -82,38 +88,47 @@ static void check_structure(const net *n)
         assert_true(n->pos0[2 * k] >= 0 && n->pos0[2 * k] < n->Lx);
         assert_true(n->pos0[2 * k + 1] >= 0 && n->pos0[2 * k + 1] < n->Ly);
     }
+}
 
-    int *dir = malloc(B * sizeof *dir);
-    int *out = malloc(3 * N * sizeof *out), *in = malloc(3 * N * sizeof *in);
+/* One filament per direction per node; a segment's bonds consecutive: same direction and
+ * piece, chained a -> c. */
+static incidence check_bonds(const net *n)
+{
+    int N = n->n_nodes, B = n->n_bonds, ns = n->n_sub;
+    incidence I = {malloc(B * sizeof(int)), malloc(3 * N * sizeof(int)),
+                   malloc(3 * N * sizeof(int))};
     for (int k = 0; k < 3 * N; k++)
-        out[k] = in[k] = -1;
+        I.out[k] = I.in[k] = -1;
     for (int b = 0; b < B; b++) {
-        dir[b] = bond_dir(n, b); /* length s along a lattice direction */
+        I.dir[b] = bond_dir(n, b); /* length s along a lattice direction */
         int a = n->bond_a[b], c = n->bond_c[b];
         assert_true(a >= 0 && a < N && c >= 0 && c < N && a != c);
-        assert_int_equal(out[3 * a + dir[b]], -1); /* one filament per direction per node */
-        assert_int_equal(in[3 * c + dir[b]], -1);
-        out[3 * a + dir[b]] = b;
-        in[3 * c + dir[b]] = b;
+        assert_int_equal(I.out[3 * a + I.dir[b]], -1);
+        assert_int_equal(I.in[3 * c + I.dir[b]], -1);
+        I.out[3 * a + I.dir[b]] = b;
+        I.in[3 * c + I.dir[b]] = b;
     }
-    /* A segment's bonds are consecutive: same direction and piece, chained a -> c. */
     for (int g = 0; g < n->n_segments; g++)
         for (int k = 1; k < ns; k++) {
             int b = g * ns + k;
-            assert_int_equal(dir[b], dir[b - 1]);
+            assert_int_equal(I.dir[b], I.dir[b - 1]);
             assert_int_equal(n->bond_c[b - 1], n->bond_a[b]);
             assert_int_equal(n->bond_fil[b], n->bond_fil[b - 1]);
         }
+    return I;
+}
 
-    /* Crosslinks: nodes where bonds of two different directions meet. */
+/* Crosslinks: nodes where bonds of two different directions meet. */
+static void check_crosslinks(const net *n, const incidence *I)
+{
     int n_xl = 0;
-    for (int k = 0; k < N; k++) {
+    for (int k = 0; k < n->n_nodes; k++) {
         int ndir = 0;
         for (int d = 0; d < 3; d++) {
-            int has = out[3 * k + d] >= 0 || in[3 * k + d] >= 0;
+            int has = I->out[3 * k + d] >= 0 || I->in[3 * k + d] >= 0;
             ndir += has;
             /* A filament end (one bond along d here) must be a crosslink after pruning. */
-            if (has && (out[3 * k + d] < 0 || in[3 * k + d] < 0))
+            if (has && (I->out[3 * k + d] < 0 || I->in[3 * k + d] < 0))
                 assert_true(n->is_crosslink[k]);
         }
         assert_true(ndir >= 1 && ndir <= 2);
@@ -121,36 +136,44 @@ static void check_structure(const net *n)
         n_xl += ndir == 2;
     }
     assert_int_equal(n->n_crosslinks, n_xl);
+}
 
-    /* Triples: exactly the pairs (bond into a node, bond out of it along the same direction). */
-    int want_tri = 0;
-    int *seen = calloc(B, sizeof *seen);
-    int *parent = malloc(B * sizeof *parent);
+/* Triples: exactly the pairs (bond into a node, bond out of it along the same direction).
+ * Returns the union-find forest of bonds chained by triples (the pieces). */
+static int *check_triples(const net *n, const incidence *I)
+{
+    int B = n->n_bonds, want_tri = 0;
+    int *seen = calloc(B, sizeof *seen), *parent = malloc(B * sizeof *parent);
     for (int b = 0; b < B; b++)
         parent[b] = b;
     for (int b = 0; b < B; b++)
-        want_tri += out[3 * n->bond_c[b] + dir[b]] >= 0;
+        want_tri += I->out[3 * n->bond_c[b] + I->dir[b]] >= 0;
     assert_int_equal(n->n_tri, want_tri);
     for (int t = 0; t < n->n_tri; t++) {
         int b1 = n->tri_b1[t], b2 = n->tri_b2[t];
         assert_int_equal(n->bond_c[b1], n->bond_a[b2]);
-        assert_int_equal(out[3 * n->bond_c[b1] + dir[b1]], b2);
+        assert_int_equal(I->out[3 * n->bond_c[b1] + I->dir[b1]], b2);
         assert_int_equal(seen[b1]++, 0);
         uf_join(parent, b1, b2);
     }
+    free(seen);
+    return parent;
+}
 
-    /* Pieces = bonds chained by triples: one id each, >= 2 distinct crosslinks each. */
-    int n_comp = 0;
-    int *fil_of_root = malloc(B * sizeof *fil_of_root);
-    int *root_of_fil = malloc((n->n_filaments + 1) * sizeof *root_of_fil);
-    int *xl_count = calloc(n->n_filaments + 1, sizeof *xl_count);
+/* Pieces = bonds chained by triples: one id each, >= 2 distinct crosslinks each (a crosslink
+ * is on two pieces, counted once on each); node_fil is the piece of one of the node's bonds. */
+static void check_pieces(const net *n, const incidence *I, int *parent)
+{
+    int N = n->n_nodes, B = n->n_bonds, F = n->n_filaments, n_comp = 0;
+    int *fil_of_root = malloc(B * sizeof(int)), *root_of_fil = malloc((F + 1) * sizeof(int));
+    int *xl_count = calloc(F + 1, sizeof(int));
     for (int b = 0; b < B; b++)
         fil_of_root[b] = -1;
-    for (int f = 0; f < n->n_filaments; f++)
+    for (int f = 0; f < F; f++)
         root_of_fil[f] = -1;
     for (int b = 0; b < B; b++) {
         int r = uf_find(parent, b), f = n->bond_fil[b];
-        assert_true(f >= 0 && f < n->n_filaments);
+        assert_true(f >= 0 && f < F);
         if (fil_of_root[r] < 0) {
             fil_of_root[r] = f;
             assert_int_equal(root_of_fil[f], -1); /* distinct pieces have distinct ids */
@@ -159,34 +182,32 @@ static void check_structure(const net *n)
         }
         assert_int_equal(fil_of_root[r], f);
     }
-    assert_int_equal(n_comp, n->n_filaments);
-    /* Crosslinks per piece: a crosslink is on two pieces, counted once on each. */
-    for (int k = 0; k < N; k++) {
-        if (!n->is_crosslink[k])
-            continue;
-        for (int d = 0; d < 3; d++) {
-            int bb = out[3 * k + d] >= 0 ? out[3 * k + d] : in[3 * k + d];
-            if (bb >= 0)
-                xl_count[n->bond_fil[bb]]++;
-        }
-    }
-    for (int f = 0; f < n->n_filaments; f++)
-        assert_true(xl_count[f] >= 2);
-    /* node_fil is the piece of one of the node's bonds. */
+    assert_int_equal(n_comp, F);
     for (int k = 0; k < N; k++) {
         int ok = 0;
         for (int d = 0; d < 3; d++) {
-            if (out[3 * k + d] >= 0 && n->bond_fil[out[3 * k + d]] == n->node_fil[k])
-                ok = 1;
-            if (in[3 * k + d] >= 0 && n->bond_fil[in[3 * k + d]] == n->node_fil[k])
-                ok = 1;
+            int bo = I->out[3 * k + d], bi = I->in[3 * k + d];
+            int bb = bo >= 0 ? bo : bi;
+            if (n->is_crosslink[k] && bb >= 0)
+                xl_count[n->bond_fil[bb]]++;
+            ok |= (bo >= 0 && n->bond_fil[bo] == n->node_fil[k]) ||
+                  (bi >= 0 && n->bond_fil[bi] == n->node_fil[k]);
         }
         assert_true(ok);
     }
+    for (int f = 0; f < F; f++)
+        assert_true(xl_count[f] >= 2);
+    free(fil_of_root);
+    free(root_of_fil);
+    free(xl_count);
+}
 
-    /* Nodes: the segments' end (vertex) nodes plus n_sub - 1 mid-nodes per segment. */
+/* Nodes: the segments' end (vertex) nodes plus n_sub - 1 mid-nodes per segment; one connected
+ * cluster; motor candidates: segments whose two end nodes are crosslinks. */
+static void check_nodes(const net *n)
+{
+    int N = n->n_nodes, ns = n->n_sub, n_ends = 0, n_cand = 0;
     unsigned char *is_end = calloc(N + 1, 1);
-    int n_ends = 0;
     for (int g = 0; g < n->n_segments; g++) {
         int e[2] = {n->bond_a[g * ns], n->bond_c[g * ns + ns - 1]};
         for (int k = 0; k < 2; k++)
@@ -194,37 +215,38 @@ static void check_structure(const net *n)
                 is_end[e[k]] = 1;
                 n_ends++;
             }
+        n_cand += n->is_crosslink[e[0]] && n->is_crosslink[e[1]];
     }
     assert_int_equal(N, n_ends + n->n_segments * (ns - 1));
     for (int k = 0; k < N; k++)
         if (n->is_crosslink[k])
             assert_true(is_end[k]);
+    assert_int_equal(n->n_motor_candidates, n_cand);
     free(is_end);
 
-    /* One connected cluster. */
     int *np = malloc((N + 1) * sizeof *np);
     for (int k = 0; k < N; k++)
         np[k] = k;
-    for (int b = 0; b < B; b++)
+    for (int b = 0; b < n->n_bonds; b++)
         uf_join(np, n->bond_a[b], n->bond_c[b]);
     for (int k = 0; k < N; k++)
         assert_int_equal(uf_find(np, k), 0);
-
-    /* Motor candidates: segments whose two end nodes are crosslinks. */
-    int n_cand = 0;
-    for (int g = 0; g < n->n_segments; g++)
-        n_cand += n->is_crosslink[n->bond_a[g * ns]] && n->is_crosslink[n->bond_c[g * ns + ns - 1]];
-    assert_int_equal(n->n_motor_candidates, n_cand);
-
-    free(dir);
-    free(out);
-    free(in);
-    free(seen);
-    free(parent);
-    free(fil_of_root);
-    free(root_of_fil);
-    free(xl_count);
     free(np);
+}
+
+/* Invariants any built network must satisfy, recomputed from the bond list alone. */
+static void check_structure(const net *n)
+{
+    check_counts(n);
+    incidence I = check_bonds(n);
+    check_crosslinks(n, &I);
+    int *parent = check_triples(n, &I);
+    check_pieces(n, &I, parent);
+    check_nodes(n);
+    free(parent);
+    free(I.dir);
+    free(I.out);
+    free(I.in);
 }
 
 /* The first bond of motor m's strand. */
@@ -623,6 +645,60 @@ static void test_statistics(void **state)
     assert_true(pruned > 0.2 && pruned < 0.4);
 }
 
+/* n is n0 with motors: the same network and noise. */
+static void check_same_network(const net *n, const net *n0)
+{
+    /* Same network and noise as without motors. */
+    assert_int_equal(n->n_nodes, n0->n_nodes);
+    assert_int_equal(n->n_bonds, n0->n_bonds);
+    assert_int_equal(n->n_tri, n0->n_tri);
+    size_t N = n->n_nodes, B = n->n_bonds, T = n->n_tri;
+    assert_memory_equal(n->pos0, n0->pos0, 2 * N * sizeof(double));
+    assert_memory_equal(n->noise, n0->noise, 2 * N * sizeof(double));
+    assert_memory_equal(n->is_crosslink, n0->is_crosslink, N);
+    assert_memory_equal(n->bond_a, n0->bond_a, B * sizeof(int));
+    assert_memory_equal(n->bond_c, n0->bond_c, B * sizeof(int));
+    assert_memory_equal(n->bond_nx, n0->bond_nx, B * sizeof(int));
+    assert_memory_equal(n->bond_ny, n0->bond_ny, B * sizeof(int));
+    assert_memory_equal(n->tri_b1, n0->tri_b1, T * sizeof(int));
+    assert_memory_equal(n->tri_b2, n0->tri_b2, T * sizeof(int));
+}
+
+/* Each motor on its own segment (n_sub bonds from a segment start, crosslinks at both ends, of
+ * length l0 = 1 at the built state); restlength motors shorten their bonds by f0 / n_sub. */
+static void check_motor_segments(const net *n, int ns, int restlength, double f0)
+{
+    size_t B = n->n_bonds;
+    unsigned char *is_motor_bond = calloc(B, 1);
+    for (int m = 0; m < n->n_motors; m++) {
+        int b0 = motor_bond0(n, m);
+        assert_int_equal(b0 % ns, 0); /* starts a segment */
+        assert_int_equal(n->motor_i[m], n->bond_a[b0]);
+        assert_int_equal(n->motor_j[m], n->bond_c[b0 + ns - 1]);
+        assert_true(n->is_crosslink[n->motor_i[m]]);
+        assert_true(n->is_crosslink[n->motor_j[m]]);
+        int sx = 0, sy = 0;
+        for (int k = 0; k < ns; k++) {
+            assert_int_equal(is_motor_bond[b0 + k], 0); /* distinct segments */
+            is_motor_bond[b0 + k] = 1;
+            sx += n->bond_nx[b0 + k];
+            sy += n->bond_ny[b0 + k];
+        }
+        assert_int_equal(n->motor_nx[m], sx);
+        assert_int_equal(n->motor_ny[m], sy);
+        /* r_ij at the built state is the segment: length l0 = 1. */
+        int i = n->motor_i[m], j = n->motor_j[m];
+        double rx = n->pos0[2 * j] - n->pos0[2 * i] + sx * n->Lx;
+        double ry = n->pos0[2 * j + 1] - n->pos0[2 * i + 1] + sy * n->Ly;
+        assert_rel(hypot(rx, ry), 1.0, 1e-14);
+    }
+    for (size_t b = 0; b < B; b++) {
+        double want_rest = (restlength && is_motor_bond[b]) ? 1.0 / ns - f0 / ns : 1.0 / ns;
+        assert_rel(n->bond_rest[b], want_rest, 1e-15);
+    }
+    free(is_motor_bond);
+}
+
 static void test_motors(void **state)
 {
     (void)state;
@@ -643,47 +719,9 @@ static void test_motors(void **state)
             assert_rel(n->motor_eps, 1e-4, 0);
             assert_rel(n->kappa, 1e-3, 0);
             assert_int_equal(n->motor, p.motor);
-            /* Same network and noise as without motors. */
-            assert_int_equal(n->n_nodes, n0->n_nodes);
-            assert_int_equal(n->n_bonds, n0->n_bonds);
-            assert_int_equal(n->n_tri, n0->n_tri);
-            size_t N = n->n_nodes, B = n->n_bonds, T = n->n_tri;
-            assert_memory_equal(n->pos0, n0->pos0, 2 * N * sizeof(double));
-            assert_memory_equal(n->noise, n0->noise, 2 * N * sizeof(double));
-            assert_memory_equal(n->is_crosslink, n0->is_crosslink, N);
-            assert_memory_equal(n->bond_a, n0->bond_a, B * sizeof(int));
-            assert_memory_equal(n->bond_c, n0->bond_c, B * sizeof(int));
-            assert_memory_equal(n->bond_nx, n0->bond_nx, B * sizeof(int));
-            assert_memory_equal(n->bond_ny, n0->bond_ny, B * sizeof(int));
-            assert_memory_equal(n->tri_b1, n0->tri_b1, T * sizeof(int));
-            assert_memory_equal(n->tri_b2, n0->tri_b2, T * sizeof(int));
-            unsigned char *is_motor_bond = calloc(B, 1);
-            for (int m = 0; m < n->n_motors; m++) {
-                int b0 = motor_bond0(n, m);
-                assert_int_equal(b0 % ns, 0); /* starts a segment */
-                assert_int_equal(n->motor_i[m], n->bond_a[b0]);
-                assert_int_equal(n->motor_j[m], n->bond_c[b0 + ns - 1]);
-                assert_true(n->is_crosslink[n->motor_i[m]]);
-                assert_true(n->is_crosslink[n->motor_j[m]]);
-                int sx = 0, sy = 0;
-                for (int k = 0; k < ns; k++) {
-                    assert_int_equal(is_motor_bond[b0 + k], 0); /* distinct segments */
-                    is_motor_bond[b0 + k] = 1;
-                    sx += n->bond_nx[b0 + k];
-                    sy += n->bond_ny[b0 + k];
-                }
-                assert_int_equal(n->motor_nx[m], sx);
-                assert_int_equal(n->motor_ny[m], sy);
-                /* r_ij at the built state is the segment: length l0 = 1. */
-                int i = n->motor_i[m], j = n->motor_j[m];
-                double rx = n->pos0[2 * j] - n->pos0[2 * i] + sx * n->Lx;
-                double ry = n->pos0[2 * j + 1] - n->pos0[2 * i + 1] + sy * n->Ly;
-                assert_rel(hypot(rx, ry), 1.0, 1e-14);
-            }
-            for (size_t b = 0; b < B; b++) {
-                double want_rest = (model && is_motor_bond[b]) ? 1.0 / ns - 0.3 / ns : 1.0 / ns;
-                assert_rel(n->bond_rest[b], want_rest, 1e-15);
-            }
+            check_same_network(n, n0);
+            size_t N = n->n_nodes;
+            check_motor_segments(n, ns, model, 0.3);
             /* Folded fraction: none at the built state; one motor folded by hand. */
             double *pos = malloc(2 * N * sizeof *pos);
             net_initial_state(n, 0.0, 0.0, pos);
@@ -693,7 +731,6 @@ static void test_motors(void **state)
             pos[2 * j + 1] = pos[2 * i + 1] - n->motor_ny[0] * n->Ly + 0.1;
             assert_rel(net_folded_fraction(n, pos, 0.0), 1.0 / n->n_motors, 1e-15);
             free(pos);
-            free(is_motor_bond);
             net_free(n);
         }
         net_free(n0);
