@@ -124,6 +124,14 @@ gx=$(awk 'NR > 2 && $5 == 1 { s += $8 * $8 + $9 * $9; c++ } END { printf "%.10g"
 gj=$(sed -n 's/.*"Gamma": \([0-9.e+-]*\).*/\1/p' "$T/passive.json")
 awk -v a="$gx" -v b="$gj" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 1e-6 * b) }' &&
     ok "the field in the XYZ gives draw's Gamma ($gx)" || bad "XYZ field Gamma $gx vs $gj"
+# a store realization drawn with --db (as tools/figures.sh draws Fig. 7) is the stored state:
+# its Gamma is the one in results, to the rounding of the JSON
+rid=$(q "SELECT r.id FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig7_nonaffine_ci' AND r.idx = 0 AND p.rho_m > 0 LIMIT 1")
+gs=$(q "SELECT printf('%.17g', Gamma) FROM results WHERE realization_id = $rid")
+gd=$("$M" draw --db "$T/ci.db" --realization "$rid" --field --out "$T/db.svg" --no-png 2>/dev/null |
+    sed -n 's/.*"Gamma": *\([-0-9.e+]*\).*/\1/p')
+awk -v a="$gd" -v b="$gs" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b > 0 && d <= 1e-12 * b) }' &&
+    ok "draw --db --realization $rid: Gamma $gd = the stored $gs" || bad "draw --db Gamma '$gd' vs stored '$gs'"
 "$M" draw --out "$T/x.png" >/dev/null 2>"$T/bad.err"
 [ $? -eq 2 ] && grep -q 'must name a .svg file' "$T/bad.err" && ok "draw refuses a non-.svg --out" ||
     bad "draw --out x.png"

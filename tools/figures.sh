@@ -18,9 +18,9 @@ M=${MOTORNET:-build/motornet}
 PY=${PYTHON:-/usr/bin/python3}
 SCALE=${SCALE:-full}
 case $SCALE in
-full) suffix= ; W=32 ; db=out/figures.db ; out=out/figures ;;
-ci) suffix=_ci ; W=16 ; db=out/figures_ci.db ; out=out/figures_ci ;;
-paper) suffix=_paper ; W=64 ; db=docs/data/figures.db ; out=docs/figures/w64 ;;
+full) suffix= ; db=out/figures.db ; out=out/figures ;;
+ci) suffix=_ci ; db=out/figures_ci.db ; out=out/figures_ci ;;
+paper) suffix=_paper ; db=docs/data/figures.db ; out=docs/figures/w64 ;;
 *) echo "figures.sh: SCALE must be full, ci or paper (got '$SCALE')" >&2; exit 2 ;;
 esac
 DB=${DB:-$db}
@@ -46,20 +46,23 @@ for j in $jobs; do
     "$M" run "$f" --db "$DB" $threads --quiet
 done
 
-# Fig. 7: the field of realization 0's network, passive and with dipole motors above threshold
-seed=$(sqlite3 "$DB" "SELECT r.seed FROM realizations r JOIN points p ON p.id = r.point_id
-    JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig7_nonaffine$suffix' AND r.idx = 0
-    LIMIT 1")
-seed=$("$PY" -c 'import sys; print(int(sys.argv[1]) % 2**64)' "${seed:-1}")
-f0=$(sqlite3 "$DB" "SELECT max(f0) FROM points p JOIN campaigns c ON c.id = p.campaign_id
-    WHERE c.name = 'fig7_nonaffine$suffix'")
-"$M" draw --W $W --seed "$seed" --ftol 1e-6 --field --out "$OUT/fig7a_passive.svg" \
+# Fig. 7: the field of realization 0's network, passive and with dipole motors above threshold,
+# drawn from the store (`draw --db`: the realization's own parameters, seed and relaxer
+# settings, so the picture's Gamma is the stored one)
+fig7_id() { # the realization idx 0 of fig7's passive point (rho_m = 0) or of its largest f0
+    sqlite3 "$DB" "SELECT r.id FROM realizations r JOIN points p ON p.id = r.point_id
+        JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig7_nonaffine$suffix'
+        AND r.idx = 0 AND p.motor = 'dipole' AND $1 ORDER BY p.f0 DESC, p.id DESC LIMIT 1"
+}
+passive=$(fig7_id "p.rho_m = 0")
+active=$(fig7_id "p.rho_m > 0")
+"$M" draw --db "$DB" --realization "$passive" --field --out "$OUT/fig7a_passive.svg" \
     --xyz "$OUT/fig7a_passive.xyz" >"$OUT/fig7a_passive.json"
-"$M" draw --W $W --seed "$seed" --rho-m 0.061 --f0 "$f0" --ftol 1e-6 --field \
-    --out "$OUT/fig7b_motors.svg" --xyz "$OUT/fig7b_motors.xyz" >"$OUT/fig7b_motors.json"
+"$M" draw --db "$DB" --realization "$active" --field --out "$OUT/fig7b_motors.svg" \
+    --xyz "$OUT/fig7b_motors.xyz" >"$OUT/fig7b_motors.json"
 # Fig. 1: the network with its motors
-"$M" draw --W $W --seed "$seed" --rho-m 0.061 --f0 "$f0" --ftol 1e-6 \
-    --out "$OUT/fig1_network.svg" >"$OUT/fig1_network.json"
+"$M" draw --db "$DB" --realization "$active" --out "$OUT/fig1_network.svg" \
+    >"$OUT/fig1_network.json"
 
 # shellcheck disable=SC2086
 "$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale "$SCALE" --dump \
