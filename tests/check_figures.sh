@@ -124,6 +124,14 @@ gx=$(awk 'NR > 2 && $5 == 1 { s += $8 * $8 + $9 * $9; c++ } END { printf "%.10g"
 gj=$(sed -n 's/.*"Gamma": \([0-9.e+-]*\).*/\1/p' "$T/passive.json")
 awk -v a="$gx" -v b="$gj" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 1e-6 * b) }' &&
     ok "the field in the XYZ gives draw's Gamma ($gx)" || bad "XYZ field Gamma $gx vs $gj"
+# a store realization drawn with --db (as tools/figures.sh draws Fig. 7) is the stored state:
+# its Gamma is the one in results, to the rounding of the JSON
+rid=$(q "SELECT r.id FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig7_nonaffine_ci' AND r.idx = 0 AND p.rho_m > 0 LIMIT 1")
+gs=$(q "SELECT printf('%.17g', Gamma) FROM results WHERE realization_id = $rid")
+gd=$("$M" draw --db "$T/ci.db" --realization "$rid" --field --out "$T/db.svg" --no-png 2>/dev/null |
+    sed -n 's/.*"Gamma": *\([-0-9.e+]*\).*/\1/p')
+awk -v a="$gd" -v b="$gs" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b > 0 && d <= 1e-12 * b) }' &&
+    ok "draw --db --realization $rid: Gamma $gd = the stored $gs" || bad "draw --db Gamma '$gd' vs stored '$gs'"
 "$M" draw --out "$T/x.png" >/dev/null 2>"$T/bad.err"
 [ $? -eq 2 ] && grep -q 'must name a .svg file' "$T/bad.err" && ok "draw refuses a non-.svg --out" ||
     bad "draw --out x.png"
@@ -154,6 +162,17 @@ else
     cmpv "fig7 passive Gamma" "$pv" "$(q "SELECT printf('%.17g', Gamma) FROM point_summary WHERE campaign = 'fig7_nonaffine_ci' AND rho_m = 0")"
     pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); s=d["series"][0]; print(repr(s["K"][0]))' "$T/figs/fig2.json")
     cmpv "fig2 K at the first ramp step of the smallest kappa" "$pv" "$(q "SELECT printf('%.17g', avg(c.K)) FROM curves c JOIN realizations r ON r.id = c.realization_id JOIN point_summary p ON p.point_id = r.point_id WHERE p.campaign = 'fig2_passive_kappa_ci' AND c.step = 0 AND p.kappa = (SELECT min(kappa) FROM point_summary WHERE campaign = 'fig2_passive_kappa_ci')")"
+    # the finite-size figure of the shipped W = 64 store: its W = 64 point of the segment
+    # rho_M = 0.12, f0 = 0.01 series and its G0 at W = 64, against direct queries
+    if [ -f "$SHIPPED" ]; then
+        "$PY" tools/plot_figures.py --db "$SHIPPED" --out "$T/figs_w64" --scale paper --only W \
+            --dump >"$T/plotw.out" 2>&1 || { bad "plot_figures.py --only W failed"; cat "$T/plotw.out"; }
+        sq() { sqlite3 -readonly "$SHIPPED" "$1"; }
+        pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); s=[s for s in d["series"] if s["span"]=="segment" and s["rho_m"]==0.12 and abs(s["f0"]-0.01)<1e-9][0]; print(repr(s["G_G0"][s["W"].index(64)]))' "$T/figs_w64/finite_size.json")
+        cmpv "finite size: segment rho_M 0.12 f0 0.01 G/G0 at W = 64" "$pv" "$(sq "SELECT printf('%.17g', G_G0) FROM point_summary WHERE campaign = 'fig4_motor_density_paper' AND rho_m = 0.12 AND abs(f0 - 0.01) < 1e-9")"
+        pv=$("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1]))["G0"]; print(repr(d["G0"][d["W"].index(64)]))' "$T/figs_w64/finite_size.json")
+        cmpv "finite size: passive G0 at W = 64" "$pv" "$(sq "SELECT printf('%.17g', avg(s.G0)) FROM results s JOIN realizations r ON r.id = s.realization_id JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fig4_motor_density_paper' AND r.status = 'done' AND p.rho_m = 0.061 AND abs(p.f0 - 0.01) < 1e-9")"
+    fi
 fi
 
 echo "$fails failed"
