@@ -71,6 +71,8 @@ relax:
   ftol: 1e-9         # stop when the largest force on a node is below ftol (mu)
   max_iter: 0        # iterations per relaxation, 0 for the method's own default
   max_seconds: 0     # wall-time budget per realization in seconds, 0 for none
+  fallback: newton   # a relaxation by another method stopped on its budget (max_iter,
+                     # no_progress) goes on with newton; none: it stops there
 
 # Amplitude of the seeded symmetry-breaking displacement of every node, 0 <= perturb <= 0.1
 # in l0 (default 1e-3).
