@@ -13,7 +13,10 @@ chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, i
 void chol_free(chol *c);
 
 /* Factors A + shift I on the free degrees of freedom (val: the nnz values of the pattern).
- * Returns 0 on success, 1 if that matrix is not positive definite, -1 on failure. */
+ * Returns 0 on success, 1 if that matrix is not positive definite, -1 on failure. After a
+ * failure at column k whose elimination subtree is small, the next calls first factor the
+ * principal submatrix on that subtree and return 1 at once if it fails (the same answer,
+ * for a fraction of the cost: docs/PERFORMANCE.md, "Failed factorizations"). */
 int chol_factor(chol *c, const double *val, double shift);
 
 /* x = (A + shift I)^-1 b on the free degrees of freedom; x is 0 on the pinned ones. b and x

@@ -9,10 +9,11 @@
  *
  * Environment (to take trust apart): NOMODEL=1 steps on the exact Hessian instead of the
  * objective's model Hessian, NORETRACT=1 drops the retraction, DUMP=K prints the geometry
- * around the node with the max force at iteration K.
+ * around the node with the max force at iteration K (DUMPNODE=J: around node J instead). Each
+ * line ends with the node of the max force and the node that moved most in the step.
  *
- *   trace_relax METHOD W F0 [motor=dipole|restlength] [rho_m=0.061] [kappa=1e-3] [Q=0.25]
- *               [seed=1] [ftol=1e-9] [quiet]
+ *   trace_relax METHOD W F0 [motor=dipole|restlength] [span=segment|strand] [rho_m=0.061]
+ *               [kappa=1e-3] [Q=0.25] [seed=1] [ftol=1e-9] [quiet]
  */
 #include <math.h>
 #include <stdio.h>
@@ -183,10 +184,13 @@ static int tr_hess(void *ctx, const double *x, relax_sparse *out)
     double mf = energy_max_force(N2 / 2, t->g_last);
     int kmax = 0;
     double smax = 0;
+    int kstep = -1;
     for (int k = 0; k < N2 / 2; k++) {
         if (hypot(t->g_last[2 * k], t->g_last[2 * k + 1]) >= mf)
             kmax = k;
-        smax = fmax(smax, hypot(x[2 * k] - t->x_prev[2 * k], x[2 * k + 1] - t->x_prev[2 * k + 1]));
+        double sk = hypot(x[2 * k] - t->x_prev[2 * k], x[2 * k + 1] - t->x_prev[2 * k + 1]);
+        if (sk > smax)
+            smax = sk, kstep = k;
     }
     const char *kind = "net";
     double rk = 0;
@@ -199,10 +203,11 @@ static int tr_hess(void *ctx, const double *x, relax_sparse *out)
     if (!t->quiet)
         printf(
             "it %5d evals %2ld t %-9.3g lambda %-10.3g maxF %-9.3g step %-9.3g at %s r/eps %-8.3g "
-            "dr/eps %-8.3g folded %3d changed %d%s\n",
-            t->iter, evals, tfrac, lam, mf, smax, kind, rk, t->drmax, nf, changes, list);
+            "dr/eps %-8.3g folded %3d changed %d%s node %d stepnode %d\n",
+            t->iter, evals, tfrac, lam, mf, smax, kind, rk, t->drmax, nf, changes, list, kmax,
+            kstep);
     if (getenv("DUMP") && t->iter == atoi(getenv("DUMP")))
-        dump(t->n, x, t->g_last, kmax);
+        dump(t->n, x, t->g_last, getenv("DUMPNODE") ? atoi(getenv("DUMPNODE")) : kmax);
     int rc = t->model_prev != (const double *)1
                  ? t->base.hess_model(t->base.ctx, x, t->model_prev, out)
                  : t->base.hess(t->base.ctx, x, out);
@@ -259,6 +264,8 @@ int main(int argc, char **argv)
     p.seed = strtoull(arg(argc, argv, "seed", "1"), NULL, 10);
     p.motor =
         strcmp(arg(argc, argv, "motor", "dipole"), "restlength") ? MOTOR_DIPOLE : MOTOR_RESTLENGTH;
+    if (!strcmp(arg(argc, argv, "span", "segment"), "strand"))
+        p.span = MOTOR_SPAN_STRAND;
     if (p.f0 == 0)
         p.rho_m = 0;
     double ftol = atof(arg(argc, argv, "ftol", "1e-9"));

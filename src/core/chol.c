@@ -15,6 +15,13 @@ struct chol {
     cholmod_sparse *A;
     cholmod_factor *L;
     cholmod_dense *rhs;
+    /* The failure probe: first[k] is the first descendant of column k in the elimination
+     * tree (its subtree is the columns first[k] .. k), -1 where that subtree is not
+     * contiguous. probe_k: the column where the last factorization failed, -1 if none; B, LB:
+     * the principal submatrix on its subtree, A(r:k, r:k), and its factor. */
+    int *first, probe_k;
+    cholmod_sparse *B;
+    cholmod_factor *LB;
 };
 
 void chol_free(chol *c)
@@ -27,6 +34,11 @@ void chol_free(chol *c)
         cholmod_free_sparse(&c->A, &c->cc);
     if (c->rhs)
         cholmod_free_dense(&c->rhs, &c->cc);
+    if (c->LB)
+        cholmod_free_factor(&c->LB, &c->cc);
+    if (c->B)
+        cholmod_free_sparse(&c->B, &c->cc);
+    free(c->first);
     cholmod_finish(&c->cc);
     free(c->map);
     free(c->src);
@@ -99,6 +111,33 @@ static cholmod_sparse *permuted_upper(cholmod_sparse *A, const int *pos, int *sr
     return B;
 }
 
+/* first[k] for every column (struct chol): the stored matrix is in a postorder of its
+ * elimination tree (order_and_permute), where a subtree is a contiguous range of columns;
+ * each is checked (a column with a non-contiguous subtree gets -1, and is never probed). */
+static int subtrees(chol *c)
+{
+    const int m = c->m;
+    int *parent = malloc(sizeof(int) * (size_t)(m ? m : 1)),
+        *size = malloc(sizeof(int) * (size_t)(m ? m : 1));
+    c->first = malloc(sizeof(int) * (size_t)(m ? m : 1));
+    int ok = parent && size && c->first && cholmod_etree(c->A, parent, &c->cc);
+    for (int k = 0; ok && k < m; k++)
+        c->first[k] = k, size[k] = 1;
+    for (int k = 0; ok && k < m; k++) /* children before parents: parent[k] > k */
+        if (parent[k] >= 0) {
+            size[parent[k]] += size[k];
+            if (c->first[k] < c->first[parent[k]])
+                c->first[parent[k]] = c->first[k];
+        }
+    for (int k = 0; ok && k < m; k++)
+        if (c->first[k] != k - size[k] + 1)
+            c->first[k] = -1;
+    free(parent);
+    free(size);
+    c->probe_k = -1;
+    return ok ? 0 : -1;
+}
+
 /* Orders the reduced matrix (AMD, or the better of AMD and METIS), then stores it already
  * permuted and analyzes that with the natural ordering: cholmod_factorize_p then factors the
  * stored matrix as it is, where with a fill-reducing ordering it builds A(p,p) by two
@@ -131,7 +170,7 @@ static int order_and_permute(chol *c)
     c->cc.method[0].ordering = CHOLMOD_NATURAL;
     c->cc.postorder = 0;
     c->L = cholmod_analyze(c->A, &c->cc);
-    return c->L ? 0 : -1;
+    return c->L ? subtrees(c) : -1;
 }
 
 chol *chol_alloc(int n, const int *row_ptr, const int *col, const int *pinned, int n_pinned)
@@ -193,6 +232,52 @@ fail:
     return NULL;
 }
 
+/* Makes column k (where a factorization just failed) the probe: B = A(r:k, r:k), r =
+ * first[k], is columns r .. k of the stored upper triangle (a subtree's columns have their
+ * rows in the subtree) with the rows shifted by -r, analyzed with the natural ordering. No
+ * probe if the subtree is not contiguous or on allocation failure. */
+static void set_probe(chol *c, int k)
+{
+    if (c->probe_k == k)
+        return;
+    if (c->LB)
+        cholmod_free_factor(&c->LB, &c->cc);
+    if (c->B)
+        cholmod_free_sparse(&c->B, &c->cc);
+    c->probe_k = -1;
+    const int r = c->first[k], mb = k - r + 1, *Ap = c->A->p, *Ai = c->A->i;
+    if (r < 0 || mb > c->m / 8) /* a large subtree costs nearly a factorization */
+        return;
+    const size_t nz = (size_t)(Ap[k + 1] - Ap[r]);
+    c->B = cholmod_allocate_sparse(mb, mb, nz, 1, 1, 1, CHOLMOD_REAL, &c->cc);
+    if (!c->B)
+        return;
+    int *Bp = c->B->p, *Bi = c->B->i;
+    for (int j = 0; j <= mb; j++)
+        Bp[j] = Ap[r + j] - Ap[r];
+    for (size_t q = 0; q < nz; q++)
+        Bi[q] = Ai[Ap[r] + q] - r;
+    c->LB = cholmod_analyze(c->B, &c->cc);
+    if (c->LB)
+        c->probe_k = k;
+}
+
+/* 1 if the principal submatrix on the probe's subtree, shifted, is not positive definite:
+ * then neither is the matrix, and its factorization (which would compute the same rows the
+ * same way, and fail at or before k) is skipped. 0 if it is, or there is no probe. */
+static int probe_fails(chol *c, const double *beta)
+{
+    if (c->probe_k < 0)
+        return 0;
+    const int r = c->first[c->probe_k];
+    const int *Ap = c->A->p;
+    memcpy(c->B->x, (double *)c->A->x + Ap[r],
+           sizeof(double) * (size_t)(Ap[c->probe_k + 1] - Ap[r]));
+    if (!cholmod_factorize_p(c->B, (double *)beta, NULL, 0, c->LB, &c->cc) && c->cc.status < 0)
+        return 0;
+    return c->cc.status == CHOLMOD_NOT_POSDEF || c->LB->minor < c->B->ncol;
+}
+
 int chol_factor(chol *c, const double *val, double shift)
 {
     double *Ax = c->A->x;
@@ -200,11 +285,16 @@ int chol_factor(chol *c, const double *val, double shift)
     for (size_t k = 0; k < nz; k++)
         Ax[k] = val[c->src[k]];
     double beta[2] = {shift, 0};
+    if (probe_fails(c, beta))
+        return 1;
+    c->cc.status = CHOLMOD_OK;
     if (!cholmod_factorize_p(c->A, beta, NULL, 0, c->L, &c->cc) && c->cc.status < 0)
         return -1;
     /* L->minor < m marks the first non-positive pivot (also for an LDL' factor). */
-    if (c->cc.status == CHOLMOD_NOT_POSDEF || c->L->minor < (size_t)c->m)
+    if (c->cc.status == CHOLMOD_NOT_POSDEF || c->L->minor < (size_t)c->m) {
+        set_probe(c, (int)c->L->minor);
         return 1;
+    }
     return c->cc.status < 0 ? -1 : 0;
 }
 
