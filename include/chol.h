@@ -19,6 +19,9 @@ void chol_free(chol *c);
  * for a fraction of the cost: docs/PERFORMANCE.md, "Failed factorizations"). */
 int chol_factor(chol *c, const double *val, double shift);
 
+/* How many of chol_factor's "not positive definite" answers came from the probe. */
+long chol_probe_hits(const chol *c);
+
 /* x = (A + shift I)^-1 b on the free degrees of freedom; x is 0 on the pinned ones. b and x
  * have n entries and may alias. Returns 0, or -1 on failure. */
 int chol_solve(chol *c, const double *b, double *x);

@@ -3,7 +3,8 @@
  * the caller's degrees of freedom through that order, so a wrong map or a wrongly permuted
  * entry shows as a residual. For a 2D grid matrix with 2x2 blocks and uneven weights on both
  * sides of the 5000 threshold: (A + shift I) x = b on the free degrees of freedom to 1e-12
- * relative, x = 0 on the pinned ones, and an indefinite A + shift I is reported as such. */
+ * relative, x = 0 on the pinned ones, and an indefinite A + shift I is reported as such, also
+ * by the failure probe after a first failure (and a definite one never is). */
 #include "testutil.h"
 
 #include <string.h>
@@ -112,6 +113,68 @@ static void check_solve(int N)
     free(A.val);
 }
 
+/* The failure probe (chol.h): dof d made locally indefinite (its diagonal lowered by 100) fails
+ * at 0.25 the first time by the full factorization and then by the probe on its subtree; at a
+ * shift that makes it positive definite, or once d is restored, the answer is 0 (the probe
+ * never reports a positive definite matrix as indefinite: stale or misplaced values would);
+ * with a second indefinite dof elsewhere and d restored, the probe passes and the full
+ * factorization still says 1. Returns the probe's hits on d. */
+static long check_probe(csr *A, int d, int d2)
+{
+    const int n = A->n;
+    chol *c = chol_alloc(n, A->row_ptr, A->col, NULL, 0);
+    assert_non_null(c);
+    int qd = -1, qd2 = -1;
+    for (int q = A->row_ptr[d]; q < A->row_ptr[d + 1]; q++)
+        qd = A->col[q] == d ? q : qd;
+    for (int q = A->row_ptr[d2]; q < A->row_ptr[d2 + 1]; q++)
+        qd2 = A->col[q] == d2 ? q : qd2;
+    A->val[qd] -= 100;
+    assert_int_equal(chol_factor(c, A->val, 0.25), 1);
+    assert_int_equal(chol_probe_hits(c), 0);
+    assert_int_equal(chol_factor(c, A->val, 0.25), 1);
+    long hits = chol_probe_hits(c);
+    assert_int_equal(chol_factor(c, A->val, 200), 0);
+    double *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
+    for (int i = 0; i < n; i++)
+        b[i] = weight((unsigned)i + 7) - 1;
+    assert_int_equal(chol_solve(c, b, x), 0);
+    double rmax = 0;
+    for (int i = 0; i < n; i++) {
+        double r = 200 * x[i] - b[i];
+        for (int q = A->row_ptr[i]; q < A->row_ptr[i + 1]; q++)
+            r += A->val[q] * x[A->col[q]];
+        rmax = fmax(rmax, fabs(r));
+    }
+    assert_true(rmax <= 1e-12);
+    A->val[qd] += 100;
+    assert_int_equal(chol_factor(c, A->val, 0.25), 0);
+    A->val[qd2] -= 100;
+    long h0 = chol_probe_hits(c);
+    assert_int_equal(chol_factor(c, A->val, 0.25), 1);
+    assert_int_equal(chol_probe_hits(c), h0);
+    A->val[qd2] += 100;
+    free(b);
+    free(x);
+    chol_free(c);
+    return hits;
+}
+
+static void test_probe(void **state)
+{
+    (void)state;
+    const int N = 60; /* 7200 unknowns */
+    csr A = grid(N);
+    int caught = 0, tried = 0;
+    for (int p = 37; p < N * N; p += 431, tried++)
+        caught += check_probe(&A, 2 * p, 2 * ((p + N * N / 2) % (N * N)) + 1) == 1;
+    printf("  probe: %d of %d locally indefinite dofs caught by the probe\n", caught, tried);
+    assert_true(2 * caught >= tried);
+    free(A.row_ptr);
+    free(A.col);
+    free(A.val);
+}
+
 static void test_amd(void **state)
 {
     (void)state;
@@ -129,6 +192,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_amd),
         cmocka_unit_test(test_metis),
+        cmocka_unit_test(test_probe),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

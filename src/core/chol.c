@@ -20,6 +20,7 @@ struct chol {
      * contiguous. probe_k: the column where the last factorization failed, -1 if none; B, LB:
      * the principal submatrix on its subtree, A(r:k, r:k), and its factor. */
     int *first, probe_k;
+    long probe_hits; /* failures the probe reported (chol_probe_hits) */
     cholmod_sparse *B;
     cholmod_factor *LB;
 };
@@ -285,8 +286,10 @@ int chol_factor(chol *c, const double *val, double shift)
     for (size_t k = 0; k < nz; k++)
         Ax[k] = val[c->src[k]];
     double beta[2] = {shift, 0};
-    if (probe_fails(c, beta))
+    if (probe_fails(c, beta)) {
+        c->probe_hits++;
         return 1;
+    }
     c->cc.status = CHOLMOD_OK;
     if (!cholmod_factorize_p(c->A, beta, NULL, 0, c->L, &c->cc) && c->cc.status < 0)
         return -1;
@@ -296,6 +299,11 @@ int chol_factor(chol *c, const double *val, double shift)
         return 1;
     }
     return c->cc.status < 0 ? -1 : 0;
+}
+
+long chol_probe_hits(const chol *c)
+{
+    return c->probe_hits;
 }
 
 int chol_solve(chol *c, const double *b, double *x)
