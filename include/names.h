@@ -1,8 +1,8 @@
 /* names.h - the names of the model's choices, one table each, for every text form (job files,
- * options, JSON, the store, canonical texts): motor models, motor spans and measurements. (The
- * relaxers' and their stop reasons' names are relax.c's tables: relax_method_names,
- * relax_status_name; a realization's extra stop reasons are realize.h's.) Further choices get their
- * table here. No I/O. */
+ * options, JSON, the store, canonical texts): motor models, motor spans, the relaxer's fallback
+ * and measurements. (The relaxers' and their stop reasons' names are relax.c's tables:
+ * relax_method_names, relax_status_name; a realization's extra stop reasons are realize.h's.)
+ * Further choices get their table here. No I/O. */
 #ifndef MOTORNET_NAMES_H
 #define MOTORNET_NAMES_H
 
@@ -25,6 +25,13 @@ const char *span_name(motor_span s);
 
 /* The span named s into *span: 0, or -1 if s names none. */
 int span_find(const char *s, motor_span *span);
+
+/* "none", "newton": the relaxer a relaxation stopped on its budget goes on with
+ * (realize_params.fallback, 0 or 1), indexed by that value, NULL-terminated. */
+extern const char *const fallback_names[];
+
+/* The fallback named s into *fallback (0 or 1): 0, or -1 if s names none. */
+int fallback_find(const char *s, int *fallback);
 
 /* The measurements a job or an option names: "linear", "ramp", "nonaffine" (the single
  * MEASURE_* flags, in bit order), then "sigma_c" (ramp and linear: sigma_c needs G0), NULL. */

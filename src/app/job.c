@@ -103,7 +103,6 @@ static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 {
     static const char *const names[] = {"method",      "ftol",     "max_iter",
                                         "max_seconds", "fallback", NULL};
-    static const char *const fallbacks[] = {"newton", "none", NULL};
     if (yc_need_mapping(c, n, "relax") || yc_check_keys(c, n, "relax key", names))
         return -1;
     yaml_node_t *v;
@@ -149,12 +148,9 @@ static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
             return YC_FAIL(c, v, "relax.max_seconds: %s is out of range (>= 0; 0 means none)",
                            yc_stext(v));
     }
-    int fb;
-    if ((v = yc_lookup(c, n, "fallback", NULL))) {
-        if (yc_get_choice(c, v, "relax.fallback", fallbacks, &fb))
-            return -1;
-        p->fallback = fb == 0;
-    }
+    if ((v = yc_lookup(c, n, "fallback", NULL)) &&
+        yc_get_choice(c, v, "relax.fallback", fallback_names, &p->fallback))
+        return -1;
     return 0;
 }
 

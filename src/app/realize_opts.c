@@ -140,13 +140,11 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
         return 2;
     }
     snprintf(p->method, sizeof p->method, "%s", o->method);
-    if (o->fallback && strcmp(o->fallback, "newton") && strcmp(o->fallback, "none")) {
+    if (o->fallback && fallback_find(o->fallback, &p->fallback) != 0) {
         fprintf(stderr, "motornet %s: --fallback must be newton or none (got '%s')\n", cmd,
                 o->fallback);
         return 2;
     }
-    if (o->fallback)
-        p->fallback = !strcmp(o->fallback, "newton");
     p->relax = !o->no_relax;
     char err[256];
     if (realize_params_check(p, err, sizeof err) != 0) {

@@ -38,6 +38,18 @@ int span_find(const char *s, motor_span *span)
     return -1;
 }
 
+const char *const fallback_names[] = {"none", "newton", NULL};
+
+int fallback_find(const char *s, int *fallback)
+{
+    for (int i = 0; fallback_names[i]; i++)
+        if (!strcmp(s, fallback_names[i])) {
+            *fallback = i;
+            return 0;
+        }
+    return -1;
+}
+
 const char *const measure_names[] = {"linear", "ramp", "nonaffine", "sigma_c", NULL};
 const unsigned measure_flags[] = {MEASURE_LINEAR, MEASURE_RAMP, MEASURE_NONAFFINE,
                                   MEASURE_RAMP | MEASURE_LINEAR};
