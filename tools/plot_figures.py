@@ -421,6 +421,14 @@ class Figures:
             print("plot_figures: finite size: only at --scale paper (finite_size_paper)")
             return
         spans = ("segment", "strand")
+
+        def w_axis(ax):  # W on a log axis, labelled at the three sizes
+            ax.set_xscale("log")
+            ax.set_xticks([32, 64, 96])
+            ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.set_xlabel("W")
+
         fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.8), squeeze=False)
         data = {"figure": "finite_size", "campaign": "finite_size_paper + fig4 (W = 64)",
                 "series": [], "G0": []}
@@ -439,13 +447,9 @@ class Figures:
                 self.errorbar(ax, xs, ys, es, fmt="o-", label=lab)
                 data["series"].append({"span": span, "rho_m": key[0], "f0": key[1], "W": xs,
                                        "G_G0": ys, "G_G0_se": es, "n": [p["n"] for p in g]})
-            ax.set_xscale("log")
+            w_axis(ax)
             ax.set_yscale("log")
-            ax.set_xticks([32, 64, 96])
-            ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-            ax.set_xlabel("W")
             ax.set_ylabel(r"$G/G_0$")
             ax.set_title("finite size, dipole motors, %s span: Q = 1/4, $\kappa$ = 1e-3" % span,
                          fontsize=9)
@@ -465,11 +469,7 @@ class Figures:
         ax = axes[0][2]
         self.errorbar(ax, xs, ys, es, fmt="s-", color="0.3", label=r"passive $G_0$")
         data["G0"] = {"W": xs, "G0": ys, "G0_se": es, "n": [r["n"] for r in rows]}
-        ax.set_xscale("log")
-        ax.set_xticks([32, 64, 96])
-        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-        ax.set_xlabel("W")
+        w_axis(ax)
         ax.set_ylabel(r"$G_0$ ($\mu$)")
         ax.set_title(r"the passive networks: Q = 1/4, $\kappa$ = 1e-3", fontsize=9)
         ax.legend(fontsize=7)
