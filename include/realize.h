@@ -40,6 +40,10 @@ void realize_params_default(realize_params *p);
 #define REALIZE_MAX_PERTURB 0.1  /* l0: a symmetry breaking, not a disorder */
 #define REALIZE_RAMP_MIN_STEPS 2 /* a ramp has a start and an end */
 #define REALIZE_RAMP_MAX_STEPS 100000
+/* A relaxation that stalls (no_progress) within this factor of ftol stopped at the rounding
+ * floor and its state is a result (converged = 0); beyond it the state is no equilibrium
+ * (a W = 32 network with f0 = 1 stalled at max force 9.3e3: docs/RELIABILITY.md). */
+#define REALIZE_STALL_FACTOR 1e3
 
 /* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
  * fallback 0 or 1, ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB,

@@ -87,20 +87,30 @@ printf 'name: fine\nW: 8\nrealizations: 2\nrelax: {max_iter: 2000, max_seconds: 
     ok "within budget: done and converged" || bad "within budget"
 
 # ---- fallback to newton: gsl-cg stalls (no_progress) above ftol 1e-12 on passive W = 8
-# networks; newton converges from there, in 2 of the 3 relaxations (the state, G_fd's two)
+# networks, at max force 2e-9 .. 1.2e-8; newton converges from there, in 2 of the 3 relaxations
+# (the state, G_fd's two). With fallback: none those stalls are beyond REALIZE_STALL_FACTOR =
+# 1e3 ftol: 'failed', nothing stored; at ftol 1e-10 (fb_floor) they are within it: results
+# with converged = 0.
 printf 'name: fb\nW: 8\nkappa: 1e-3\nrealizations: 2\nrelax: {method: gsl-cg, ftol: 1e-12}\n' >"$T/fb.yaml"
 sed -e 's/name: fb/name: fb_none/' -e 's/}/, fallback: none}/' "$T/fb.yaml" >"$T/fb_none.yaml"
-"$M" run "$T/fb.yaml" --db "$T/f.db" --quiet && "$M" run "$T/fb_none.yaml" --db "$T/f.db" --quiet
-fb=$(q "$T/f.db" "SELECT group_concat(c.name || ':' || r.status || ':' || r.stop_reason || ':' || r.relax_fallback || ':' || s.converged || ':' || (s.max_force <= 1e-12), ' ') FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id JOIN results s ON s.realization_id = r.id ORDER BY c.name, r.idx")
-[ "$fb" = "fb:done:converged:2:1:1 fb:done:converged:2:1:1 fb_none:done:no_progress:0:0:0 fb_none:done:no_progress:0:0:0" ] &&
-    ok "gsl-cg's no_progress continued by newton (2 relaxations each, converged), not with fallback: none: $fb" ||
+sed -e 's/name: fb_none/name: fb_floor/' -e 's/1e-12/1e-10/' "$T/fb_none.yaml" >"$T/fb_floor.yaml"
+"$M" run "$T/fb.yaml" --db "$T/f.db" --quiet && "$M" run "$T/fb_floor.yaml" --db "$T/f.db" --quiet
+"$M" run "$T/fb_none.yaml" --db "$T/f.db" --quiet --max-attempts 1 2>/dev/null
+rc=$?
+fb=$(q "$T/f.db" "SELECT group_concat(c.name || ':' || r.status || ':' || r.stop_reason || ':' || r.relax_fallback || ':' || s.converged || ':' || (s.max_force <= p.settings ->> '$.relax.ftol') || ':' || (s.max_force <= 1e3 * (p.settings ->> '$.relax.ftol')), ' ') FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id JOIN results s ON s.realization_id = r.id ORDER BY c.name, r.idx")
+[ "$fb" = "fb:done:converged:2:1:1:1 fb:done:converged:2:1:1:1 fb_floor:done:no_progress:0:0:0:1 fb_floor:done:no_progress:0:0:0:1" ] &&
+    ok "gsl-cg's no_progress continued by newton (2 relaxations each, converged); with fallback: none a result within 1e3 ftol 1e-10: $fb" ||
     bad "fallback: $fb"
-[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || total(settings LIKE '%\"fallback\":\"none\"%') FROM points")" = "2 1.0" ] &&
+none="SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'"
+[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
+    ok "with fallback: none and ftol 1e-12 the stalls are beyond 1e3 ftol: 'failed', nothing stored: $(q "$T/f.db" "SELECT r.error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none' LIMIT 1")" ||
+    bad "stall beyond 1e3 ftol: exit $rc, $(q "$T/f.db" "SELECT status, stop_reason, error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")"
+[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || total(settings LIKE '%\"fallback\":\"none\"%') FROM points")" = "3 2.0" ] &&
     ok "fallback: none is another point, its settings say so" || bad "fallback points: $(q "$T/f.db" "SELECT hash, settings FROM points")"
 printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nrelax: {method: trust, max_iter: 2}\n' >"$T/fbfail.yaml"
 "$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet --max-attempts 1 2>/dev/null
 [ "$(q "$T/f.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND relax_fallback IS NULL AND error LIKE 'over budget: relax.max_iter = 2 reached (16 iterations in all, 4 relaxations continued by newton,%'")" = 1 ] &&
-    ok "trust and then newton over budget in all 4 relaxations (state, G_fd's two, the twin): failed, $(q "$T/f.db" "SELECT error FROM realizations WHERE status = 'failed'")" ||
+    ok "trust and then newton over budget in all 4 relaxations (state, G_fd's two, the twin): failed, $(q "$T/f.db" "SELECT error FROM realizations WHERE status = 'failed' AND error LIKE 'over budget%'")" ||
     bad "fallback over budget: $(q "$T/f.db" "SELECT status, relax_fallback, error FROM realizations WHERE status != 'done'")"
 echo "limits: $fails failed"
 [ $fails -eq 0 ]

@@ -90,8 +90,9 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
 /* Whether a realization that did not converge is a failure rather than a result (docs/
  * RELIABILITY.md): a relaxation stopped by the budget (relax.max_iter, or the method's own
  * cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input) leaves a state that
- * is no equilibrium, so nothing of it is stored as 'done'; the message says why. A state that
- * stalled at the rounding floor (no_progress) or is a saddle stays a result with
+ * is no equilibrium, so nothing of it is stored as 'done'; the message says why. So is a
+ * state that stalled (no_progress) above REALIZE_STALL_FACTOR ftol. A state that stalled at
+ * the rounding floor (no_progress within that factor) or is a saddle stays a result with
  * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. */
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
@@ -111,6 +112,13 @@ static int budget_failure(const realize_params *p, const realize_result *r, doub
                  "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations%s, "
                  "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
                  p->max_seconds, wall, r->iterations, fb, r->max_force, p->ftol);
+    else if (r->stop == RELAX_NO_PROGRESS && !(r->max_force <= REALIZE_STALL_FACTOR * p->ftol))
+        snprintf(msg, len,
+                 "stalled above the rounding floor: no step lowers the energy (no_progress) at "
+                 "max force %.3g > %g ftol = %.3g (%d iterations%s, %.3g s): not the "
+                 "equilibrium asked for, nothing stored",
+                 r->max_force, REALIZE_STALL_FACTOR, REALIZE_STALL_FACTOR * p->ftol,
+                 r->iterations, fb, wall);
     else if (r->stop == RELAX_NOT_FINITE || r->stop == RELAX_NO_MEMORY ||
              r->stop == RELAX_BAD_INPUT)
         snprintf(msg, len, "relaxation failed: %s (%d iterations%s, %.3g s): nothing stored",
