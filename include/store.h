@@ -12,6 +12,7 @@
 
 #include "job.h"
 #include "realize.h"
+#include "version.h"
 
 #define STORE_APPLICATION_ID 0x4d4e4554 /* "MNET" */
 
@@ -115,8 +116,14 @@ typedef struct {
  * attempt): never claimed again, counted as exhausted. */
 #define STORE_PARAM_ERROR "parameter error (not retried): "
 
+/* The end of the error of a realization that failed deterministically (an iteration cap or a
+ * stall above the rounding floor: the relaxers give the same bytes at every attempt): this
+ * build does not claim it again; another build (a new relaxer) does. Counted as exhausted. */
+#define STORE_SAME_BUILD_ERROR                                                                     \
+    " (not retried by motornet " MOTORNET_VERSION ": it fails the same way at every attempt)"
+
 /* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
- * max_attempts attempts (and no STORE_PARAM_ERROR), in order of (idx, point) so that a partial
+ * max_attempts attempts (and no STORE_PARAM_ERROR, nor this build's STORE_SAME_BUILD_ERROR), in order of (idx, point) so that a partial
  * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if
  * none is left. */
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,

@@ -16,9 +16,6 @@
 #include "store.h"
 #include "summary_table.h"
 
-#ifndef MOTORNET_VERSION
-#define MOTORNET_VERSION "0.1.0-dev"
-#endif
 
 #define DEFAULT_MAX_ATTEMPTS 3
 
@@ -182,7 +179,7 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     if (c->exhausted > 0 || c->done < c->total) {
         fprintf(stderr,
                 "motornet run: %lld realizations stay failed (after %d attempts, or at once "
-                "on a parameter error); see sqlite3 %s \"SELECT id, seed, error FROM "
+                "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, seed, error FROM "
                 "realizations WHERE status = 'failed'\"\n",
                 c->total - c->done, o->max_attempts, o->db);
         return 1;

@@ -3,11 +3,9 @@
 #include <string.h>
 
 #include "cli.h"
+#include "version.h"
 #include "yaml_check.h"
 
-#ifndef MOTORNET_VERSION
-#define MOTORNET_VERSION "0.1.0-dev"
-#endif
 
 static const struct {
     const char *name;

@@ -80,8 +80,10 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     } else {
         if (!t->was_failed)
             st->pg.failed++;
+        size_t len = strlen(rerr), same = sizeof STORE_SAME_BUILD_ERROR - 1;
         if (t->attempts >= st->max_attempts ||
-            !strncmp(rerr, STORE_PARAM_ERROR, sizeof STORE_PARAM_ERROR - 1))
+            !strncmp(rerr, STORE_PARAM_ERROR, sizeof STORE_PARAM_ERROR - 1) ||
+            (len >= same && !strcmp(rerr + len - same, STORE_SAME_BUILD_ERROR)))
             st->pg.exhausted++;
     }
     progress_show(&st->pg, 0);
@@ -93,7 +95,9 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
  * is no equilibrium, so nothing of it is stored as 'done'; the message says why. So is a
  * state that stalled (no_progress) above REALIZE_STALL_FACTOR ftol. A state that stalled at
  * the rounding floor (no_progress within that factor) or is a saddle stays a result with
- * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. */
+ * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. Returns 0
+ * (a result), 1 (a failure another attempt may pass: a timeout, a broken run) or 2 (one that
+ * repeats at every attempt of this build: the iteration cap, a stall). */
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
 {
@@ -125,7 +129,7 @@ static int budget_failure(const realize_params *p, const realize_result *r, doub
                  realize_stop_name(r->stop), r->iterations, fb, wall);
     else
         return 0;
-    return 1;
+    return r->stop == RELAX_MAX_ITER || r->stop == RELAX_NO_PROGRESS ? 2 : 1;
 }
 
 /* How long an idle worker of an adaptive run waits before it looks for new rows again. */
@@ -172,8 +176,10 @@ static void run_loop(run_state *st, int threads)
             double t0 = clock_now_s();
             int ok = realize_run(&p, &r, rerr, sizeof rerr) == 0;
             double wall = clock_now_s() - t0;
-            if (ok && !r.converged)
-                ok = !budget_failure(&p, &r, wall, rerr, sizeof rerr);
+            int budget = ok && !r.converged ? budget_failure(&p, &r, wall, rerr, sizeof rerr) : 0;
+            ok = ok && !budget;
+            if (budget == 2) /* the same bytes at every attempt of this build */
+                strncat(rerr, STORE_SAME_BUILD_ERROR, sizeof rerr - strlen(rerr) - 1);
             if (ok)
                 r.wall_s = wall;
             else if (!rerr[0])

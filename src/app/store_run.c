@@ -128,15 +128,17 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
         int rc =
             store_prep(s, st,
                        pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
-                                        "coalesce(r.error, '') NOT LIKE '" STORE_PARAM_ERROR "%'")
+                                        "coalesce(r.error, '') NOT LIKE '" STORE_PARAM_ERROR "%' "
+                                        "AND substr(coalesce(r.error, ''), -length(?3)) <> ?3")
                             : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
                        err, errlen);
         if (rc)
             return rc;
         store_bind_text(*st, 1, runner);
-        if (pass)
+        if (pass) {
             sqlite3_bind_int(*st, 2, max_attempts);
-        else
+            store_bind_text(*st, 3, STORE_SAME_BUILD_ERROR);
+        } else
             sqlite3_bind_int(*st, 3, s->claim_floor);
         rc = sqlite3_step(*st);
         if (rc == SQLITE_ROW) {
@@ -360,12 +362,13 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
             "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
             "total(r.status = 'pending'), total(r.status = 'running'), "
             "total(r.status = 'failed' AND (r.attempts >= ?1 OR r.error LIKE '" STORE_PARAM_ERROR
-            "%')) FROM temp.run_points "
+            "%' OR substr(r.error, -length(?2)) = ?2)) FROM temp.run_points "
             "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
             "AND r.idx % t.smod = t.srem",
             -1, &st, NULL) != SQLITE_OK)
         return store_sql_fail(s, SQLITE_ERROR, "count", err, errlen);
     sqlite3_bind_int(st, 1, max_attempts);
+    store_bind_text(st, 2, STORE_SAME_BUILD_ERROR);
     int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         c->total = sqlite3_column_int64(st, 0);
