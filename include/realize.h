@@ -112,6 +112,10 @@ enum {
 /* The stable name of a stop reason: relax_status_name, "saddle" or "not_relaxed". */
 const char *realize_stop_name(int stop);
 
+/* 1 if r stopped on a stall (no_progress) above REALIZE_STALL_FACTOR p->ftol: no equilibrium,
+ * so realize_run measures nothing on it and a campaign stores it as a failure. */
+int realize_stalled(const realize_params *p, const realize_result *r);
+
 /* Runs the realization. 0 on success (also when a relaxation did not converge: see
  * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation
  * failure. */

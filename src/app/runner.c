@@ -116,7 +116,7 @@ static int budget_failure(const realize_params *p, const realize_result *r, doub
                  "over budget: relax.max_seconds = %g s used up (%.3g s, %d iterations%s, "
                  "max force %.3g > ftol %.3g): not an equilibrium, nothing stored",
                  p->max_seconds, wall, r->iterations, fb, r->max_force, p->ftol);
-    else if (r->stop == RELAX_NO_PROGRESS && !(r->max_force <= REALIZE_STALL_FACTOR * p->ftol))
+    else if (realize_stalled(p, r))
         snprintf(msg, len,
                  "stalled above the rounding floor: no step lowers the energy (no_progress) at "
                  "max force %.3g > %g ftol = %.3g (%d iterations%s, %.3g s): not the "

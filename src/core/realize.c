@@ -130,6 +130,11 @@ const char *realize_stop_name(int stop)
                                          : relax_status_name((relax_status)stop);
 }
 
+int realize_stalled(const realize_params *p, const realize_result *r)
+{
+    return r->stop == RELAX_NO_PROGRESS && !(r->max_force <= REALIZE_STALL_FACTOR * p->ftol);
+}
+
 static void set_stop(realize_result *r, int stop)
 {
     r->stop = stop;
@@ -322,14 +327,16 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
 }
 
 /* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp. Past
- * the time budget every further number would come from an unrelaxed state: the measurements
- * stay NAN and stop_reason says "timeout". */
+ * the time budget, or after a stall far above ftol, every further number would come from an
+ * unrelaxed state: the measurements stay NAN and stop_reason says "timeout" or "no_progress"
+ * (the linear response of a stalled W = 32 state took 85 s and 80 MB, its relaxation 2 s). */
 static int measure_all(run_state *rs, const net *n, const double *pos, double *tmp, double *du,
                        char *err, size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
-    if (rs->out_of_time || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+    if (rs->out_of_time || realize_stalled(p, r) ||
+        !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
         return 0;
     if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
         return -1;
