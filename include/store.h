@@ -12,7 +12,6 @@
 
 #include "job.h"
 #include "realize.h"
-#include "version.h"
 
 #define STORE_APPLICATION_ID 0x4d4e4554 /* "MNET" */
 
@@ -116,14 +115,15 @@ typedef struct {
  * attempt): never claimed again, counted as exhausted. */
 #define STORE_PARAM_ERROR "parameter error (not retried): "
 
-/* The end of the error of a realization that failed deterministically (an iteration cap or a
- * stall above the rounding floor: the relaxers give the same bytes at every attempt): this
- * build does not claim it again; another build (a new relaxer) does. Counted as exhausted. */
-#define STORE_SAME_BUILD_ERROR                                                                     \
-    " (not retried by motornet " MOTORNET_VERSION ": it fails the same way at every attempt)"
+/* The end of the error of a realization that failed the way it would at every attempt (an
+ * iteration cap, a stall above the rounding floor: the relaxers give the same bytes each
+ * time): not claimed again, counted as exhausted, unless the run retries them
+ * (store_run_retry_repeats: `run --retry-failed`, after a change of the relaxer). */
+#define STORE_REPEATS_ERROR " (not retried: it fails the same way at every attempt; --retry-failed)"
 
 /* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
- * max_attempts attempts (and no STORE_PARAM_ERROR, nor this build's STORE_SAME_BUILD_ERROR), in order of (idx, point) so that a partial
+ * max_attempts attempts (and no STORE_PARAM_ERROR, nor STORE_REPEATS_ERROR unless the run
+ * retries those), in order of (idx, point) so that a partial
  * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if
  * none is left. */
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
@@ -179,6 +179,10 @@ typedef struct {
 
 /* Counts over the run's realizations (after store_run_begin). */
 int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen);
+
+/* Whether this run's claims and counts take the STORE_REPEATS_ERROR failures too, each once
+ * (not those that this runner failed itself); off after store_run_begin. */
+void store_run_retry_repeats(store *s, int on);
 
 /* ---- reading summaries (store_status.c): a query's rows one at a time. */
 typedef struct store_rows store_rows;

@@ -17,6 +17,7 @@ struct store {
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
         *set_released;
     double last_sync;   /* monotonic time of the last commit synced to disk */
+    int retry_repeats;  /* claims and counts take STORE_REPEATS_ERROR failures too */
     int claim_floor;    /* idx of the last pending claim: no pending row of the run lies below */
     const job *run_job; /* the run's job (store_run_begin): its rule and seeds */
     int n_grown;        /* rows added by adaptive growth since store_run_take_grown */

@@ -1,5 +1,5 @@
 /* version.h - the build's version (the Makefile passes `git describe` as MOTORNET_VERSION),
- * for --version, the campaigns' created_by and the store's not-retried marks. */
+ * for --version and the campaigns' created_by (one default for both). */
 #ifndef MOTORNET_VERSION_H
 #define MOTORNET_VERSION_H
 

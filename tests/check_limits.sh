@@ -102,7 +102,7 @@ fb=$(q "$T/f.db" "SELECT group_concat(c.name || ':' || r.status || ':' || r.stop
     ok "gsl-cg's no_progress continued by newton (2 relaxations each, converged); with fallback: none a result within 1e3 ftol 1e-10: $fb" ||
     bad "fallback: $fb"
 none="SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'"
-[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored (not retried by motornet %: it fails the same way at every attempt)' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
+[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored (not retried: it fails the same way at every attempt; --retry-failed)' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
     ok "with fallback: none and ftol 1e-12 the stalls are beyond 1e3 ftol: 'failed', nothing stored: $(q "$T/f.db" "SELECT r.error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none' LIMIT 1")" ||
     bad "stall beyond 1e3 ftol: exit $rc, $(q "$T/f.db" "SELECT status, stop_reason, error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")"
 [ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || total(settings LIKE '%\"fallback\":\"none\"%') FROM points")" = "3 2.0" ] &&
@@ -112,18 +112,21 @@ printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\
 [ "$(q "$T/f.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND relax_fallback IS NULL AND error LIKE 'over budget: relax.max_iter = 2 reached (16 iterations in all, 4 relaxations continued by newton,%'")" = 1 ] &&
     ok "trust and then newton over budget in all 4 relaxations (state, G_fd's two, the twin): failed, $(q "$T/f.db" "SELECT error FROM realizations WHERE status = 'failed' AND error LIKE 'over budget%'")" ||
     bad "fallback over budget: $(q "$T/f.db" "SELECT status, relax_fallback, error FROM realizations WHERE status != 'done'")"
-# ---- a deterministic failure (iteration cap, stall) is not retried by the build that made it:
-# fbfail again with 3 attempts claims nothing; under another build's mark it is retried
-"$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet 2>"$T/err"
+# ---- a failure that repeats (iteration cap, stall) is not retried: fbfail again with 3
+# attempts claims nothing and has 0 to run; --retry-failed retries it (attempts 2)
+"$M" run "$T/fbfail.yaml" --db "$T/f.db" 2>"$T/err" >/dev/null
 rc=$?
 fbq="SELECT r.attempts FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fbfail'"
-[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$fbq")" = 1 ] && grep -q "stay failed (after 3 attempts, or at once on a parameter error, an iteration cap or a stall)" "$T/err" &&
-    ok "an iteration-cap failure is not claimed again by the same build (attempts 1 of 3)" ||
-    bad "same-build retry: exit $rc, attempts $(q "$T/f.db" "$fbq"): $(cat "$T/err")"
-q "$T/f.db" "UPDATE realizations SET error = replace(error, '(not retried by motornet ', '(not retried by motornet other-build ') WHERE status = 'failed' AND id IN (SELECT r.id FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fbfail')"
-"$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet 2>/dev/null
-[ "$(q "$T/f.db" "$fbq")" = 2 ] && [ "$(q "$T/f.db" "SELECT count(*) FROM realizations WHERE error LIKE '%(not retried by motornet other-build%'")" = 0 ] &&
-    ok "another build's failure is retried (attempts 2), and marked with this build" ||
-    bad "other-build retry: attempts $(q "$T/f.db" "$fbq"), $(q "$T/f.db" "SELECT error FROM realizations WHERE status = 'failed'")"
+[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$fbq")" = 1 ] && grep -q "0 to run" "$T/err" &&
+    grep -q "stay failed (after 3 attempts, or at once on a parameter error, an iteration cap or a stall)" "$T/err" &&
+    ok "an iteration-cap failure is not claimed again (attempts 1 of 3, 0 to run)" ||
+    bad "repeat retry: exit $rc, attempts $(q "$T/f.db" "$fbq"): $(cat "$T/err")"
+"$M" run "$T/fb_none.yaml" --db "$T/f.db" --quiet 2>/dev/null
+[ "$(q "$T/f.db" "SELECT group_concat(r.attempts) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")" = "1,1" ] &&
+    ok "nor a stall (fb_none: attempts 1, 1)" || bad "stall retried: $(q "$T/f.db" "SELECT attempts, error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")"
+"$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet --retry-failed 2>/dev/null
+[ "$(q "$T/f.db" "$fbq")" = 2 ] &&
+    ok "--retry-failed retries it (attempts 2), and it fails the same way again" ||
+    bad "--retry-failed: attempts $(q "$T/f.db" "$fbq")"
 echo "limits: $fails failed"
 [ $fails -eq 0 ]

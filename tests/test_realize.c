@@ -77,8 +77,9 @@ static void assert_sane(const realize_params *p, const realize_result *r)
     else
         assert_true(strcmp(r->stop_reason, "converged") != 0);
     if ((p->measure & MEASURE_LINEAR) && realize_stalled(p, r)) {
-        /* a stall far above ftol is no equilibrium: nothing is measured on it */
-        assert_true(isnan(r->G) && isnan(r->G0) && isnan(r->G_fd));
+        /* a stall far above ftol is no equilibrium: nothing is measured after it (G itself
+         * is, if the state converged and a later relaxation stalled) */
+        assert_true(isnan(r->G0) && (p->fd_dgamma == 0 || isnan(r->G_fd)));
     } else if (p->measure & MEASURE_LINEAR) {
         assert_true(isfinite(r->G) && isfinite(r->G0) && isfinite(r->G_aff));
         if (p->fd_dgamma > 0)
@@ -568,7 +569,8 @@ static void test_extreme_motor_force(void **state)
     with_motors(&p, MOTOR_RESTLENGTH, 0.061, 1.0);
     p.max_iter = 300;
     extreme(&p, "f0=1 restlength", &r);
-    /* it stalls far above ftol (realize_stalled: the G's stay NAN, assert_sane) */
+    /* the state stalls far above ftol (realize_stalled): nothing is measured */
+    assert_true(isnan(r.G) && isnan(r.G_fd) && isnan(r.G0));
     assert_false(r.converged);
     assert_string_equal(r.stop_reason, "no_progress");
     assert_true(r.max_force > REALIZE_STALL_FACTOR * p.ftol);

@@ -15,16 +15,18 @@
 #include "shard.h"
 #include "store.h"
 #include "summary_table.h"
+#include "version.h"
 
 
 #define DEFAULT_MAX_ATTEMPTS 3
 
 static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
-                                "[--force] [--max-attempts N] [--shard I/N] [--max-memory GB]";
+                                "[--force] [--max-attempts N] [--retry-failed] [--shard I/N] "
+                                "[--max-memory GB]";
 
 typedef struct {
     const char *job_path, *db, *shard_s, *max_mem;
-    int threads, quiet, force, max_attempts;
+    int threads, quiet, force, max_attempts, retry_failed;
     int shard, nshards;
 } run_opts;
 
@@ -43,7 +45,13 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
         {"--quiet", OPT_FLAG, &o->quiet, "no progress and no closing table", NULL, "off"},
         {"--force", OPT_FLAG, &o->force, "run a grid larger than 100000 realizations", NULL, "off"},
         {"--max-attempts", OPT_COUNT, &o->max_attempts,
-         "attempts of a failing realization before it stays failed", "N", "3"},
+         "attempts of a failing realization before it stays failed (one for an iteration cap "
+         "or a stall, which repeat)",
+         "N", "3"},
+        {"--retry-failed", OPT_FLAG, &o->retry_failed,
+         "retry the iteration caps and stalls too, within --max-attempts (after a change of "
+         "the relaxer)",
+         NULL, "off"},
         {"--shard", OPT_TEXT, &o->shard_s,
          "run only shard I of N (1 <= I <= N; the store still lists the whole grid; "
          "docs/CLUSTER.md)",
@@ -116,6 +124,7 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
         fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
+    store_run_retry_repeats(s, o->retry_failed);
     return 0;
 }
 

@@ -80,10 +80,10 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     } else {
         if (!t->was_failed)
             st->pg.failed++;
-        size_t len = strlen(rerr), same = sizeof STORE_SAME_BUILD_ERROR - 1;
+        size_t len = strlen(rerr), rep = sizeof STORE_REPEATS_ERROR - 1;
         if (t->attempts >= st->max_attempts ||
             !strncmp(rerr, STORE_PARAM_ERROR, sizeof STORE_PARAM_ERROR - 1) ||
-            (len >= same && !strcmp(rerr + len - same, STORE_SAME_BUILD_ERROR)))
+            (len >= rep && !strcmp(rerr + len - rep, STORE_REPEATS_ERROR)))
             st->pg.exhausted++;
     }
     progress_show(&st->pg, 0);
@@ -97,7 +97,7 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
  * the rounding floor (no_progress within that factor) or is a saddle stays a result with
  * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. Returns 0
  * (a result), 1 (a failure another attempt may pass: a timeout, a broken run) or 2 (one that
- * repeats at every attempt of this build: the iteration cap, a stall). */
+ * repeats at every attempt: the iteration cap, a stall). */
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
 {
@@ -178,14 +178,15 @@ static void run_loop(run_state *st, int threads)
             double wall = clock_now_s() - t0;
             int budget = ok && !r.converged ? budget_failure(&p, &r, wall, rerr, sizeof rerr) : 0;
             ok = ok && !budget;
-            if (budget == 2) /* the same bytes at every attempt of this build */
-                strncat(rerr, STORE_SAME_BUILD_ERROR, sizeof rerr - strlen(rerr) - 1);
+            if (budget == 2) /* the same bytes at every attempt */
+                strncat(rerr, STORE_REPEATS_ERROR, sizeof rerr - strlen(rerr) - 1);
             if (ok)
                 r.wall_s = wall;
             else if (!rerr[0])
                 snprintf(rerr, sizeof rerr, "realize_run failed");
             else if (!r.converged || !motor_check_deterministic(&p, t.seed))
-                ; /* a budget or a transient failure: retried */
+                ; /* a budget or a transient failure: retried (STORE_REPEATS_ERROR: only
+                   * under --retry-failed) */
             else {
                 char m[sizeof rerr];
                 snprintf(m, sizeof m, STORE_PARAM_ERROR "%.*s",

@@ -35,6 +35,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
     s->n_run = j->n_points;
     s->claim_floor = 0;
+    s->retry_repeats = 0;
     s->run_job = j;
     s->n_grown = 0;
     free(pairs);
@@ -129,7 +130,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
             store_prep(s, st,
                        pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
                                         "coalesce(r.error, '') NOT LIKE '" STORE_PARAM_ERROR "%' "
-                                        "AND substr(coalesce(r.error, ''), -length(?3)) <> ?3")
+                                        "AND (substr(coalesce(r.error, ''), -length(?3)) <> ?3 "
+                                        "OR (?4 AND coalesce(r.runner, '') <> ?1))")
                             : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
                        err, errlen);
         if (rc)
@@ -137,7 +139,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
         store_bind_text(*st, 1, runner);
         if (pass) {
             sqlite3_bind_int(*st, 2, max_attempts);
-            store_bind_text(*st, 3, STORE_SAME_BUILD_ERROR);
+            store_bind_text(*st, 3, STORE_REPEATS_ERROR);
+            sqlite3_bind_int(*st, 4, s->retry_repeats);
         } else
             sqlite3_bind_int(*st, 3, s->claim_floor);
         rc = sqlite3_step(*st);
@@ -353,6 +356,11 @@ int store_release(store *s, const store_task *t, char *err, size_t errlen)
     return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "release", err, errlen);
 }
 
+void store_run_retry_repeats(store *s, int on)
+{
+    s->retry_repeats = on != 0;
+}
+
 int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen)
 {
     sqlite3_stmt *st;
@@ -362,13 +370,14 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
             "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
             "total(r.status = 'pending'), total(r.status = 'running'), "
             "total(r.status = 'failed' AND (r.attempts >= ?1 OR r.error LIKE '" STORE_PARAM_ERROR
-            "%' OR substr(r.error, -length(?2)) = ?2)) FROM temp.run_points "
+            "%' OR (NOT ?3 AND substr(r.error, -length(?2)) = ?2))) FROM temp.run_points "
             "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
             "AND r.idx % t.smod = t.srem",
             -1, &st, NULL) != SQLITE_OK)
         return store_sql_fail(s, SQLITE_ERROR, "count", err, errlen);
     sqlite3_bind_int(st, 1, max_attempts);
-    store_bind_text(st, 2, STORE_SAME_BUILD_ERROR);
+    store_bind_text(st, 2, STORE_REPEATS_ERROR);
+    sqlite3_bind_int(st, 3, s->retry_repeats);
     int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         c->total = sqlite3_column_int64(st, 0);

@@ -52,8 +52,17 @@ typedef struct {
     realize_result *r;
     double t0;
     int first_failure_recorded;
-    int out_of_time; /* the time budget is used up: measure nothing more */
+    int recorded_severe; /* the stop recorded leaves no result (stop_is_severe) */
+    int out_of_time;     /* the time budget is used up: measure nothing more */
+    int stalled;         /* a relaxation stalled above the rounding floor: the same */
 } run_state;
+
+/* No further relaxation or measurement: every later number would come from an unrelaxed
+ * state, so it stays NAN (stop_reason says timeout or no_progress). */
+static int halted(const run_state *rs)
+{
+    return rs->out_of_time || rs->stalled;
+}
 
 /* The wall-time left of the realization's budget into s->max_seconds (0: no budget); -1, with
  * out_of_time set, when it is used up. */
@@ -109,6 +118,8 @@ static int falls_back(const realize_params *p, relax_status st)
 static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
 {
     realize_result *r = rs->r;
+    if (rs->stalled)
+        return RELAX_NO_PROGRESS; /* nothing more is relaxed after a stall */
     relax_report rep;
     relax_status st = relax_method_at(rs, n, pos, gamma, rs->p->method, &rep);
     if (falls_back(rs->p, st)) {
@@ -120,6 +131,8 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);
+    if (st == RELAX_NO_PROGRESS && !(rep.max_force <= REALIZE_STALL_FACTOR * rs->p->ftol))
+        rs->stalled = 1;
     return st;
 }
 
@@ -141,13 +154,27 @@ static void set_stop(realize_result *r, int stop)
     snprintf(r->stop_reason, sizeof r->stop_reason, "%s", realize_stop_name(stop));
 }
 
+/* Whether a stop leaves no result (a campaign stores a failure): a budget, a broken run, a
+ * stall above the rounding floor. A saddle or a stall at the floor is a result with
+ * converged = 0. */
+static int stop_is_severe(const run_state *rs, int stop)
+{
+    return stop == RELAX_MAX_ITER || stop == RELAX_TIMEOUT || stop == RELAX_NOT_FINITE ||
+           stop == RELAX_NO_MEMORY || stop == RELAX_BAD_INPUT ||
+           (stop == RELAX_NO_PROGRESS && rs->stalled);
+}
+
+/* The realization's stop: the first failure, unless a later one leaves no result where the
+ * first did (a saddle or a stall at the floor, then a timeout or a stall above it). */
 static void record_failure(run_state *rs, int stop)
 {
-    if (rs->first_failure_recorded)
+    int severe = stop_is_severe(rs, stop);
+    if (rs->first_failure_recorded && !(severe && !rs->recorded_severe))
         return;
     rs->r->converged = 0;
     set_stop(rs->r, stop);
     rs->first_failure_recorded = 1;
+    rs->recorded_severe = severe;
 }
 
 #define MAX_ESCAPES 4
@@ -244,7 +271,7 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         shear_affinely(n, pos, g - g_prev);
         g_prev = g;
         relax_at(rs, n, pos, g);
-        if (rs->out_of_time)
+        if (halted(rs))
             break; /* the curve keeps the steps that were finished */
         energy_parts e;
         if (energy_eval(n, pos, g, &e, NULL) != 0) {
@@ -289,7 +316,7 @@ static int measure_g_fd(run_state *rs, const net *n, const double *pos, double *
     relax_at(rs, n, tmp, p->gamma - h);
     if (stress_at(n, tmp, p->gamma - h, &sm, err, errlen))
         return -1;
-    rs->r->G_fd = rs->out_of_time ? NAN : (sp - sm) / (2 * h);
+    rs->r->G_fd = halted(rs) ? NAN : (sp - sm) / (2 * h);
     return 0;
 }
 
@@ -316,7 +343,7 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
     if (na && !du0) {
         snprintf(err, errlen, "out of memory for the motor-free twin");
         rc = -1;
-    } else if (rs->out_of_time) {
+    } else if (halted(rs)) {
         r->G0 = NAN;
     } else if ((rc = linear_modulus(passive, tmp, p->gamma, &r->G0, du0, err, errlen)) == 0 && na) {
         r->Gamma0 = measure_nonaffinity(passive, tmp, du0, NULL);
@@ -326,17 +353,15 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
     return rc;
 }
 
-/* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp. Past
- * the time budget, or after a stall far above ftol, every further number would come from an
- * unrelaxed state: the measurements stay NAN and stop_reason says "timeout" or "no_progress"
- * (the linear response of a stalled W = 32 state took 85 s and 80 MB, its relaxation 2 s). */
+/* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp, none
+ * once halted (the linear response of a stalled W = 32 state took 85 s and 80 MB, its
+ * relaxation 2 s). */
 static int measure_all(run_state *rs, const net *n, const double *pos, double *tmp, double *du,
                        char *err, size_t errlen)
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
-    if (rs->out_of_time || realize_stalled(p, r) ||
-        !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+    if (halted(rs) || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
         return 0;
     if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
         return -1;
@@ -355,7 +380,7 @@ static int measure_all(run_state *rs, const net *n, const double *pos, double *t
         return -1;
     if (measure_g0(rs, n, tmp, err, errlen))
         return -1;
-    if (!rs->out_of_time && (p->measure & MEASURE_RAMP)) {
+    if (!halted(rs) && (p->measure & MEASURE_RAMP)) {
         /* The ramp starts from the relaxed (prestressed) state; sigma_c against G0. */
         memcpy(tmp, pos, sizeof(double) * 2 * n->n_nodes);
         if (run_ramp(rs, n, tmp, p->gamma, r->G0, err, errlen) != 0)
@@ -386,7 +411,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
     if (realize_params_check(p, err, errlen) != 0)
         return -1;
-    run_state rs = {p, r, clock_now_s(), 0, 0};
+    run_state rs = {.p = p, .r = r, .t0 = clock_now_s()};
     net *n = net_build(&p->net, err, errlen);
     if (!n)
         return -1;
