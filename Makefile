@@ -9,6 +9,11 @@ WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
 VERSION := $(shell git describe --always --dirty 2>/dev/null)
 WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
+# A -D flag is no prerequisite: the two files that use it depend on this file, rewritten only
+# when the version changes (else --version and campaigns' created_by go stale after a commit).
+build/gen/version.txt: FORCE
+	@mkdir -p $(@D); [ -f $@ ] && [ "$$(cat $@)" = '$(VERSION)' ] || echo '$(VERSION)' > $@
+FORCE:
 INCS     = -Iinclude -I/usr/include/suitesparse
 OMP      = -fopenmp
 LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm
@@ -30,6 +35,7 @@ $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
+$(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
@@ -51,7 +57,7 @@ $(eval $(call flavour,build/asan,$(ASAN)))
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures clean format
+.PHONY: all deps run check check-fast bench figures clean format FORCE
 all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
