@@ -57,6 +57,13 @@ typedef struct {
     int stalled;         /* a relaxation stalled above the rounding floor: the same */
 } run_state;
 
+/* A max force that a stall (no_progress) leaves above REALIZE_STALL_FACTOR ftol: no
+ * equilibrium (the one test for realize_stalled and the relaxations of a realization). */
+static int above_floor(double max_force, double ftol)
+{
+    return !(max_force <= REALIZE_STALL_FACTOR * ftol);
+}
+
 /* No further relaxation or measurement: every later number would come from an unrelaxed
  * state, so it stays NAN (stop_reason says timeout or no_progress). */
 static int halted(const run_state *rs)
@@ -131,7 +138,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);
-    if (st == RELAX_NO_PROGRESS && !(rep.max_force <= REALIZE_STALL_FACTOR * rs->p->ftol))
+    if (st == RELAX_NO_PROGRESS && above_floor(rep.max_force, rs->p->ftol))
         rs->stalled = 1;
     return st;
 }
@@ -145,7 +152,7 @@ const char *realize_stop_name(int stop)
 
 int realize_stalled(const realize_params *p, const realize_result *r)
 {
-    return r->stop == RELAX_NO_PROGRESS && !(r->max_force <= REALIZE_STALL_FACTOR * p->ftol);
+    return r->stop == RELAX_NO_PROGRESS && above_floor(r->max_force, p->ftol);
 }
 
 static void set_stop(realize_result *r, int stop)
