@@ -149,18 +149,19 @@ enum {
     STORE_SAMPLING = 1, /* some of its realizations are not finished (done or failed) */
     STORE_MET,          /* all finished and the relative standard error is <= the target */
     STORE_MAX_REACHED,  /* all finished, above the target, and n = max */
-    STORE_BATCH_DUE     /* all finished, above the target, n < max: a run adds a batch */
+    STORE_BATCH_DUE,    /* all finished, above the target, n < max: a run adds a batch */
+    STORE_FAILING       /* as batch due, but more than half of the finished ones failed: none */
 };
 
 typedef struct {
     int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
-    int rows, finished;
+    int rows, finished, failed;
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
     double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values) */
-    int state;        /* STORE_SAMPLING .. STORE_BATCH_DUE */
+    int state;        /* STORE_SAMPLING .. STORE_FAILING */
 } store_point_state;
 
-/* "sampling", "met", "max reached", "batch due" (and "fixed" for 0). */
+/* "sampling", "met", "max reached", "batch due", "failing" (and "fixed" for 0). */
 const char *store_state_name(int state);
 
 /* After store_run_begin (and store_run_shard): with an adaptive rule, adds the next batch of

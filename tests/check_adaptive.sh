@@ -7,7 +7,8 @@
 # point ends at the target or at max; the same store on 1 and 2 threads, after SIGKILLs and
 # resumes, and from shards run in rounds and merged; a changed rule is caught up at the next
 # run; status shows the rule and each point's state; idx keeps its seed (the fixed
-# campaign's results). Run from the repository root.
+# campaign's results); a point that fails in the majority stops growing. Run from the
+# repository root.
 set -u
 check_name=check_adaptive
 . tests/lib.sh
@@ -162,6 +163,27 @@ done
 [ $round -eq 4 ] && ok "4 rounds of shards (n = 2, 4, 6, 8 for the noisy point)" || bad "$round rounds"
 dump "$T/m.db" | cmp -s - "$T/ref.txt" && ok "merged shards: the same rows and results as one run" ||
     { bad "merged shards differ"; dump "$T/m.db" | diff "$T/ref.txt" - | head -5; }
+
+# 8. failures: a point whose realizations fail in the majority gets no more batches (it
+# would grow to max on failures), one with a minority of failures grows as before. The
+# iteration cap (fallback none, so newton does not continue them) makes failures that repeat:
+# at 20 every active realization fails, at 250 those over 250 iterations do (4 of 12).
+sed -e 's/^name: adaptive/name: afail/' -e 's/^f0: .*/f0: [0, 0.02]/' "$T/a.yaml" >"$T/af.yaml"
+echo 'relax: {max_iter: 20, fallback: none}' >>"$T/af.yaml"
+"$M" run "$T/af.yaml" --db "$T/af.db" --threads 2 --quiet 2>/dev/null
+"$M" status --db "$T/af.db" >"$T/saf.out"
+c=$(counts "$T/af.db")
+[ "$c" = "0.0:2 0.02:2" ] && [ "$(q "$T/af.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")" = 2 ] &&
+    grep -Eq "^ +2  - +failing +W=16 .* f0=0.02 " "$T/saf.out" && grep -q "^  1 failing: more than half" "$T/saf.out" &&
+    ok "all of a point's realizations fail (iteration cap 20): it stops at min (n $c), status 'failing'" ||
+    { bad "failing point: $c"; cat "$T/saf.out"; }
+sed 's/max_iter: 20/max_iter: 250/' "$T/af.yaml" >"$T/am.yaml"
+"$M" run "$T/am.yaml" --db "$T/am.db" --threads 2 --quiet 2>/dev/null
+c=$(counts "$T/am.db")
+nf=$(q "$T/am.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")
+[ "$c" = "0.0:2 0.02:12" ] && [ "$nf" = 4 ] && "$M" status --db "$T/am.db" | grep -q "1 reached max" &&
+    ok "a minority of failures (cap 250: $nf of 12 failed): the point grows to max as before (n $c)" ||
+    bad "minority of failures: $c, $nf failed"
 
 [ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
 [ $fails -eq 0 ]

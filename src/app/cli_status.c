@@ -36,7 +36,7 @@ typedef struct {
     int n_slow;
     job_rule rule;
     adaptive_point *ap;
-    int n_ap, cap_ap, n_state[STORE_BATCH_DUE + 1];
+    int n_ap, cap_ap, n_state[STORE_FAILING + 1];
 } campaign_sum;
 
 static void print_adaptive(const campaign_sum *cs)
@@ -49,6 +49,11 @@ static void print_adaptive(const campaign_sum *cs)
            "run adds it)\n",
            cs->n_state[STORE_MET], cs->n_state[STORE_MAX_REACHED], cs->n_state[STORE_SAMPLING],
            cs->n_state[STORE_BATCH_DUE]);
+    if (cs->n_state[STORE_FAILING])
+        printf("  %d failing: more than half of their realizations failed, so no batch is added "
+               "(why: the error of their failed rows; a point grows again once retries, e.g. "
+               "run --retry-failed, turn failures into results)\n",
+               cs->n_state[STORE_FAILING]);
     printf("  %6s  %-9s  %-11s  %s\n", "n", "rel. s.e.", "state", "point");
     for (int i = 0; i < cs->n_ap; i++) {
         const adaptive_point *a = &cs->ap[i];

@@ -1,10 +1,12 @@
 /* store_adapt.c - adaptive sampling in the store (store.h, docs/CAMPAIGNS.md): the state of a
  * point under its campaign's rule, and the growth of a point by one batch. A point's rows are
  * always idx 0 .. n - 1. Once all of them are finished (done or failed), the next batch
- * [n, min(n + batch, max)) is added iff n < max and the relative standard error of the mean
+ * [n, min(n + batch, max)) is added iff n < max, the relative standard error of the mean
  * of the rule's quantity over the point's stable (G >= 0), done realizations exceeds the
- * target (or fewer than 2 values are usable). The decision reads nothing but those rows'
- * results, in idx order, so every process that sees them decides the same. */
+ * target (or fewer than 2 values are usable), and no more than half of its finished rows
+ * failed (a point that fails in the majority would otherwise grow to max on failures: a
+ * night of stalls that adds no value). The decision reads nothing but those rows' results,
+ * in idx order, so every process that sees them decides the same. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,14 +19,15 @@
 static const char *const of_sql[JOB_N_OF] = {"s.G", "s.G / s.G0", "s.Gamma", "s.sigma_c"};
 
 /* The rows of the point below max (the rule, as the run, sees only those): n (max idx + 1:
- * they are idx 0 .. n - 1), how many and how many of them are finished. */
+ * they are idx 0 .. n - 1), how many, how many of them are finished and how many failed. */
 static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state *ps)
 {
     sqlite3_stmt *st;
     int rc =
         sqlite3_prepare_v2(db,
                            "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
-                           "('done', 'failed')) FROM realizations WHERE point_id = ?1 AND idx < ?2",
+                           "('done', 'failed')), total(status = 'failed') FROM realizations "
+                           "WHERE point_id = ?1 AND idx < ?2",
                            -1, &st, NULL);
     if (rc != SQLITE_OK)
         return rc;
@@ -35,6 +38,7 @@ static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state 
         ps->n = sqlite3_column_int(st, 0);
         ps->rows = sqlite3_column_int(st, 1);
         ps->finished = (int)sqlite3_column_int64(st, 2);
+        ps->failed = (int)sqlite3_column_int64(st, 3);
         rc = SQLITE_OK;
     }
     sqlite3_finalize(st);
@@ -102,6 +106,8 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
         ps->state = STORE_MET;
     else if (ps->n >= r->max)
         ps->state = STORE_MAX_REACHED;
+    else if (2 * ps->failed > ps->finished)
+        ps->state = STORE_FAILING;
     else
         ps->state = STORE_BATCH_DUE;
     return SQLITE_OK;
@@ -195,6 +201,7 @@ int store_run_take_grown(store *s)
 
 const char *store_state_name(int state)
 {
-    static const char *const names[] = {"fixed", "sampling", "met", "max reached", "batch due"};
-    return state >= 0 && state <= STORE_BATCH_DUE ? names[state] : "?";
+    static const char *const names[] = {"fixed",     "sampling", "met", "max reached",
+                                        "batch due", "failing"};
+    return state >= 0 && state <= STORE_FAILING ? names[state] : "?";
 }
