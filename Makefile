@@ -44,7 +44,7 @@ $(1)/libmotornet_app.a: $$(patsubst src/app/%.c,$(1)/app/%.o,$$(APP_SRC)) $(1)/a
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/motornet: $(1)/app/main.o $(1)/libmotornet_app.a $(1)/libmotornet.a
 	$$(CC) $(2) $$(OMP) $$^ $$(LIBS) -o $$@
-$(1)/tests/%: tests/%.c $(1)/libmotornet_app.a $(1)/libmotornet.a tests/testutil.h | $(1)/tests
+$(1)/tests/%: tests/%.c $(1)/libmotornet_app.a $(1)/libmotornet.a $$(wildcard tests/*.h) | $(1)/tests
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) $$< $(1)/libmotornet_app.a $(1)/libmotornet.a $$(LIBS) $$(TESTLIBS) -o $$@
 $(1)/core $(1)/app $(1)/tests:
 	mkdir -p $$@
