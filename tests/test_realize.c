@@ -497,6 +497,40 @@ static void test_time_budget(void **state)
     realize_result_free(&r);
 }
 
+/* A severe stop overrides an earlier mild one: gsl-cg without the newton fallback stalls on
+ * this W = 8 state at the rounding floor (no_progress at 3e-10, within 1000 ftol: a result,
+ * 11316 iterations, measured), and with a cap of 12000 a later ramp step reaches the cap.
+ * The realization must say max_iter (a failure that repeats), not the first stop. */
+static void test_later_cap_overrides_floor_stall(void **state)
+{
+    (void)state;
+    realize_params p = params(8, 0.25, 1e-3, 1);
+    snprintf(p.method, sizeof p.method, "gsl-cg");
+    p.fallback = 0;
+    p.max_iter = 12000;
+    p.fd_dgamma = 0;
+    p.measure = 0;
+    realize_result r;
+    run(&p, &r);
+    print_message("state alone: %s at max force %.3g after %d iterations\n", r.stop_reason,
+                  r.max_force, r.iterations);
+    assert_string_equal(r.stop_reason, "no_progress");
+    assert_true(r.max_force > p.ftol && !realize_stalled(&p, &r) && r.iterations < p.max_iter);
+    realize_result_free(&r);
+
+    p.measure = MEASURE_LINEAR | MEASURE_RAMP;
+    p.ramp_min = 1e-3;
+    p.ramp_max = 1.0;
+    p.ramp_steps = 12;
+    p.ramp_log = 1;
+    run(&p, &r);
+    print_message("with the ramp: %s at max force %.3g, %d ramp steps\n", r.stop_reason,
+                  r.max_force, r.n_curve);
+    assert_false(r.converged);
+    assert_string_equal(r.stop_reason, "max_iter");
+    realize_result_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -506,6 +540,7 @@ int main(void)
         cmocka_unit_test(test_stretching_dominated), cmocka_unit_test(test_sigma_is_dE),
         cmocka_unit_test(test_minima_passive),       cmocka_unit_test(test_minima_active),
         cmocka_unit_test(test_methods_agree),        cmocka_unit_test(test_time_budget),
+        cmocka_unit_test(test_later_cap_overrides_floor_stall),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
