@@ -4,11 +4,11 @@
 # dipole threshold: quiet) and 0.02 (above it: noisy) under {min: 2, max: 12, target: 0.2, of:
 # G_G0}, the passive and the quiet point stop at min and the noisy one grows; an SQL query of
 # its own (not the program's) checks that every batch added was called for and that every
-# point ends at the target or at max; the same store on 1 and 2 threads, after SIGKILLs and
-# resumes, and from shards run in rounds and merged; a changed rule is caught up at the next
-# run; status shows the rule and each point's state; idx keeps its seed (the fixed
-# campaign's results); a point that fails in the majority stops growing. Run from the
-# repository root.
+# point ends at the target, at max or failing (most of its realizations failed); the same
+# store on 1 and 2 threads, after SIGKILLs and resumes, and from shards run in rounds and
+# merged; a changed rule is caught up at the next run; status shows the rule and each
+# point's state; idx keeps its seed (the fixed campaign's results); a point that fails in
+# the majority stops growing. Run from the repository root.
 set -u
 check_name=check_adaptive
 . tests/lib.sh
@@ -30,27 +30,31 @@ counts() {
 }
 # The rule checked from the results alone: for each point and each k = min, min + batch, ..
 # n, the relative standard error of the mean of G/G0 over the stable (G >= 0) done
-# realizations with idx < k. Prints "f0 k n usable rse" per line, rse 1e308 below 2 values.
+# realizations with idx < k, and the failed ones among them. Prints "f0 k n usable rse failed"
+# per line, rse 1e308 below 2 values.
 rse_table() { # DB MIN BATCH
     q "$1" "WITH RECURSIVE ks(point_id, k, n) AS (
         SELECT p.id, $2, (SELECT count(*) FROM realizations WHERE point_id = p.id) FROM points p
         UNION ALL SELECT point_id, k + $3, n FROM ks WHERE k + $3 <= n),
       v AS (SELECT r.point_id, r.idx, s.G / s.G0 AS x FROM realizations r
         JOIN results s ON s.realization_id = r.id WHERE r.status = 'done' AND s.G >= 0),
-      m AS (SELECT ks.point_id, ks.k, ks.n, count(v.x) AS u, avg(v.x) AS mean FROM ks
+      m AS (SELECT ks.point_id, ks.k, ks.n, count(v.x) AS u, avg(v.x) AS mean,
+        (SELECT count(*) FROM realizations f WHERE f.point_id = ks.point_id AND f.idx < ks.k
+         AND f.status = 'failed') AS nf FROM ks
         LEFT JOIN v ON v.point_id = ks.point_id AND v.idx < ks.k GROUP BY ks.point_id, ks.k)
       SELECT p.f0, m.k, m.n, m.u, CASE WHEN m.u < 2 THEN 1e308 ELSE
-        sqrt(sum((v.x - m.mean) * (v.x - m.mean)) / (m.u - 1) / m.u) / abs(m.mean) END
+        sqrt(sum((v.x - m.mean) * (v.x - m.mean)) / (m.u - 1) / m.u) / abs(m.mean) END, m.nf
       FROM m JOIN points p ON p.id = m.point_id
       LEFT JOIN v ON v.point_id = m.point_id AND v.idx < m.k
       GROUP BY m.point_id, m.k ORDER BY p.f0, m.k"
 }
 # Violations of the rule with target TARGET and max MAX in a rse_table: a batch added
-# although the target was met (k < n, rse <= target), or a point that stopped above the
-# target before max (k = n, rse > target, n < max).
+# although the target was met or more than half of the k rows had failed (k < n), or a
+# point that stopped above the target before max with no such majority of failures (k = n).
 violations() { # TABLE TARGET MAX
-    awk -F'|' -v t="$2" -v mx="$3" '($2 < $3 && $5 <= t) || ($2 == $3 && $5 > t && $3 < mx) {
-        print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 }' "$1"
+    awk -F'|' -v t="$2" -v mx="$3" '($2 < $3 && ($5 <= t || 2 * $6 > $2)) ||
+        ($2 == $3 && $5 > t && $3 < mx && 2 * $6 <= $2) {
+        print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 " failed " $6 }' "$1"
 }
 
 # 0. validate: the grid's range, min to max realizations a point
@@ -73,7 +77,7 @@ c=$(counts "$T/ref.db")
         WHERE point_id = p.id) != (SELECT count(*) FROM realizations WHERE point_id = p.id)")" = 0 ] &&
     ok "all done, every point's rows idx 0 .. n - 1" || bad "rows not done or not a prefix"
 rse_table "$T/ref.db" 2 2 >"$T/rse.txt"
-cat "$T/rse.txt" | sed 's/^/     f0|k|n|usable|rse: /'
+cat "$T/rse.txt" | sed 's/^/     f0|k|n|usable|rse|failed: /'
 [ "$(wc -l <"$T/rse.txt")" -eq 6 ] && [ -z "$(violations "$T/rse.txt" 0.2 12)" ] &&
     ok "SQL: each of the 3 batches added had rse > 0.2; every point ends with rse <= 0.2 or n = 12" ||
     { bad "rule violated"; violations "$T/rse.txt" 0.2 12; }
@@ -184,6 +188,11 @@ nf=$(q "$T/am.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")
 [ "$c" = "0.0:2 0.02:12" ] && [ "$nf" = 4 ] && "$M" status --db "$T/am.db" | grep -q "1 reached max" &&
     ok "a minority of failures (cap 250: $nf of 12 failed): the point grows to max as before (n $c)" ||
     bad "minority of failures: $c, $nf failed"
+rse_table "$T/af.db" 2 2 >"$T/rsef.txt"
+rse_table "$T/am.db" 2 2 >>"$T/rsef.txt"
+[ "$(wc -l <"$T/rsef.txt")" -eq 9 ] && [ -z "$(violations "$T/rsef.txt" 0.2 12)" ] &&
+    ok "SQL: with failures too, each batch was due and each stop was met, max or failing" ||
+    { bad "rule violated with failures"; cat "$T/rsef.txt"; violations "$T/rsef.txt" 0.2 12; }
 
 [ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
 [ $fails -eq 0 ]

@@ -534,12 +534,18 @@ static void test_later_cap_overrides_floor_stall(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_q0_modulus),           cmocka_unit_test(test_q0_ramp_affine),
-        cmocka_unit_test(test_q0_ramp_buckles),      cmocka_unit_test(test_linear_vs_fd),
-        cmocka_unit_test(test_strand_linear_vs_fd),  cmocka_unit_test(test_bending_dominated),
-        cmocka_unit_test(test_stretching_dominated), cmocka_unit_test(test_sigma_is_dE),
-        cmocka_unit_test(test_minima_passive),       cmocka_unit_test(test_minima_active),
-        cmocka_unit_test(test_methods_agree),        cmocka_unit_test(test_time_budget),
+        cmocka_unit_test(test_q0_modulus),
+        cmocka_unit_test(test_q0_ramp_affine),
+        cmocka_unit_test(test_q0_ramp_buckles),
+        cmocka_unit_test(test_linear_vs_fd),
+        cmocka_unit_test(test_strand_linear_vs_fd),
+        cmocka_unit_test(test_bending_dominated),
+        cmocka_unit_test(test_stretching_dominated),
+        cmocka_unit_test(test_sigma_is_dE),
+        cmocka_unit_test(test_minima_passive),
+        cmocka_unit_test(test_minima_active),
+        cmocka_unit_test(test_methods_agree),
+        cmocka_unit_test(test_time_budget),
         cmocka_unit_test(test_later_cap_overrides_floor_stall),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

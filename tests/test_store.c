@@ -538,6 +538,46 @@ static void test_adaptive(void **state)
     store_close(s);
 }
 
+/* A point whose finished realizations failed in the majority gets no batch (STORE_FAILING)
+ * and grows again once a retry turns a failure into a result. {min 2, max 8, batch 2}: idx 0
+ * fails, 1 gives G = 1 (half failed: due, rows 2, 3 added), 2 and 3 fail (3 of 4: failing).
+ * With a second attempt, idx 0's retry (G = 3) leaves 2 of 4 failed: due again, rows 4, 5. */
+static void test_adaptive_failing(void **state)
+{
+    (void)state;
+    char p[300], err[512];
+    path_of(p, sizeof p, "adaptive_failing.db");
+    store *s = open_rw(p);
+    job *j = load("name: a\nW: 8\nf0: 0\nrealizations: {min: 2, max: 8, target: 0.01, of: G}\n");
+    store_added a;
+    int64_t ids[1];
+    assert_int_equal(store_lock(s, err, sizeof err), 0);
+    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    realize_result r = fake_result(0);
+    r.G = 1;
+    store_task t;
+    while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1)
+        assert_int_equal(t.idx == 1 ? store_write_result(s, &t, &r, err, sizeof err)
+                                    : store_fail(s, &t, "crafted", 0.1, err, sizeof err),
+                         0);
+    store_point_state ps;
+    adaptive_states(s, &ps, 1);
+    assert_true(ps.n == 4 && ps.failed == 3 && ps.state == STORE_FAILING);
+    assert_string_equal(store_state_name(ps.state), "failing");
+    assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* the catch-up adds nothing */
+    assert_int_equal(store_claim(s, 2, "host:1", &t, err, sizeof err), 1);
+    assert_true(t.idx == 0 && t.attempts == 2);
+    r.G = 3;
+    assert_int_equal(store_write_result(s, &t, &r, err, sizeof err), 0);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations"), 6);
+    adaptive_states(s, &ps, 1);
+    assert_true(ps.failed == 2 && ps.state == STORE_SAMPLING);
+    realize_result_free(&r);
+    job_free(j);
+    store_close(s);
+}
+
 static void test_lock(void **state)
 {
     (void)state;
@@ -648,6 +688,7 @@ int main(void)
         cmocka_unit_test(test_resubmit),
         cmocka_unit_test(test_claim_retry_reclaim),
         cmocka_unit_test(test_adaptive),
+        cmocka_unit_test(test_adaptive_failing),
         cmocka_unit_test(test_lock),
         cmocka_unit_test(test_full_then_resume),
     };

@@ -51,8 +51,9 @@ static void print_adaptive(const campaign_sum *cs)
            cs->n_state[STORE_BATCH_DUE]);
     if (cs->n_state[STORE_FAILING])
         printf("  %d failing: more than half of their realizations failed, so no batch is added "
-               "(why: the error of their failed rows; a point grows again once retries, e.g. "
-               "run --retry-failed, turn failures into results)\n",
+               "(why: the error of their failed rows; a point grows again once retries turn "
+               "failures into results: run --max-attempts N, or --retry-failed for those that "
+               "repeat)\n",
                cs->n_state[STORE_FAILING]);
     printf("  %6s  %-9s  %-11s  %s\n", "n", "rel. s.e.", "state", "point");
     for (int i = 0; i < cs->n_ap; i++) {

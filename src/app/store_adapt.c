@@ -23,12 +23,11 @@ static const char *const of_sql[JOB_N_OF] = {"s.G", "s.G / s.G0", "s.Gamma", "s.
 static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state *ps)
 {
     sqlite3_stmt *st;
-    int rc =
-        sqlite3_prepare_v2(db,
-                           "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
-                           "('done', 'failed')), total(status = 'failed') FROM realizations "
-                           "WHERE point_id = ?1 AND idx < ?2",
-                           -1, &st, NULL);
+    int rc = sqlite3_prepare_v2(db,
+                                "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
+                                "('done', 'failed')), total(status = 'failed') FROM realizations "
+                                "WHERE point_id = ?1 AND idx < ?2",
+                                -1, &st, NULL);
     if (rc != SQLITE_OK)
         return rc;
     sqlite3_bind_int64(st, 1, point_id);
@@ -201,7 +200,7 @@ int store_run_take_grown(store *s)
 
 const char *store_state_name(int state)
 {
-    static const char *const names[] = {"fixed",     "sampling", "met", "max reached",
-                                        "batch due", "failing"};
+    static const char *const names[] = {"fixed",       "sampling",  "met",
+                                        "max reached", "batch due", "failing"};
     return state >= 0 && state <= STORE_FAILING ? names[state] : "?";
 }
