@@ -169,6 +169,16 @@ class Figures:
         yerr = [e if e is not None else 0.0 for e in yerr]
         return ax.errorbar(x, y, yerr=yerr, capsize=2, ms=4, **kw)
 
+    @staticmethod
+    def plain_log_ticks(axis, values):
+        """A log axis over less than two decades (Fig. 3's and 6's <L> = 3 .. 20): ticks at the
+        data values, labelled plainly; matplotlib's minor labels (3x10^0, ...) overlap there."""
+        vs = sorted(v for v in set(values) if v > 0)
+        if vs and vs[-1] / vs[0] < 100:
+            axis.set_major_locator(matplotlib.ticker.FixedLocator(vs))
+            axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
     # Fig. 2 and 3: passive K(sigma) and the linear G inset
     def passive_ramps(self, name, base, key, label, inset_x, inset_label, affine_Q):
         s = self.s
@@ -199,7 +209,9 @@ class Figures:
         ax.set_yscale("log")
         ax.set_xlabel(r"$\sigma_{\rm ext}$ ($\mu/\ell_0$)")
         ax.set_ylabel(r"$K = d\sigma/d\gamma$ ($\mu/\ell_0$)")
-        ax.set_title("%s: W = %d, %d realizations per point" % (name, pts[0]["W"], pts[0]["n"]),
+        ns = sorted({p["n"] for p in pts})
+        n_text = "%d" % ns[0] if len(ns) == 1 else "%d-%d" % (ns[0], ns[-1])
+        ax.set_title("%s: W = %d, %s realizations per point" % (name, pts[0]["W"], n_text),
                      fontsize=9)
         ax.legend(fontsize=7, loc="lower right")
         ins = ax.inset_axes([0.1, 0.6, 0.33, 0.33])
@@ -212,6 +224,7 @@ class Figures:
         ins.plot(xs, ga, "r--", lw=1)
         ins.set_xscale("log")
         ins.set_yscale("log")
+        self.plain_log_ticks(ins.xaxis, xs)
         ins.set_xlabel(inset_label, fontsize=7)
         ins.set_ylabel("G", fontsize=7)
         ins.tick_params(labelsize=6)
@@ -320,6 +333,7 @@ class Figures:
                           [a["sigma_c_se"] for a in pas], fmt="ko-", label="passive")
         ins.set_xscale("log")
         ins.set_yscale("log")
+        self.plain_log_ticks(ins.xaxis, [a["x"] for a in act + pas])
         ins.set_xlabel(xlabel, fontsize=7)
         ins.set_ylabel(r"$\sigma_c$", fontsize=7)
         ins.tick_params(labelsize=6)
