@@ -81,6 +81,22 @@ static store *open_rw(const char *path)
     return s;
 }
 
+/* A new store at path (file in the test directory), with the job of text submitted and a run
+ * of it begun: what a test of the run's claims starts from. ids: the job's points. */
+static store *run_begun(char *path, size_t len, const char *file, const char *text, job **j,
+                        int64_t *ids)
+{
+    char err[512];
+    path_of(path, len, file);
+    store *s = open_rw(path);
+    *j = load(text);
+    store_added a;
+    assert_int_equal(store_lock(s, err, sizeof err), 0);
+    assert_int_equal(store_add_campaign(s, *j, "test", &a, ids, err, sizeof err), 0);
+    assert_int_equal(store_run_begin(s, *j, ids, err, sizeof err), 0);
+    return s;
+}
+
 static void test_schema_files_match(void **state)
 {
     (void)state;
@@ -365,14 +381,9 @@ static void test_claim_retry_reclaim(void **state)
 {
     (void)state;
     char p[300], err[512];
-    path_of(p, sizeof p, "claim.db");
-    store *s = open_rw(p);
-    job *j = load(JOB1);
-    store_added a;
+    job *j;
     int64_t ids[4];
-    assert_int_equal(store_lock(s, err, sizeof err), 0);
-    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
-    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    store *s = run_begun(p, sizeof p, "claim.db", JOB1, &j, ids);
     store_task t[12];
     /* claims come in (idx, point) order */
     for (int i = 0; i < 12; i++) {
@@ -463,15 +474,10 @@ static void test_adaptive(void **state)
     const char *text = "name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
                        "realizations: {min: 3, max: 7, target: 0.1, of: G, batch: 2}\n";
     char p[300], err[512];
-    path_of(p, sizeof p, "adaptive.db");
-    store *s = open_rw(p);
-    job *j = load(text);
-    store_added a;
+    job *j;
     int64_t ids[2];
-    assert_int_equal(store_lock(s, err, sizeof err), 0);
-    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
-    assert_int_equal(a.new_realizations, 6); /* min rows at submission */
-    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    store *s = run_begun(p, sizeof p, "adaptive.db", text, &j, ids);
+    assert_int_equal(q1(s, "SELECT count(*) FROM realizations"), 6); /* min rows at submission */
     assert_int_equal(store_run_grow(s, err, sizeof err), 0); /* nothing finished: nothing due */
     realize_result r = fake_result(0);
     store_task t;
@@ -510,6 +516,7 @@ static void test_adaptive(void **state)
     /* max 9: the catch-up adds A's next batch (7, 8) at once, B stays met */
     job *j2 = load("name: a\nW: 8\nf0: [0, 0.01]\nrho_M: 0.1\n"
                    "realizations: {min: 3, max: 9, target: 0.1, of: G, batch: 2}\n");
+    store_added a;
     assert_int_equal(store_add_campaign(s, j2, "test", &a, ids, err, sizeof err), 0);
     assert_int_equal(a.new_realizations, 0);
     assert_int_equal(q1(s, "SELECT max FROM campaign_rules"), 9);
@@ -546,14 +553,12 @@ static void test_adaptive_failing(void **state)
 {
     (void)state;
     char p[300], err[512];
-    path_of(p, sizeof p, "adaptive_failing.db");
-    store *s = open_rw(p);
-    job *j = load("name: a\nW: 8\nf0: 0\nrealizations: {min: 2, max: 8, target: 0.01, of: G}\n");
-    store_added a;
+    job *j;
     int64_t ids[1];
-    assert_int_equal(store_lock(s, err, sizeof err), 0);
-    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
-    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    store *s = run_begun(p, sizeof p, "adaptive_failing.db",
+                         "name: a\nW: 8\nf0: 0\nrealizations: {min: 2, max: 8, target: 0.01, "
+                         "of: G}\n",
+                         &j, ids);
     realize_result r = fake_result(0);
     r.G = 1;
     store_task t;
@@ -626,14 +631,11 @@ static void test_full_then_resume(void **state)
 {
     (void)state;
     char p[300], err[512];
-    path_of(p, sizeof p, "full.db");
-    store *s = open_rw(p);
-    job *j = load("name: full\nkappa: {logspace: [1e-4, 1e-1, 10]}\nrealizations: 10\n");
-    store_added a;
+    job *j;
     int64_t ids[10];
-    assert_int_equal(store_lock(s, err, sizeof err), 0);
-    assert_int_equal(store_add_campaign(s, j, "test", &a, ids, err, sizeof err), 0);
-    assert_int_equal(store_run_begin(s, j, ids, err, sizeof err), 0);
+    store *s =
+        run_begun(p, sizeof p, "full.db",
+                  "name: full\nkappa: {logspace: [1e-4, 1e-1, 10]}\nrealizations: 10\n", &j, ids);
     long long pages = q1(s, "PRAGMA page_count");
     char sql[100];
     snprintf(sql, sizeof sql, "PRAGMA max_page_count = %lld", pages + 3);
