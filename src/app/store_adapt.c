@@ -5,8 +5,8 @@
  * of the rule's quantity over the point's stable (G >= 0), done realizations exceeds the
  * target (or fewer than 2 values are usable), and no more than half of its finished rows
  * failed (a point that fails in the majority would otherwise grow to max on failures: a
- * night of stalls that adds no value). The decision reads nothing but those rows' results,
- * in idx order, so every process that sees them decides the same. */
+ * night of stalls that adds no value). The decision reads nothing but those rows' statuses
+ * and results, in idx order, so every process that sees them decides the same. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
