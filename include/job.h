@@ -38,15 +38,20 @@ extern const char *const job_of_names[];
 
 /* How many realizations a point gets (key realizations, docs/CAMPAIGNS.md). Fixed (an
  * integer N): min = max = batch = N. Adaptive (a mapping): min rows per point at submission,
- * then batches of batch more while the relative standard error of the mean of `of` over the
- * point's stable (G >= 0), done realizations exceeds target (or fewer than 2 values are
- * usable), up to max (store_adapt.c decides). */
+ * then batches of batch more, up to max, while fewer than min of them are done (failures are
+ * replaced) or the relative standard error of the mean of `of` over the point's stable
+ * (G >= 0), done realizations exceeds target (or fewer than 2 values are usable); a rule
+ * without target (INFINITY) only tops points up to min done (store_adapt.c decides). */
 typedef struct {
     int adaptive;
     int min, max, batch;
-    double target; /* adaptive only */
+    double target; /* adaptive only; INFINITY: none */
     int of;        /* JOB_OF_*, adaptive only */
 } job_rule;
+
+/* What an adaptive rule samples until, as a clause: "the relative standard error of the mean
+ * of G_G0 <= 0.2", or "8 are done (...)" without a target. */
+void job_rule_until(const job_rule *r, char *buf, size_t n);
 
 typedef struct {
     char file[256];          /* the name used in messages */

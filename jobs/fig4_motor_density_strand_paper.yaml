@@ -1,5 +1,5 @@
 # fig4_motor_density_strand_paper.yaml - jobs/fig4_motor_density_strand.yaml at the paper's
-# size (issue 12): W = 64, 8 realizations a point, dipole motors (the default model),
+# size (issue 12): W = 64, 8 done realizations a point, dipole motors (the default model),
 # motor_span: strand (the runner-up of docs/REPRODUCTION.md's motor-span table). The fast
 # preset of docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer: 2-5x faster than
 # newton on these folding networks at W = 64 (docs/PERFORMANCE.md). `make figures SCALE=paper`
@@ -12,7 +12,8 @@ rho_M: [0.01, 0.03, 0.061, 0.12]
 f0: {logspace: [1e-3, 1e-1, 7]}
 motor: dipole
 motor_span: strand
-realizations: 8
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear]
 preset: fast

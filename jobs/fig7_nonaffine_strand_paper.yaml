@@ -1,5 +1,5 @@
 # fig7_nonaffine_strand_paper.yaml - jobs/fig7_nonaffine_strand.yaml at the paper's size (issue
-# 12): W = 64, 8 realizations a point, dipole motors (the default model), motor_span: strand
+# 12): W = 64, 8 done realizations a point, dipole motors (the default model), motor_span: strand
 # (the runner-up of docs/REPRODUCTION.md's motor-span table). The fast preset of
 # docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer: 2-5x faster than newton on
 # these folding networks at W = 64 (docs/PERFORMANCE.md). `make figures SCALE=paper` runs it
@@ -13,7 +13,8 @@ f0: [0, 0.01]
 zip: [[rho_M, f0]]
 motor: dipole
 motor_span: strand
-realizations: 8
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear, nonaffine]
 preset: fast

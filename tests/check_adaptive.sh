@@ -48,18 +48,20 @@ rse_table() { # DB MIN BATCH
       LEFT JOIN v ON v.point_id = m.point_id AND v.idx < m.k
       GROUP BY m.point_id, m.k ORDER BY p.f0, m.k"
 }
-# Violations of the rule with target TARGET and max MAX in a rse_table: a batch added
-# although the target was met or more than half of the k rows had failed (k < n), or a
-# point that stopped above the target before max with no such majority of failures (k = n).
-violations() { # TABLE TARGET MAX
-    awk -F'|' -v t="$2" -v mx="$3" '($2 < $3 && ($5 <= t || 2 * $6 > $2)) ||
-        ($2 == $3 && $5 > t && $3 < mx && 2 * $6 <= $2) {
-        print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 " failed " $6 }' "$1"
+# Violations of the rule with target TARGET, max MAX and min MIN in a rse_table: a batch
+# added although it was not due, or a point that stopped before max although it was. Due:
+# fewer than MIN of the k rows done (k - failed; all k are finished) or rse above the target,
+# and no more than half of the k rows failed.
+violations() { # TABLE TARGET MAX MIN
+    awk -F'|' -v t="$2" -v mx="$3" -v mn="${4:-2}" '{
+        due = ($5 > t || $2 - $6 < mn) && 2 * $6 <= $2 && $2 < mx
+        if (($2 < $3 && !due) || ($2 == $3 && due))
+            print "     violation: f0 " $1 " k " $2 " n " $3 " rse " $5 " failed " $6 }' "$1"
 }
 
 # 0. validate: the grid's range, min to max realizations a point
 "$M" validate "$T/a.yaml" >"$T/v.out" || bad "validate exit"
-grep -q "^3 points x 2..12 realizations (adaptive: batches of 2 until the relative standard error of G_G0 <= 0.2) = 6..36 realizations$" "$T/v.out" &&
+grep -q "^3 points x 2..12 realizations (adaptive: batches of 2 until the relative standard error of the mean of G_G0 <= 0.2) = 6..36 realizations$" "$T/v.out" &&
     grep -q "^estimated cost: .* \.\. .* CPU" "$T/v.out" && ok "validate: 6..36 realizations and a cost range" ||
     { bad "validate"; cat "$T/v.out"; }
 
@@ -120,7 +122,7 @@ dump "$T/k.db" | cmp -s - "$T/ref.txt" && ok "after SIGKILLs and a resume: the s
 # 4. status: the rule and each point
 "$M" status --db "$T/ref.db" >"$T/st.out" || bad "status exit"
 grep -q "adaptive: 2..12 realizations per point in batches of 2, until the relative standard error of the mean of G_G0 <= 0.2" "$T/st.out" &&
-    grep -q "points: 3 met the target, 0 reached max, 0 sampling, 0 batch due" "$T/st.out" &&
+    grep -q "points: 3 met the rule, 0 reached max, 0 sampling, 0 batch due" "$T/st.out" &&
     grep -Eq "^ +8  0.194 +met +W=16 .* f0=0.02 " "$T/st.out" &&
     grep -Eq "^ +2  0 +met +W=16 .* f0=0 " "$T/st.out" &&
     ok "status: the rule, 3 met, n = 8 and rse 0.194 for f0 = 0.02" || { bad "status"; cat "$T/st.out"; }
@@ -134,7 +136,7 @@ sed 's/max: 12, target: 0.2/max: 10, target: 0.15/' "$T/a.yaml" >"$T/a2.yaml"
 "$M" run "$T/a2.yaml" --db "$T/r2.db" --threads 2 --quiet || bad "changed rule run"
 c=$(counts "$T/r2.db")
 "$M" status --db "$T/r2.db" >"$T/st2.out"
-[ "$c" = "0.0:2 0.004:2 0.02:10" ] && grep -q "2 met the target, 1 reached max" "$T/st2.out" &&
+[ "$c" = "0.0:2 0.004:2 0.02:10" ] && grep -q "2 met the rule, 1 reached max" "$T/st2.out" &&
     dump "$T/r2.db" | grep -F -x -f "$T/ref.txt" | cmp -s - "$T/ref.txt" &&
     ok "target 0.15, max 10: the noisy point grows to max (n $c), old results kept" ||
     { bad "changed rule: $c"; cat "$T/st2.out"; }
@@ -193,6 +195,26 @@ rse_table "$T/am.db" 2 2 >>"$T/rsef.txt"
 [ "$(wc -l <"$T/rsef.txt")" -eq 9 ] && [ -z "$(violations "$T/rsef.txt" 0.2 12)" ] &&
     ok "SQL: with failures too, each batch was due and each stop was met, max or failing" ||
     { bad "rule violated with failures"; cat "$T/rsef.txt"; violations "$T/rsef.txt" 0.2 12; }
+
+# 9. a rule without a target tops every point up to min done realizations: a failed one is
+# replaced by the next seed (the cap of 250 again: some of f0 = 0.02's realizations fail).
+sed 's/^realizations: .*/realizations: {min: 4, max: 8, batch: 1}/' "$T/am.yaml" >"$T/ad.yaml"
+"$M" run "$T/ad.yaml" --db "$T/ad.db" --threads 2 --quiet 2>/dev/null
+"$M" status --db "$T/ad.db" >"$T/sad.out"
+# per point: n, done, and n as the rule must make it (the idx after the 4th done one, or max)
+exp=$(q "$T/ad.db" "SELECT p.f0, count(*), total(r.status = 'done'), coalesce((SELECT d.idx + 1
+    FROM realizations d WHERE d.point_id = p.id AND d.status = 'done' ORDER BY d.idx LIMIT 1
+    OFFSET 3), 8) FROM points p JOIN realizations r ON r.point_id = p.id GROUP BY p.id ORDER BY p.f0")
+nf=$(q "$T/ad.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")
+echo "$exp" | sed 's/^/     f0|n|done|n by the rule: /'
+[ "$nf" -ge 1 ] && [ -z "$(echo "$exp" | awk -F'|' '$2 != $4 || ($3 != 4 && $2 != 8)')" ] &&
+    grep -q "until 4 are done (a failed realization is replaced by the next seed)" "$T/sad.out" &&
+    grep -q "points: 2 met the rule" "$T/sad.out" &&
+    ok "no target: each point ends at 4 done, $nf failed ones replaced by the next seeds" ||
+    { bad "no-target rule"; cat "$T/sad.out"; }
+rse_table "$T/ad.db" 4 1 >"$T/rsed.txt"
+[ -z "$(violations "$T/rsed.txt" 1e308 8 4)" ] && ok "SQL: every batch of the no-target rule was due" ||
+    { bad "no-target rule violated"; cat "$T/rsed.txt"; violations "$T/rsed.txt" 1e308 8 4; }
 
 [ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
 [ $fails -eq 0 ]

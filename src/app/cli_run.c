@@ -133,13 +133,14 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                        const store_added *add, const run_start *rs)
 {
     long long to_run = c->total - c->done - c->exhausted;
+    char until[128];
+    job_rule_until(&j->rule, until, sizeof until);
     if (j->rule.adaptive)
         fprintf(stderr,
-                "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until the "
-                "relative s.e. of %s <= %g, batches of %d), %lld so far (%d new points, %d new "
-                "realizations)\n",
-                j->name, o->db, j->n_points, j->rule.min, j->rule.max, job_of_names[j->rule.of],
-                j->rule.target, j->rule.batch, c->total, add->new_points, add->new_realizations);
+                "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until %s, "
+                "batches of %d), %lld so far (%d new points, %d new realizations)\n",
+                j->name, o->db, j->n_points, j->rule.min, j->rule.max, until, j->rule.batch,
+                c->total, add->new_points, add->new_realizations);
     else
         fprintf(stderr,
                 "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "

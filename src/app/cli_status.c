@@ -42,10 +42,11 @@ typedef struct {
 static void print_adaptive(const campaign_sum *cs)
 {
     const job_rule *r = &cs->rule;
-    printf("  adaptive: %d..%d realizations per point in batches of %d, until the relative "
-           "standard error of the mean of %s <= %g\n",
-           r->min, r->max, r->batch, job_of_names[r->of], r->target);
-    printf("  points: %d met the target, %d reached max, %d sampling, %d batch due (the next "
+    char until[128];
+    job_rule_until(r, until, sizeof until);
+    printf("  adaptive: %d..%d realizations per point in batches of %d, until %s\n", r->min,
+           r->max, r->batch, until);
+    printf("  points: %d met the rule, %d reached max, %d sampling, %d batch due (the next "
            "run adds it)\n",
            cs->n_state[STORE_MET], cs->n_state[STORE_MAX_REACHED], cs->n_state[STORE_SAMPLING],
            cs->n_state[STORE_BATCH_DUE]);

@@ -137,11 +137,13 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
         double lo = cpu * j->rule.min / j->rule.max;
         hms(lo, c0, sizeof c0);
         hms(lo / threads, c3, sizeof c3);
-        printf("%d points x %d..%d realizations (adaptive: batches of %d until the relative "
-               "standard error of %s <= %g) = %lld..%lld realizations\n"
+        char until[128];
+        job_rule_until(&j->rule, until, sizeof until);
+        printf("%d points x %d..%d realizations (adaptive: batches of %d until %s) = "
+               "%lld..%lld realizations\n"
                "axes (the expanded values):\n",
-               j->n_points, j->rule.min, j->rule.max, j->rule.batch, job_of_names[j->rule.of],
-               j->rule.target, job_total_min(j), job_total(j));
+               j->n_points, j->rule.min, j->rule.max, j->rule.batch, until, job_total_min(j),
+               job_total(j));
         print_axes(j);
         printf("estimated cost: %s .. %s CPU (h:mm:ss), about %s .. %s on %d threads (a rough "
                "model: the first results give the real rate)\n",

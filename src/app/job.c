@@ -199,39 +199,55 @@ static int rule_count(yaml_ctx *c, yaml_node_t *n, const char *key, long long lo
     return 0;
 }
 
-/* realizations as a mapping {min, max, target, of, batch}: an adaptive rule (job.h). */
+/* realizations as a mapping {min, max, target, of, batch}: an adaptive rule (job.h). Without
+ * target and of the rule only tops every point up to min done realizations. */
 static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
 {
     static const char *const names[] = {"min", "max", "target", "of", "batch", NULL};
     if (yc_check_keys(c, n, "realizations key", names))
         return -1;
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 2; i++)
         if (!yc_lookup(c, n, names[i], NULL))
             return YC_FAIL(c, n,
-                           "realizations: an adaptive rule needs '%s' (min, max, target and of; "
-                           "batch is optional)",
+                           "realizations: an adaptive rule needs '%s' (min and max; target and "
+                           "of together, or neither; batch is optional)",
                            names[i]);
-    yaml_node_t *v;
+    yaml_node_t *v, *t = yc_lookup(c, n, "target", NULL), *of = yc_lookup(c, n, "of", NULL);
+    if (!t != !of)
+        return YC_FAIL(c, t ? t : of, "realizations: '%s' needs '%s' (the relative standard "
+                       "error of the mean to reach, and of which quantity)",
+                       t ? "target" : "of", t ? "of" : "target");
     r->adaptive = 1;
     if (rule_count(c, yc_lookup(c, n, "min", NULL), "min", 1, &r->min) ||
         rule_count(c, v = yc_lookup(c, n, "max", NULL), "max", 1, &r->max))
         return -1;
     if (r->max < r->min)
         return YC_FAIL(c, v, "realizations.max: %d is less than min (%d)", r->max, r->min);
-    v = yc_lookup(c, n, "target", NULL);
-    if (yc_get_double(c, v, "realizations.target", &r->target))
+    r->target = INFINITY; /* no precision target: min done realizations suffice */
+    r->of = JOB_OF_G;
+    if (t && yc_get_double(c, t, "realizations.target", &r->target))
         return -1;
-    if (!(r->target > 0) || !isfinite(r->target))
-        return YC_FAIL(c, v,
+    if (t && (!(r->target > 0) || !isfinite(r->target)))
+        return YC_FAIL(c, t,
                        "realizations.target: %s is out of range (> 0: the relative standard "
                        "error of the mean to reach)",
-                       yc_stext(v));
-    if (yc_get_choice(c, yc_lookup(c, n, "of", NULL), "realizations.of", job_of_names, &r->of))
+                       yc_stext(t));
+    if (of && yc_get_choice(c, of, "realizations.of", job_of_names, &r->of))
         return -1;
     r->batch = r->min;
     if ((v = yc_lookup(c, n, "batch", NULL)) && rule_count(c, v, "batch", 1, &r->batch))
         return -1;
     return 0;
+}
+
+void job_rule_until(const job_rule *r, char *buf, size_t n)
+{
+    if (isfinite(r->target))
+        snprintf(buf, n, "the relative standard error of the mean of %s <= %g",
+                 job_of_names[r->of], r->target);
+    else
+        snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)",
+                 r->min);
 }
 
 /* realizations: an integer (a fixed count) or a mapping (an adaptive rule). */

@@ -1,9 +1,10 @@
 /* store_adapt.c - adaptive sampling in the store (store.h, docs/CAMPAIGNS.md): the state of a
  * point under its campaign's rule, and the growth of a point by one batch. A point's rows are
  * always idx 0 .. n - 1. Once all of them are finished (done or failed), the next batch
- * [n, min(n + batch, max)) is added iff n < max, the relative standard error of the mean
- * of the rule's quantity over the point's stable (G >= 0), done realizations exceeds the
- * target (or fewer than 2 values are usable), and no more than half of its finished rows
+ * [n, min(n + batch, max)) is added iff n < max, fewer than min of them are done (a failure
+ * is replaced) or the relative standard error of the mean of the rule's quantity over the
+ * point's stable (G >= 0), done realizations exceeds the target (or fewer than 2 values are
+ * usable; a rule without a target has none to exceed), and no more than half of its finished rows
  * failed (a point that fails in the majority would otherwise grow to max on failures: a
  * night of stalls that adds no value). The decision reads nothing but those rows' statuses
  * and results, in idx order, so every process that sees them decides the same. */
@@ -99,9 +100,10 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
         rc = quantity_stats(db, point_id, r->of, r->max, ps);
     if (rc != SQLITE_OK)
         return rc;
+    int done = ps->finished - ps->failed;
     if (ps->finished < ps->rows)
         ps->state = STORE_SAMPLING;
-    else if (ps->rse <= r->target)
+    else if (done >= r->min && ps->rse <= r->target)
         ps->state = STORE_MET;
     else if (ps->n >= r->max)
         ps->state = STORE_MAX_REACHED;

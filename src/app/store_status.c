@@ -1,5 +1,6 @@
 /* store_status.c - the store's summaries for `run` and `status` (store.h): the point summary
  * of a run and the per-point counts of the campaigns, read one row at a time. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -108,7 +109,8 @@ static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
     u->min = sqlite3_column_int(st, col + 1);
     u->max = sqlite3_column_int(st, col + 2);
     u->batch = sqlite3_column_int(st, col + 3);
-    u->target = sqlite3_column_double(st, col + 4);
+    u->target = sqlite3_column_type(st, col + 4) == SQLITE_NULL ? INFINITY /* none */
+                                                                : sqlite3_column_double(st, col + 4);
     const char *of = (const char *)sqlite3_column_text(st, col + 5);
     for (int k = 0; of && job_of_names[k]; k++)
         if (!strcmp(of, job_of_names[k]))

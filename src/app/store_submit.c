@@ -1,6 +1,7 @@
 /* store_submit.c - submitting a campaign to the store (store_add_campaign, store.h): the
  * campaign, its points and their realizations with their seeds, in one transaction; and
  * dropping one (store_drop_campaign). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -228,8 +229,10 @@ static int set_rule(store *s, const job *j, int64_t campaign_id)
     sqlite3_bind_int(st, 4, r->max);
     sqlite3_bind_int(st, 5, r->batch);
     if (r->adaptive) {
-        sqlite3_bind_double(st, 6, r->target);
-        store_bind_text(st, 7, job_of_names[r->of]);
+        if (isfinite(r->target)) { /* a rule without a target: both NULL */
+            sqlite3_bind_double(st, 6, r->target);
+            store_bind_text(st, 7, job_of_names[r->of]);
+        }
     }
     rc = step_done(st);
     sqlite3_finalize(st);

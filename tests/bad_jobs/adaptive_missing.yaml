@@ -1,3 +1,3 @@
-# an adaptive rule needs min, max, target and of
+# an adaptive rule needs min and max
 W: 16
 realizations: {min: 4, target: 0.1, of: G_G0}
