@@ -179,6 +179,14 @@ class Figures:
             axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
             axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
 
+    @staticmethod
+    def clear_inset(ax, frac=0.56):
+        """Raise the top of a log y-axis so the data fill its lower frac: the inset at the
+        upper left (axes y 0.6-0.93) and the legend at the upper right then cover no curve
+        (they hid the stiff series and the low one)."""
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, lo * (hi / lo) ** (1 / frac))
+
     # Fig. 2 and 3: passive K(sigma) and the linear G inset
     def passive_ramps(self, name, base, key, label, inset_x, inset_label, affine_Q):
         s = self.s
@@ -278,8 +286,9 @@ class Figures:
             ax.set_title("%s, %s motors: W = %d, Q, kappa as in the legend" %
                          (name, model, mp[0]["W"]), fontsize=9)
             if inset:
+                self.clear_inset(ax)
                 inset(ax, model, mp, data)
-            ax.legend(fontsize=7, loc="lower right")
+            ax.legend(fontsize=7, loc="upper right" if inset else "lower right")
         fig.tight_layout()
         self.save(fig, name, data)
 
