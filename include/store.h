@@ -147,9 +147,10 @@ int store_release(store *s, const store_task *t, char *err, size_t errlen);
 /* Where a point stands under an adaptive rule. */
 enum {
     STORE_SAMPLING = 1, /* some of its realizations are not finished (done or failed) */
-    STORE_MET,          /* all finished and the relative standard error is <= the target */
-    STORE_MAX_REACHED,  /* all finished, above the target, and n = max */
-    STORE_BATCH_DUE,    /* all finished, above the target, n < max: a run adds a batch */
+    STORE_MET,          /* all finished, at least min done and the rel. s.e. <= the target */
+    STORE_MAX_REACHED,  /* all finished, not met, and n = max */
+    STORE_BATCH_DUE,    /* all finished, not met (fewer than min done or above the target),
+                           n < max: a run adds a batch */
     STORE_FAILING       /* as batch due, but more than half of the finished ones failed: none */
 };
 
@@ -157,7 +158,8 @@ typedef struct {
     int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
     int rows, finished, failed;
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
-    double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values) */
+    double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values,
+                         NAN under a rule without a target) */
     int state;        /* STORE_SAMPLING .. STORE_FAILING */
 } store_point_state;
 

@@ -6,7 +6,8 @@ name: fig2_passive_kappa_paper
 W: 64
 Q: 0.25
 kappa: {logspace: [1e-5, 1e-1, 9]}
-# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed; at most
+# 12 seeds, so a point where more than 4 fail ends short (motornet status shows it)
 realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear, ramp]

@@ -4,7 +4,8 @@ name: fig3_passive_length_paper
 W: 64
 Q: [0.333333333333333, 0.25, 0.166666666666667, 0.1, 0.05]
 kappa: 1e-3
-# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed; at most
+# 12 seeds, so a point where more than 4 fail ends short (motornet status shows it)
 realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear, ramp]

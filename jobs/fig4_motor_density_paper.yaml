@@ -10,7 +10,8 @@ kappa: 1e-3
 rho_M: [0.01, 0.03, 0.061, 0.12]
 f0: {logspace: [1e-3, 1e-1, 7]}
 motor: dipole
-# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed; at most
+# 12 seeds, so a point where more than 4 fail ends short (motornet status shows it)
 realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear]

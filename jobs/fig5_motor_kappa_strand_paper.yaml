@@ -12,7 +12,8 @@ rho_M: 0.061
 f0: {logspace: [1e-4, 1, 9]}
 motor: dipole
 motor_span: strand
-# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed, up to 12
+# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed; at most
+# 12 seeds, so a point where more than 4 fail ends short (motornet status shows it)
 realizations: {min: 8, max: 12, batch: 1}
 seed: 1
 measure: [linear]

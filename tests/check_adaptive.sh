@@ -123,8 +123,8 @@ dump "$T/k.db" | cmp -s - "$T/ref.txt" && ok "after SIGKILLs and a resume: the s
 "$M" status --db "$T/ref.db" >"$T/st.out" || bad "status exit"
 grep -q "adaptive: 2..12 realizations per point in batches of 2, until the relative standard error of the mean of G_G0 <= 0.2" "$T/st.out" &&
     grep -q "points: 3 met the rule, 0 reached max, 0 sampling, 0 batch due" "$T/st.out" &&
-    grep -Eq "^ +8  0.194 +met +W=16 .* f0=0.02 " "$T/st.out" &&
-    grep -Eq "^ +2  0 +met +W=16 .* f0=0 " "$T/st.out" &&
+    grep -Eq "^ +8 +8  0.194 +met +W=16 .* f0=0.02 " "$T/st.out" &&
+    grep -Eq "^ +2 +2  0 +met +W=16 .* f0=0 " "$T/st.out" &&
     ok "status: the rule, 3 met, n = 8 and rse 0.194 for f0 = 0.02" || { bad "status"; cat "$T/st.out"; }
 [ "$(q "$T/ref.db" "SELECT adaptive, min, max, batch, target, quantity FROM campaign_rules")" = "1|2|12|2|0.2|G_G0" ] &&
     ok "the store keeps the rule with the campaign" || bad "campaign_rules"
@@ -180,7 +180,7 @@ echo 'relax: {max_iter: 20, fallback: none}' >>"$T/af.yaml"
 "$M" status --db "$T/af.db" >"$T/saf.out"
 c=$(counts "$T/af.db")
 [ "$c" = "0.0:2 0.02:2" ] && [ "$(q "$T/af.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")" = 2 ] &&
-    grep -Eq "^ +2  - +failing +W=16 .* f0=0.02 " "$T/saf.out" && grep -q "^  1 failing: more than half" "$T/saf.out" &&
+    grep -Eq "^ +2 +0  - +failing +W=16 .* f0=0.02 " "$T/saf.out" && grep -q "^  1 failing: more than half" "$T/saf.out" &&
     ok "all of a point's realizations fail (iteration cap 20): it stops at min (n $c), status 'failing'" ||
     { bad "failing point: $c"; cat "$T/saf.out"; }
 sed 's/max_iter: 20/max_iter: 250/' "$T/af.yaml" >"$T/am.yaml"
@@ -198,7 +198,11 @@ rse_table "$T/am.db" 2 2 >>"$T/rsef.txt"
 
 # 9. a rule without a target tops every point up to min done realizations: a failed one is
 # replaced by the next seed (the cap of 250 again: some of f0 = 0.02's realizations fail).
-sed 's/^realizations: .*/realizations: {min: 4, max: 8, batch: 1}/' "$T/am.yaml" >"$T/ad.yaml"
+# The campaign first runs with a fixed count of 4, then its rule changes to the top-up (as
+# the paper jobs' did), so the next run's catch-up adds the replacements.
+sed 's/^realizations: .*/realizations: 4/' "$T/am.yaml" >"$T/ad4.yaml"
+sed 's/^realizations: .*/realizations: {min: 4, max: 8}/' "$T/am.yaml" >"$T/ad.yaml"
+"$M" run "$T/ad4.yaml" --db "$T/ad.db" --threads 2 --quiet 2>/dev/null
 "$M" run "$T/ad.yaml" --db "$T/ad.db" --threads 2 --quiet 2>/dev/null
 "$M" status --db "$T/ad.db" >"$T/sad.out"
 # per point: n, done, and n as the rule must make it (the idx after the 4th done one, or max)
@@ -209,9 +213,17 @@ nf=$(q "$T/ad.db" "SELECT count(*) FROM realizations WHERE status = 'failed'")
 echo "$exp" | sed 's/^/     f0|n|done|n by the rule: /'
 [ "$nf" -ge 1 ] && [ -z "$(echo "$exp" | awk -F'|' '$2 != $4 || ($3 != 4 && $2 != 8)')" ] &&
     grep -q "until 4 are done (a failed realization is replaced by the next seed)" "$T/sad.out" &&
-    grep -q "points: 2 met the rule" "$T/sad.out" &&
+    grep -q "points: 2 met the rule" "$T/sad.out" && grep -q "batches of 1, until 4 are done" "$T/sad.out" &&
+    grep -Eq "^ +[5-8] +4  - +met +W=16 .* f0=0.02 " "$T/sad.out" &&
     ok "no target: each point ends at 4 done, $nf failed ones replaced by the next seeds" ||
     { bad "no-target rule"; cat "$T/sad.out"; }
+[ "$(q "$T/ad.db" "SELECT adaptive, min, max, batch, quote(target), quote(quantity) FROM campaign_rules")" = "1|4|8|1|NULL|NULL" ] &&
+    ok "the store keeps the top-up rule: no target, no quantity" || bad "campaign_rules of the top-up"
+# its default quantity (G) is not needed: a top-up counts rows, so any measurement will do
+sed -e 's/^realizations: .*/realizations: {min: 2, max: 3}/' -e 's/^measure: .*//' "$T/a.yaml" >"$T/ar.yaml"
+echo 'measure: [nonaffine]' >>"$T/ar.yaml"
+"$M" validate "$T/ar.yaml" >/dev/null 2>"$T/ar.err" && ok "a top-up rule with measure: [nonaffine] validates" ||
+    { bad "top-up rule with nonaffine"; cat "$T/ar.err"; }
 rse_table "$T/ad.db" 4 1 >"$T/rsed.txt"
 [ -z "$(violations "$T/rsed.txt" 1e308 8 4)" ] && ok "SQL: every batch of the no-target rule was due" ||
     { bad "no-target rule violated"; cat "$T/rsed.txt"; violations "$T/rsed.txt" 1e308 8 4; }

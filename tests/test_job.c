@@ -3,6 +3,7 @@
  * the repository root. */
 #include "testutil.h"
 
+#include <math.h>
 #include <dirent.h>
 #include <string.h>
 
@@ -65,6 +66,16 @@ static void test_adaptive_rule(void **state)
                   "  of: G\n  batch: 1\nmeasure: [linear, ramp]\n");
     assert_int_equal(b->rule.batch, 1);
     assert_int_equal(b->rule.of, JOB_OF_G);
+    /* a top-up rule: no target (INFINITY), batches of 1, and its clause says so */
+    job *t = load("W: 16\nf0: [0, 0.02]\nrealizations: {min: 8, max: 12}\nmeasure: [ramp]\n");
+    assert_int_equal(t->rule.adaptive, 1);
+    assert_int_equal(t->rule.batch, 1);
+    assert_true(isinf(t->rule.target));
+    char until[128];
+    job_rule_until(&t->rule, until, sizeof until);
+    assert_string_equal(until, "8 are done (a failed realization is replaced by the next seed)");
+    job_rule_until(&b->rule, until, sizeof until);
+    assert_string_equal(until, "the relative standard error of the mean of G <= 0.001");
     job *f = load("W: 16\nf0: [0, 0.02]\nrealizations: 8\nmeasure: [linear, ramp]\n");
     assert_int_equal(f->rule.adaptive, 0);
     assert_int_equal(f->rule.min, 8);
@@ -76,6 +87,7 @@ static void test_adaptive_rule(void **state)
     }
     job_free(a);
     job_free(b);
+    job_free(t);
     job_free(f);
 }
 

@@ -22,7 +22,7 @@ typedef struct {
 
 /* A point of an adaptive campaign: n, its relative standard error and state. */
 typedef struct {
-    int n, state;
+    int n, done, state;
     double rse;
     char desc[160];
 } adaptive_point;
@@ -56,13 +56,14 @@ static void print_adaptive(const campaign_sum *cs)
                "failures into results: run --max-attempts N, or --retry-failed for those that "
                "repeat)\n",
                cs->n_state[STORE_FAILING]);
-    printf("  %6s  %-9s  %-11s  %s\n", "n", "rel. s.e.", "state", "point");
+    printf("  %6s  %4s  %-9s  %-11s  %s\n", "n", "done", "rel. s.e.", "state", "point");
     for (int i = 0; i < cs->n_ap; i++) {
         const adaptive_point *a = &cs->ap[i];
         char rse[24] = "-";
         if (isfinite(a->rse))
             snprintf(rse, sizeof rse, "%.3g", a->rse);
-        printf("  %6d  %-9s  %-11s  %s\n", a->n, rse, store_state_name(a->state), a->desc);
+        printf("  %6d  %4d  %-9s  %-11s  %s\n", a->n, a->done, rse, store_state_name(a->state),
+               a->desc);
     }
 }
 
@@ -95,6 +96,7 @@ static int add_adaptive(campaign_sum *cs, const store_status_row *r, const char 
     }
     adaptive_point *a = &cs->ap[cs->n_ap++];
     a->n = r->ad.n;
+    a->done = r->ad.finished - r->ad.failed;
     a->state = r->ad.state;
     a->rse = r->ad.rse;
     snprintf(a->desc, sizeof a->desc, "%s", desc);

@@ -234,7 +234,7 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
                        yc_stext(t));
     if (of && yc_get_choice(c, of, "realizations.of", job_of_names, &r->of))
         return -1;
-    r->batch = r->min;
+    r->batch = t ? r->min : 1; /* a top-up replaces failures one at a time */
     if ((v = yc_lookup(c, n, "batch", NULL)) && rule_count(c, v, "batch", 1, &r->batch))
         return -1;
     return 0;
@@ -283,7 +283,8 @@ static int check_rule_measured(yaml_ctx *c, yaml_node_t *root, const realize_par
                                             MEASURE_LINEAR | MEASURE_RAMP};
     static const char *const what[JOB_N_OF] = {"linear", "linear", "[linear, nonaffine]",
                                                "[linear, ramp]"};
-    if (!j->rule.adaptive || (base->measure & need[j->rule.of]) == need[j->rule.of])
+    if (!j->rule.adaptive || !isfinite(j->rule.target) || /* no target: counts rows only */
+        (base->measure & need[j->rule.of]) == need[j->rule.of])
         return 0;
     yaml_node_t *v = yc_lookup(c, yc_lookup(c, root, "realizations", NULL), "of", NULL);
     return YC_FAIL(c, v,

@@ -111,6 +111,8 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
         ps->state = STORE_FAILING;
     else
         ps->state = STORE_BATCH_DUE;
+    if (!isfinite(r->target))
+        ps->rse = NAN; /* the rule asked for no error: none is shown */
     return SQLITE_OK;
 }
 
