@@ -35,6 +35,12 @@ C_FACTOR = 2.0
 MOTORS = ("dipole", "restlength")
 
 
+def n_range(points):
+    """The realizations per point of a figure: "8", or "1-8"."""
+    ns = sorted({p["n"] for p in points})
+    return "%d" % ns[0] if len(ns) == 1 else "%d-%d" % (ns[0], ns[-1])
+
+
 def affine_curve(Q, gammas):
     """sigma_aff(gamma), K_aff(gamma) of MODEL.md (mu = l0 = 1)."""
     C = 0.5 * (2 / math.sqrt(3)) * (1 - Q)
@@ -217,9 +223,7 @@ class Figures:
         ax.set_yscale("log")
         ax.set_xlabel(r"$\sigma_{\rm ext}$ ($\mu/\ell_0$)")
         ax.set_ylabel(r"$K = d\sigma/d\gamma$ ($\mu/\ell_0$)")
-        ns = sorted({p["n"] for p in pts})
-        n_text = "%d" % ns[0] if len(ns) == 1 else "%d-%d" % (ns[0], ns[-1])
-        ax.set_title("%s: W = %d, %s realizations per point" % (name, pts[0]["W"], n_text),
+        ax.set_title("%s: W = %d, %s realizations per point" % (name, pts[0]["W"], n_range(pts)),
                      fontsize=9)
         ax.legend(fontsize=7, loc="lower right")
         ins = ax.inset_axes([0.1, 0.6, 0.33, 0.33])
@@ -271,7 +275,10 @@ class Figures:
                 ys = [y_of(p)[0] for p in g]
                 es = [y_of(p)[1] for p in g]
                 lab = series_label(g[0]) + ("" if nsub == 2 else ", n_sub = %d" % nsub)
-                self.errorbar(ax, xs, ys, es, fmt="o-", label=lab)
+                line = self.errorbar(ax, xs, ys, es, fmt="o-", label=lab)
+                lone = [(x, y) for x, y, p in zip(xs, ys, g) if p["n"] < 2]
+                if lone:  # one realization: no error bar to read, so no filled marker
+                    ax.plot(*zip(*lone), "o", ms=6, mfc="white", mec=line[0].get_color(), zorder=5)
                 data["series"].append({
                     "label": lab, "motor": model, series_key: sv, "n_sub": nsub,
                     "x": xs, "y": ys, "y_se": es, "point_ids": [p["point_id"] for p in g],
@@ -283,8 +290,9 @@ class Figures:
             if "G_0" in ylabel:
                 ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
                 ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-            ax.set_title("%s, %s motors: W = %d, Q, kappa as in the legend" %
-                         (name, model, mp[0]["W"]), fontsize=9)
+            ax.set_title("%s, %s motors: W = %d, %s realizations per point%s" %
+                         (name, model, mp[0]["W"], n_range(mp),
+                          " (open: 1)" if min(p["n"] for p in mp) < 2 else ""), fontsize=9)
             if inset:
                 self.clear_inset(ax)
                 inset(ax, model, mp, data)
