@@ -156,7 +156,7 @@ enum {
 
 typedef struct {
     int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
-    int rows, finished, failed;
+    int rows, finished, failed, done; /* done = finished - failed */
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
     double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values,
                          NAN under a rule without a target) */

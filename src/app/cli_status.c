@@ -96,7 +96,7 @@ static int add_adaptive(campaign_sum *cs, const store_status_row *r, const char 
     }
     adaptive_point *a = &cs->ap[cs->n_ap++];
     a->n = r->ad.n;
-    a->done = r->ad.finished - r->ad.failed;
+    a->done = r->ad.done;
     a->state = r->ad.state;
     a->rse = r->ad.rse;
     snprintf(a->desc, sizeof a->desc, "%s", desc);

@@ -39,6 +39,7 @@ static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state 
         ps->rows = sqlite3_column_int(st, 1);
         ps->finished = (int)sqlite3_column_int64(st, 2);
         ps->failed = (int)sqlite3_column_int64(st, 3);
+        ps->done = ps->finished - ps->failed;
         rc = SQLITE_OK;
     }
     sqlite3_finalize(st);
@@ -100,10 +101,9 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
         rc = quantity_stats(db, point_id, r->of, r->max, ps);
     if (rc != SQLITE_OK)
         return rc;
-    int done = ps->finished - ps->failed;
     if (ps->finished < ps->rows)
         ps->state = STORE_SAMPLING;
-    else if (done >= r->min && ps->rse <= r->target)
+    else if (ps->done >= r->min && ps->rse <= r->target)
         ps->state = STORE_MET;
     else if (ps->n >= r->max)
         ps->state = STORE_MAX_REACHED;
