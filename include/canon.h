@@ -40,7 +40,21 @@ void canon_hex64(uint64_t h, char out[17]);
 /* The measurement flags as "linear+ramp+nonaffine" (those set, in that order). Returns buf. */
 const char *canon_measure_text(unsigned m, char *buf, size_t len);
 
-/* The measurement and relaxer settings of p as the JSON object stored with a point. */
+/* The settings of p that define its results besides the network (measurements, tolerance,
+ * perturbation) as the JSON object stored with a point. */
 void canon_point_settings(const realize_params *p, char *buf, size_t len);
+
+/* The relaxer's budget: the keys of a canonical text (as stores before it was left out wrote
+ * them) that decide how an equilibrium is reached, not which: "fallback", "max_iter",
+ * "max_seconds", "method", NULL-terminated. */
+extern const char *const canon_budget_keys[];
+
+/* The relaxer settings of p as the JSON object stored with each attempt of a realization:
+ * {"method":"trust","max_iter":0,"max_seconds":0,"fallback":"newton"}. */
+void canon_point_relax(const realize_params *p, char *buf, size_t len);
+
+/* A canonical text without its canon_budget_keys into buf: the identity of a point of an
+ * older store (its migration rehashes the points with it). */
+void canon_identity_text(const char *canonical, char *buf, size_t len);
 
 #endif

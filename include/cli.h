@@ -1,11 +1,16 @@
 /* cli.h - the subcommands of the motornet program. Each takes the arguments after its name
  * (argv[0] is the subcommand) and returns the process exit status: 0 success, 1 run-time
- * failure, 2 bad input (usage, parameters, job file). */
+ * failure, 2 bad input (usage, parameters, job file), CLI_EXIT_FAILED (run: finished, but
+ * realizations stay failed that this run would not try again). */
 #ifndef MOTORNET_CLI_H
 #define MOTORNET_CLI_H
 
 /* The store of run and status when --db is not given. */
 #define CLI_DEFAULT_DB "results.db"
+
+/* run's exit status when it finished with realizations that stay failed (and nothing else
+ * went wrong): told apart from a run-time error (1). */
+#define CLI_EXIT_FAILED 3
 
 int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */

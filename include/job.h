@@ -27,7 +27,8 @@ typedef struct {
     realize_params p;
     char canon[512];       /* sorted "key=value;" text, floats in job_format_double form */
     char hash[17];         /* FNV-1a 64 of canon, 16 lower-case hex digits */
-    char settings[384];    /* measurement and relaxer settings as a JSON object */
+    char settings[384];    /* measurement settings and tolerance as a JSON object */
+    char relax[160];       /* the relaxer's budget as a JSON object (canon_point_relax) */
     int rho_line, rho_col; /* where its rho_M value is in the file (0 when defaulted) */
 } job_point;
 

@@ -16,6 +16,7 @@ typedef struct {
     yaml_node_t **at; /* the node each value came from (a range's node for generated values) */
     yaml_node_t *node, *keynode; /* NULL when the axis is defaulted */
     int group;                   /* zip group, -1 if none */
+    int times;                   /* given in multiples of this axis (AX_*), -1 if not */
 } axis;
 
 /* Reads the N_AX axes of the job mapping root into ax: those given (each value checked),
@@ -27,6 +28,11 @@ int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, ax
  * dim_len, its first axis into dim_first, their number into *nd). Returns the number of
  * points (stops counting past JOB_HARD_MAX_REALIZATIONS). */
 long long job_axes_dims(const axis *ax, int *dim_len, int *dim_first, int *nd);
+
+/* The value of axis a at the point whose value indices are val into *out: the axis's own
+ * value, or for an axis given in multiples of another (times) the multiple times the point's
+ * value of that axis, range-checked there: -1 with the message at the multiple. */
+int job_axes_value(yaml_ctx *c, const axis *ax, int a, const int *val, double *out);
 
 void job_axes_free(axis *ax);
 

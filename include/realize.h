@@ -116,6 +116,15 @@ const char *realize_stop_name(int stop);
  * so realize_run measures nothing on it and a campaign stores it as a failure. */
 int realize_stalled(const realize_params *p, const realize_result *r);
 
+/* What a finished realization_run leaves (realize_outcome): a result (converged, or a saddle
+ * or a stall at the rounding floor, with converged = 0), or no equilibrium at all: a failure
+ * another attempt may pass (relax.max_seconds used up, a broken run: not finite, out of
+ * memory, bad input), or one that repeats at every attempt with the same relaxer settings
+ * (the iteration cap, a stall above the rounding floor: the relaxers give the same bytes each
+ * time), which a larger budget or another method may pass. */
+enum { REALIZE_RESULT = 0, REALIZE_FAILED_RETRY, REALIZE_FAILED_REPEATS };
+int realize_outcome(const realize_params *p, const realize_result *r);
+
 /* Runs the realization. 0 on success (also when a relaxation did not converge: see
  * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation
  * failure. */

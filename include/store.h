@@ -111,33 +111,39 @@ typedef struct {
     uint64_t seed;
 } store_task;
 
-/* The start of the error of a realization that failed on its parameters (the same at every
- * attempt): never claimed again, counted as exhausted. */
-#define STORE_PARAM_ERROR "parameter error (not retried): "
+/* Why a realization failed (realizations.failure and attempts.failure): the outcome
+ * classes of realize.h (realize_outcome) and one of the runner's own. */
+enum {
+    STORE_FAILED_RETRY = REALIZE_FAILED_RETRY,     /* another attempt may pass: 'retry' */
+    STORE_FAILED_REPEATS = REALIZE_FAILED_REPEATS, /* the same at every attempt with the same
+                                                      relaxer settings: 'repeats' */
+    STORE_FAILED_PARAMETER                         /* its parameters: never again, 'parameter' */
+};
 
-/* The end of the error of a realization that failed the way it would at every attempt (an
- * iteration cap, a stall above the rounding floor: the relaxers give the same bytes each
- * time): not claimed again, counted as exhausted, unless the run retries them
- * (store_run_retry_repeats: `run --retry-failed`, after a change of the relaxer). */
-#define STORE_REPEATS_ERROR " (not retried: it fails the same way at every attempt; --retry-failed)"
+/* "retry", "repeats", "parameter" for STORE_FAILED_*. */
+const char *store_failure_name(int kind);
 
-/* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
- * max_attempts attempts (and no STORE_PARAM_ERROR, nor STORE_REPEATS_ERROR unless the run
- * retries those), in order of (idx, point) so that a partial
- * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if
- * none is left. */
+/* Claims one realization of the run: 'pending' ones first, then 'failed' ones that another
+ * attempt may pass: never a 'parameter' failure; any other whose last attempt ran with other
+ * relaxer settings than the run's point (a larger budget, another method: job_point.relax);
+ * else a 'retry' one with fewer than max_attempts attempts, and a 'repeats' one so only when
+ * the run retries those (store_run_retry_repeats). In order of (idx, point) so that a partial
+ * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled,
+ * 0 if none is left. */
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
                 size_t errlen);
 
-/* One transaction: the results row, the curve rows, the realization 'done' and, under an
- * adaptive rule, the point's next batch if this result finished one that calls for it. */
+/* One transaction: the results row, the curve rows, the realization 'done' with the relaxer
+ * settings it ran with, its row in attempts and, under an adaptive rule, the point's next
+ * batch if this result finished one that calls for it. */
 int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
                        size_t errlen);
 
-/* The realization 'failed' with its error message (kept) and wall time (and, as
- * store_write_result, the next batch in the same transaction). */
-int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
-               size_t errlen);
+/* The realization 'failed' (kind STORE_FAILED_*) with its error message (kept), wall time
+ * and relaxer settings, its row in attempts (and, as store_write_result, the next batch), in
+ * one transaction. */
+int store_fail(store *s, const store_task *t, int kind, const char *message, double wall_s,
+               char *err, size_t errlen);
 
 /* Gives an unfinished claim back ('pending', the attempt not counted): a clean interruption. */
 int store_release(store *s, const store_task *t, char *err, size_t errlen);
@@ -155,7 +161,7 @@ enum {
 };
 
 typedef struct {
-    int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
+    int n;                            /* its realizations below the rule's max are idx 0 .. n - 1 */
     int rows, finished, failed, done; /* done = finished - failed */
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
     double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values,
@@ -177,14 +183,15 @@ int store_run_take_grown(store *s);
 
 typedef struct {
     long long total, done, failed, pending, running;
-    long long exhausted; /* failed with no attempt left, or on its parameters */
+    long long exhausted; /* failed and not claimed again by this run (store_claim) */
+    long long exhausted_kind[STORE_FAILED_PARAMETER + 1]; /* of those, by STORE_FAILED_* */
 } store_counts;
 
 /* Counts over the run's realizations (after store_run_begin). */
 int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen);
 
-/* Whether this run's claims and counts take the STORE_REPEATS_ERROR failures too, each once
- * (not those that this runner failed itself); off after store_run_begin. */
+/* Whether this run's claims and counts take the 'repeats' failures of its relaxer settings
+ * too, each once (not those that this runner failed itself); off after store_run_begin. */
 void store_run_retry_repeats(store *s, int on);
 
 /* ---- reading summaries (store_status.c): a query's rows one at a time. */

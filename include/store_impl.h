@@ -15,12 +15,13 @@ struct store {
     int64_t *run_ids;
     int *run_index;
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
-        *set_released;
-    double last_sync;   /* monotonic time of the last commit synced to disk */
-    int retry_repeats;  /* claims and counts take STORE_REPEATS_ERROR failures too */
-    int claim_floor;    /* idx of the last pending claim: no pending row of the run lies below */
-    const job *run_job; /* the run's job (store_run_begin): its rule and seeds */
-    int n_grown;        /* rows added by adaptive growth since store_run_take_grown */
+        *set_released, *ins_attempt;
+    double last_sync;      /* monotonic time of the last commit synced to disk */
+    int retry_repeats;     /* claims and counts take 'repeats' failures too */
+    char claim_runner[96]; /* the runner of the claims (host:pid), '' before the first */
+    int claim_floor;       /* idx of the last pending claim: no pending row of the run lies below */
+    const job *run_job;    /* the run's job (store_run_begin): its rule and seeds */
+    int n_grown;           /* rows added by adaptive growth since store_run_take_grown */
 };
 
 /* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. */

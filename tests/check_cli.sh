@@ -47,9 +47,10 @@ printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0
 "$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >"$T/r.out" 2>"$T/r.err"; rc=$?
 st=$(q "$T/r.db" "SELECT group_concat(p.rho_m || ':' || r.status || ':' || r.attempts, ' ') FROM realizations r
                   JOIN points p ON p.id = r.point_id ORDER BY r.id")
-[ $rc = 1 ] && [ "$st" = "0.2:done:1 0.2:done:1 5.0:failed:1 5.0:failed:1 9.0:failed:1 9.0:failed:1" ] &&
-    [ "$(q "$T/r.db" "SELECT count(*) FROM realizations WHERE error LIKE 'parameter error (not retried): rho_m = % asks for % motors%'")" = 4 ] &&
-    ok "run: the parameter errors are failed after 1 attempt each, with the message, exit 1" ||
+[ $rc = 3 ] && [ "$st" = "0.2:done:1 0.2:done:1 5.0:failed:1 5.0:failed:1 9.0:failed:1 9.0:failed:1" ] &&
+    [ "$(q "$T/r.db" "SELECT count(*) FROM realizations WHERE failure = 'parameter' AND error LIKE 'rho_m = % asks for % motors%'")" = 4 ] &&
+    grep -q "stay failed: 4 on their parameters (never retried)" "$T/r.err" &&
+    ok "run: the parameter errors are failed after 1 attempt each, with the message, exit 3" ||
     { bad "run rho.yaml: exit $rc, $st"; cat "$T/r.err"; }
 grep -q "^this run: 6 realizations (6 attempts)" "$T/r.err" && grep -q "^progress: 2/6 done (33%), 4 failed" "$T/r.err" &&
     ok "run: progress and the closing line count realizations (2 done, 4 failed of 6)" || { bad "run counts:"; cat "$T/r.err"; }

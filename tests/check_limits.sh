@@ -67,7 +67,7 @@ relax: {max_iter: 2}
 YAML
 "$M" run "$T/budget.yaml" --db "$T/b.db" --threads 2 --quiet --max-attempts 1 2>"$T/err"
 rc=$?
-[ $rc -eq 1 ] && ok "a run whose realizations are over budget exits 1" || bad "budget run exit $rc"
+[ $rc -eq 3 ] && ok "a run whose realizations are over budget exits 3 (they stay failed)" || bad "budget run exit $rc"
 [ "$(q "$T/b.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND error LIKE 'over budget: relax.max_iter = 2 reached%'")" = 4 ] &&
     ok "max_iter: all 4 'failed': $(q "$T/b.db" "SELECT error FROM realizations LIMIT 1")" ||
     bad "max_iter: $(q "$T/b.db" "SELECT status, error FROM realizations")"
@@ -77,7 +77,7 @@ printf 'name: slow\nW: 32\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nr
 start=$(date +%s)
 "$M" run "$T/slow.yaml" --db "$T/b.db" --quiet --max-attempts 1 2>"$T/err"
 rc=$?
-[ $rc -eq 1 ] && [ "$(q "$T/b.db" "SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'slow' AND r.status = 'failed' AND r.error LIKE 'over budget: relax.max_seconds = 0.05 s used up%'")" = 1 ] &&
+[ $rc -eq 3 ] && [ "$(q "$T/b.db" "SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'slow' AND r.status = 'failed' AND r.failure = 'retry' AND r.error LIKE 'over budget: relax.max_seconds = 0.05 s used up%'")" = 1 ] &&
     ok "max_seconds: 'failed' after $(( $(date +%s) - start )) s: $(q "$T/b.db" "SELECT error FROM realizations ORDER BY id DESC LIMIT 1")" ||
     bad "max_seconds: exit $rc: $(q "$T/b.db" "SELECT status, error FROM realizations ORDER BY id DESC LIMIT 1")"
 "$M" status --db "$T/b.db" | grep -q "campaign 'slow'.*1 failed" && ok "status counts it failed" || bad "status"
@@ -102,11 +102,11 @@ fb=$(q "$T/f.db" "SELECT group_concat(c.name || ':' || r.status || ':' || r.stop
     ok "gsl-cg's no_progress continued by newton (2 relaxations each, converged); with fallback: none a result within 1e3 ftol 1e-10: $fb" ||
     bad "fallback: $fb"
 none="SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'"
-[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored (not retried: it fails the same way at every attempt; --retry-failed)' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
+[ $rc -eq 3 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.failure = 'repeats' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
     ok "with fallback: none and ftol 1e-12 the stalls are beyond 1e3 ftol: 'failed', nothing stored: $(q "$T/f.db" "SELECT r.error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none' LIMIT 1")" ||
     bad "stall beyond 1e3 ftol: exit $rc, $(q "$T/f.db" "SELECT status, stop_reason, error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")"
-[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || total(settings LIKE '%\"fallback\":\"none\"%') FROM points")" = "3 2.0" ] &&
-    ok "fallback: none is another point, its settings say so" || bad "fallback points: $(q "$T/f.db" "SELECT hash, settings FROM points")"
+[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || (SELECT count(*) FROM attempts WHERE relax LIKE '%\"fallback\":\"none\"}') FROM points")" = "2 4" ] &&
+    ok "fallback: none is the same point (a budget, not physics), its attempts say so" || bad "fallback points: $(q "$T/f.db" "SELECT hash, settings FROM points")"
 printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nrelax: {method: trust, max_iter: 2}\n' >"$T/fbfail.yaml"
 "$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet --max-attempts 1 2>/dev/null
 [ "$(q "$T/f.db" "SELECT count(*) FROM realizations WHERE status = 'failed' AND relax_fallback IS NULL AND error LIKE 'over budget: relax.max_iter = 2 reached (16 iterations in all, 4 relaxations continued by newton,%'")" = 1 ] &&
@@ -117,9 +117,9 @@ printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\
 "$M" run "$T/fbfail.yaml" --db "$T/f.db" 2>"$T/err" >/dev/null
 rc=$?
 fbq="SELECT r.attempts FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fbfail'"
-[ $rc -eq 1 ] && [ "$(q "$T/f.db" "$fbq")" = 1 ] && grep -q "0 to run" "$T/err" &&
-    grep -q "stay failed (after 3 attempts, or at once on a parameter error, an iteration cap or a stall)" "$T/err" &&
-    ok "an iteration-cap failure is not claimed again (attempts 1 of 3, 0 to run)" ||
+[ $rc -eq 3 ] && [ "$(q "$T/f.db" "$fbq")" = 1 ] && grep -q "0 to run" "$T/err" &&
+    grep -q "stay failed: 1 failed the same way at every attempt with these relaxer settings" "$T/err" &&
+    ok "an iteration-cap failure is not claimed again (attempts 1 of 3, 0 to run, exit 3)" ||
     bad "repeat retry: exit $rc, attempts $(q "$T/f.db" "$fbq"): $(cat "$T/err")"
 "$M" run "$T/fb_none.yaml" --db "$T/f.db" --quiet 2>/dev/null
 [ "$(q "$T/f.db" "SELECT group_concat(r.attempts) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")" = "1,1" ] &&
@@ -128,5 +128,14 @@ fbq="SELECT r.attempts FROM realizations r JOIN points p ON p.id = r.point_id JO
 [ "$(q "$T/f.db" "$fbq")" = 2 ] &&
     ok "--retry-failed retries it (attempts 2), and it fails the same way again" ||
     bad "--retry-failed: attempts $(q "$T/f.db" "$fbq")"
+# ---- a larger budget is the same point: the failure is retried with it, and the store
+# records what each attempt ran with
+sed 's/max_iter: 2}/max_iter: 20000}/' "$T/fbfail.yaml" >"$T/fbmore.yaml"
+"$M" run "$T/fbmore.yaml" --db "$T/f.db" >/dev/null 2>"$T/err"
+rc=$?
+[ $rc -eq 0 ] && grep -q "(0 new points, 0 new realizations)" "$T/err" && [ "$(q "$T/f.db" "$fbq")" = 3 ] &&
+    [ "$(q "$T/f.db" "SELECT group_concat(a.status || ':' || (a.relax ->> '$.max_iter'), ' ') FROM attempts a JOIN realizations r ON r.id = a.realization_id JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fbfail' ORDER BY a.attempt")" = "failed:2 failed:2 done:20000" ] &&
+    ok "relax.max_iter 2 -> 20000: no new point, the failed realization retried and done (exit 0)" ||
+    bad "larger budget: exit $rc, attempts $(q "$T/f.db" "$fbq"): $(cat "$T/err")"
 echo "limits: $fails failed"
 [ $fails -eq 0 ]

@@ -54,9 +54,9 @@ PY
     done
 done <"$G/args.txt"
 
-# A campaign over both spans: the segment point keeps the hash such a point had before the
-# span existed (8eecc8f5cae4c9bf, from a store written by 667e59e), the strand point gets its
-# own; the store records the span and the strand results; a rerun adds and runs nothing.
+# A campaign over both spans: the segment point keeps the canonical text such a point had
+# before the span existed (hash b5a4fad91c7308a6, pinned by test_job), the strand point gets
+# its own; the store records the span and the strand results; a rerun adds and runs nothing.
 cat >"$T/span.yaml" <<'EOF2'
 W: 16
 kappa: 1e-3
@@ -67,7 +67,7 @@ EOF2
 if "$M" run "$T/span.yaml" --db "$T/span.db" --quiet >"$T/run.out" 2>&1; then
     got=$(q "$T/span.db" "SELECT group_concat(motor_span || '=' || hash, ' ') FROM (SELECT * FROM points ORDER BY id)")
     case $got in
-    "segment=8eecc8f5cae4c9bf strand="*) ok "point hashes: $got" ;;
+    "segment=b5a4fad91c7308a6 strand="*) ok "point hashes: $got" ;;
     *) bad "point hashes: $got" ;;
     esac
     res=$(q "$T/span.db" "SELECT group_concat(p.motor_span || ':' || (s.motor_length_mean = 1) || ':' || (s.folded_m2 IS NULL), ' ') FROM results s JOIN realizations r ON r.id = s.realization_id JOIN points p ON p.id = r.point_id ORDER BY p.id")

@@ -178,27 +178,68 @@ static void test_settings(void **state)
     job_free(j);
 }
 
-/* relax.fallback: newton (the default) leaves the point's canonical text, hash and settings as
- * they were before the key existed; none sets it off and is another point. */
-static void test_fallback_setting(void **state)
+/* The relaxer's budget (method, max_iter, max_seconds, fallback) is not part of a point: every
+ * budget gives the same canonical text, hash and settings, and only the relax JSON of its
+ * attempts tells them apart; the tolerance is part of it. */
+static void test_budget_not_identity(void **state)
 {
     (void)state;
     job *a = load("W: 16\nrelax: {method: trust}\n");
     job *b = load("W: 16\nrelax: {method: trust, fallback: newton}\n");
-    job *c = load("W: 16\nrelax: {fallback: none, method: trust}\n");
+    job *c = load("W: 16\nrelax: {fallback: none, method: cg, max_iter: 20000, max_seconds: 60}\n");
+    job *d = load("W: 16\nrelax: {method: trust, ftol: 1e-7}\n");
     assert_int_equal(a->points[0].p.fallback, 1);
-    assert_int_equal(b->points[0].p.fallback, 1);
     assert_int_equal(c->points[0].p.fallback, 0);
-    assert_string_equal(a->points[0].hash, b->points[0].hash);
-    assert_string_equal(a->points[0].settings, b->points[0].settings);
-    assert_null(strstr(a->points[0].canon, "fallback"));
-    assert_null(strstr(a->points[0].settings, "fallback"));
-    assert_string_not_equal(a->points[0].hash, c->points[0].hash);
-    assert_non_null(strstr(c->points[0].canon, "fallback=none;"));
-    assert_non_null(strstr(c->points[0].settings, "\"max_seconds\":0,\"fallback\":\"none\"}"));
+    for (int k = 0; k < 2; k++) {
+        const job_point *x = &(k ? c : b)->points[0];
+        assert_string_equal(a->points[0].hash, x->hash);
+        assert_string_equal(a->points[0].canon, x->canon);
+        assert_string_equal(a->points[0].settings, x->settings);
+    }
+    for (int i = 0; canon_budget_keys[i]; i++)
+        assert_null(strstr(c->points[0].canon, canon_budget_keys[i]));
+    assert_string_equal(a->points[0].relax,
+                        "{\"method\":\"trust\",\"max_iter\":0,\"max_seconds\":0,\"fallback\":\"newton\"}");
+    assert_string_equal(a->points[0].relax, b->points[0].relax);
+    assert_string_equal(c->points[0].relax,
+                        "{\"method\":\"cg\",\"max_iter\":20000,\"max_seconds\":6e+01,\"fallback\":\"none\"}");
+    assert_string_not_equal(a->points[0].hash, d->points[0].hash);
+    /* the canonical text of an older store loses exactly its budget keys */
+    char buf[512];
+    canon_identity_text("Q=0.25;W=16;fallback=none;ftol=1e-09;kappa=0.001;max_iter=0;"
+                        "max_seconds=0;measure=linear;method=newton;motor=dipole;",
+                        buf, sizeof buf);
+    assert_string_equal(buf, "Q=0.25;W=16;ftol=1e-09;kappa=0.001;measure=linear;motor=dipole;");
     job_free(a);
     job_free(b);
     job_free(c);
+    job_free(d);
+}
+
+/* f0 in multiples of kappa: each point's f0 is the multiple times its kappa, rounded to the
+ * short decimal a user would write, and the points are those of the same values written out
+ * (same hashes); a zip keeps working on the multiples. */
+static void test_axis_in_units_of_kappa(void **state)
+{
+    (void)state;
+    job *r = load("kappa: [1e-3, 1e-2]\nrho_M: 0.5\nf0: {times: kappa, values: [0.3, 3, 30]}\n");
+    job *l = load("kappa: [1e-3, 1e-2]\nrho_M: 0.5\nf0: {times: kappa, logspace: [0.3, 30, 3]}\n");
+    static const double want[6] = {0.0003, 0.003, 0.03, 0.003, 0.03, 0.3};
+    assert_int_equal(r->n_points, 6);
+    for (int i = 0; i < 6; i++) {
+        assert_true(r->points[i].p.net.f0 == want[i]);
+        assert_string_equal(r->points[i].hash, l->points[i].hash);
+    }
+    job *a = load("kappa: 1e-3\nrho_M: 0.5\nf0: [0.0003, 0.003, 0.03]\n");
+    for (int i = 0; i < 3; i++)
+        assert_string_equal(a->points[i].hash, r->points[i].hash);
+    job *z = load("kappa: [1e-3, 1e-2]\nf0: {times: kappa, values: [2, 5]}\nzip: [[kappa, f0]]\n");
+    assert_int_equal(z->n_points, 2);
+    assert_true(z->points[0].p.net.f0 == 0.002 && z->points[1].p.net.f0 == 0.05);
+    job_free(r);
+    job_free(l);
+    job_free(a);
+    job_free(z);
 }
 
 static void test_canonical_hash_stable(void **state)
@@ -233,8 +274,9 @@ static void test_canonical_hash_stable(void **state)
 }
 
 /* The motor span axis: a list varies it like motor; a point without it (the default segment)
- * keeps the hash it had before the span existed (pinned: written by commit 667e59e into a
- * store), a strand point hashes differently and names its span. */
+ * keeps the canonical text it had before the span existed, a strand point hashes differently
+ * and names its span. Pinned: the hashes of schema version 7 (without the relaxer budget; a
+ * store's older hashes 8eecc8f5cae4c9bf and 7a8fd90c2dc27d0c migrate to these, test_store). */
 static void test_motor_span_axis(void **state)
 {
     (void)state;
@@ -243,8 +285,8 @@ static void test_motor_span_axis(void **state)
                   "motor_span: [segment, strand]\n");
     assert_int_equal(a->n_points, 2);
     assert_int_equal(b->n_points, 4);
-    assert_string_equal(a->points[0].hash, "8eecc8f5cae4c9bf");
-    assert_string_equal(a->points[1].hash, "7a8fd90c2dc27d0c");
+    assert_string_equal(a->points[0].hash, "b5a4fad91c7308a6");
+    assert_string_equal(a->points[1].hash, "90f0bfe5c5b51da5");
     for (int i = 0; i < 4; i++) {
         const job_point *pt = &b->points[i];
         assert_int_equal(pt->p.net.motor, i / 2 ? MOTOR_RESTLENGTH : MOTOR_DIPOLE);
@@ -392,7 +434,8 @@ int main(void)
         cmocka_unit_test(test_zip),
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_canonical_hash_stable),
-        cmocka_unit_test(test_fallback_setting),
+        cmocka_unit_test(test_budget_not_identity),
+        cmocka_unit_test(test_axis_in_units_of_kappa),
         cmocka_unit_test(test_hash_functions_pinned),
         cmocka_unit_test(test_motor_span_axis),
         cmocka_unit_test(test_seeds_common_random_numbers),

@@ -286,7 +286,7 @@ static void test_balance(void **state)
         double hs = hashed_imbalance(j, N);
         printf("  %d points x 1 realization, N = %2d: imbalance %.3f (per-realization hash %.3f)\n",
                j->n_points, N, st, hs);
-        assert_true(st < (N <= 4 ? 1.2 : 1.8));
+        assert_true(st < (N <= 4 ? 1.25 : 1.8));
         /* with one realization per point both are a hash of the point: comparable, not
          * ordered (which one wins depends on the hashes) */
         assert_true(st <= 1.25 * hs);

@@ -204,9 +204,8 @@ static void test_migrate_span(void **state)
     assert_int_equal(store_open(p, STORE_READ_CURRENT, &s, err, sizeof err), 0);
     assert_int_equal(store_version(s), store_n_migrations);
     assert_true(store_n_migrations >= 3);
-    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "
-                           "'8eecc8f5cae4c9bf'"),
-                     1);
+    /* (version 7 rehashes the point: test_store_retry.c) */
+    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment'"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM results WHERE G = 0.5 AND folded_fraction = "
                            "0.125 AND motor_length_mean IS NULL AND folded_m1 IS NULL AND "
                            "folded_m4 IS NULL"),
@@ -399,7 +398,7 @@ static void test_claim_retry_reclaim(void **state)
     for (int i = 0; i < 8; i++)
         assert_int_equal(store_write_result(s, &t[i], &r, err, sizeof err), 0);
     assert_int_equal(store_write_result(s, &t[0], &r, err, sizeof err), STORE_ERROR); /* done */
-    assert_int_equal(store_fail(s, &t[8], "bad luck", 0.1, err, sizeof err), 0);
+    assert_int_equal(store_fail(s, &t[8], STORE_FAILED_RETRY, "bad luck", 0.1, err, sizeof err), 0);
     assert_int_equal(store_release(s, &t[9], err, sizeof err), 0);
     store_counts c;
     assert_int_equal(store_run_counts(s, 2, &c, err, sizeof err), 0);
@@ -423,7 +422,7 @@ static void test_claim_retry_reclaim(void **state)
         if (u.realization_id == t[8].realization_id) {
             retried++; /* the failed one, once more (max 2 attempts), failing again */
             assert_int_equal(u.attempts, 2);
-            assert_int_equal(store_fail(s, &u, "bad luck again", 0.1, err, sizeof err), 0);
+            assert_int_equal(store_fail(s, &u, STORE_FAILED_RETRY, "bad luck again", 0.1, err, sizeof err), 0);
         } else
             assert_int_equal(store_write_result(s, &u, &r, err, sizeof err), 0);
         got++;
@@ -488,7 +487,7 @@ static void test_adaptive(void **state)
         if (t.point_index == 0 && t.idx == 2) /* A's first batch not yet finished: no growth */
             assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 3);
         if (isnan(g)) {
-            assert_int_equal(store_fail(s, &t, "crafted", 0.1, err, sizeof err), 0);
+            assert_int_equal(store_fail(s, &t, STORE_FAILED_RETRY, "crafted", 0.1, err, sizeof err), 0);
             continue;
         }
         r.G = g;
@@ -564,7 +563,7 @@ static void test_adaptive_failing(void **state)
     store_task t;
     while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1)
         assert_int_equal(t.idx == 1 ? store_write_result(s, &t, &r, err, sizeof err)
-                                    : store_fail(s, &t, "crafted", 0.1, err, sizeof err),
+                                    : store_fail(s, &t, STORE_FAILED_RETRY, "crafted", 0.1, err, sizeof err),
                          0);
     store_point_state ps;
     adaptive_states(s, &ps, 1);

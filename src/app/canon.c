@@ -100,15 +100,10 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
         KV_S("motor_span", span_name(p->net.span));
     KV_D("motor_eps", p->net.motor_eps);
     KV_D("perturb", p->perturb);
-    KV_S("method", p->method);
+    /* The tolerance defines the equilibrium; the relaxer's budget (canon_budget_keys) only
+     * how it is reached, so it stays out: a larger budget or another method retries the same
+     * point (canon_point_relax records what each attempt used). */
     KV_D("ftol", p->ftol);
-    KV_I("max_iter", p->max_iter);
-    KV_D("max_seconds", p->max_seconds > 0 ? p->max_seconds : 0);
-    /* The fallback joins the canonical text only when it is off, so the points of stores made
-     * before it existed keep their hashes: it changes only the realizations whose relaxation
-     * stopped on its budget (failures, or results with converged = 0 and no_progress). */
-    if (!p->fallback)
-        KV_S("fallback", "none");
     f[n].key = "measure";
     canon_measure_text(p->measure, f[n].val, sizeof f[n].val);
     n++;
@@ -132,17 +127,42 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
     canon_hex64(job_fnv1a64(buf, strlen(buf)), hash);
 }
 
+const char *const canon_budget_keys[] = {"fallback", "max_iter", "max_seconds", "method", NULL};
+
+void canon_identity_text(const char *canonical, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = 0;
+    for (const char *k = canonical; *k;) {
+        const char *end = strchr(k, ';');
+        size_t kl = strcspn(k, "="), pl = end ? (size_t)(end - k) + 1 : strlen(k);
+        int budget = 0;
+        for (int i = 0; canon_budget_keys[i] && !budget; i++)
+            budget = kl == strlen(canon_budget_keys[i]) && !strncmp(k, canon_budget_keys[i], kl);
+        if (!budget && used + pl < len) {
+            memcpy(buf + used, k, pl);
+            buf[used += pl] = 0;
+        }
+        k += pl;
+    }
+}
+
+void canon_point_relax(const realize_params *p, char *buf, size_t len)
+{
+    char a[32];
+    snprintf(buf, len, "{\"method\":\"%s\",\"max_iter\":%d,\"max_seconds\":%s,\"fallback\":\"%s\"}",
+             p->method, p->max_iter,
+             job_format_double(p->max_seconds > 0 ? p->max_seconds : 0, a, sizeof a),
+             fallback_names[p->fallback != 0]);
+}
+
 void canon_point_settings(const realize_params *p, char *buf, size_t len)
 {
-    char a[32], b[32], c[32], d[32], e[32], m[40];
-    int n = snprintf(buf, len,
-                     "{\"measure\":\"%s\",\"perturb\":%s,\"relax\":{\"method\":\"%s\","
-                     "\"ftol\":%s,\"max_iter\":%d,\"max_seconds\":%s%s}",
+    char a[32], b[32], d[32], e[32], m[40];
+    int n = snprintf(buf, len, "{\"measure\":\"%s\",\"perturb\":%s,\"relax\":{\"ftol\":%s}",
                      canon_measure_text(p->measure, m, sizeof m),
-                     job_format_double(p->perturb, a, sizeof a), p->method,
-                     job_format_double(p->ftol, b, sizeof b), p->max_iter,
-                     job_format_double(p->max_seconds > 0 ? p->max_seconds : 0, c, sizeof c),
-                     p->fallback ? "" : ",\"fallback\":\"none\"");
+                     job_format_double(p->perturb, a, sizeof a),
+                     job_format_double(p->ftol, b, sizeof b));
     if (n < 0 || (size_t)n >= len)
         return;
     if (p->measure & MEASURE_RAMP)

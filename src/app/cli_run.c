@@ -17,7 +17,6 @@
 #include "summary_table.h"
 #include "version.h"
 
-
 #define DEFAULT_MAX_ATTEMPTS 3
 
 static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
@@ -166,7 +165,34 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
     if (o->nshards > 1)
         fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
                 o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
-    fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
+    fprintf(stderr, "%lld done, %lld to run on %d thread%s\n", c->done, to_run, o->threads,
+            o->threads == 1 ? "" : "s");
+}
+
+/* What stays failed after a run, by kind (store.h, STORE_FAILED_*), and what can rescue it. */
+static void print_failed(const run_opts *o, const store_counts *c)
+{
+    fprintf(stderr, "motornet run: %lld realizations stay failed:", c->total - c->done);
+    const long long *k = c->exhausted_kind;
+    if (k[STORE_FAILED_REPEATS])
+        fprintf(stderr,
+                " %lld failed the same way at every attempt with these relaxer settings (an "
+                "iteration cap, a stall): a larger relax.max_iter or another relax.method in "
+                "the job retries them on the same points, as does --retry-failed;",
+                k[STORE_FAILED_REPEATS]);
+    if (k[STORE_FAILED_RETRY])
+        fprintf(stderr,
+                " %lld after %d attempts (a larger relax.max_seconds or --max-attempts "
+                "retries them);",
+                k[STORE_FAILED_RETRY], o->max_attempts);
+    if (k[STORE_FAILED_PARAMETER])
+        fprintf(stderr, " %lld on their parameters (never retried);", k[STORE_FAILED_PARAMETER]);
+    if (c->total - c->done > c->exhausted)
+        fprintf(stderr, " %lld not finished by this run;", c->total - c->done - c->exhausted);
+    fprintf(stderr,
+            " see sqlite3 %s \"SELECT id, seed, failure, error FROM realizations WHERE status "
+            "= 'failed'\"\n",
+            o->db);
 }
 
 /* The outcome after the run and its exit status. */
@@ -187,12 +213,8 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
         return 1;
     }
     if (c->exhausted > 0 || c->done < c->total) {
-        fprintf(stderr,
-                "motornet run: %lld realizations stay failed (after %d attempts, or at once "
-                "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, seed, error FROM "
-                "realizations WHERE status = 'failed'\"\n",
-                c->total - c->done, o->max_attempts, o->db);
-        return 1;
+        print_failed(o, c);
+        return CLI_EXIT_FAILED;
     }
     if (!o->quiet && o->nshards > 1)
         fprintf(stderr,
@@ -243,9 +265,10 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
         char el[32];
         progress_duration(clock_now_s() - st.pg.t0, el, sizeof el);
         fprintf(stderr,
-                "this run: %lld realizations (%lld attempts) in %s on %d threads; the store "
+                "this run: %lld realizations (%lld attempts) in %s on %d thread%s; the store "
                 "took %.2f ms per attempt (%.3f %% of the compute)\n",
-                st.n_real, st.n_ops, el, o->threads, 1e3 * st.store_s / (double)st.n_ops,
+                st.n_real, st.n_ops, el, o->threads, o->threads == 1 ? "" : "s",
+                1e3 * st.store_s / (double)st.n_ops,
                 st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
     }
     return status;

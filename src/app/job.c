@@ -214,7 +214,8 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
                            names[i]);
     yaml_node_t *v, *t = yc_lookup(c, n, "target", NULL), *of = yc_lookup(c, n, "of", NULL);
     if (!t != !of)
-        return YC_FAIL(c, t ? t : of, "realizations: '%s' needs '%s' (the relative standard "
+        return YC_FAIL(c, t ? t : of,
+                       "realizations: '%s' needs '%s' (the relative standard "
                        "error of the mean to reach, and of which quantity)",
                        t ? "target" : "of", t ? "of" : "target");
     r->adaptive = 1;
@@ -243,11 +244,10 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
 void job_rule_until(const job_rule *r, char *buf, size_t n)
 {
     if (isfinite(r->target))
-        snprintf(buf, n, "the relative standard error of the mean of %s <= %g",
-                 job_of_names[r->of], r->target);
+        snprintf(buf, n, "the relative standard error of the mean of %s <= %g", job_of_names[r->of],
+                 r->target);
     else
-        snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)",
-                 r->min);
+        snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)", r->min);
 }
 
 /* realizations: an integer (a fixed count) or a mapping (an adaptive rule). */
@@ -385,10 +385,11 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         job_point *pt = &j->points[pi];
         pt->p = *base;
         pt->p.net.W = (int)ax[AX_W].v[val[AX_W]];
-        pt->p.net.Q = ax[AX_Q].v[val[AX_Q]];
-        pt->p.net.kappa = ax[AX_KAPPA].v[val[AX_KAPPA]];
-        pt->p.net.rho_m = ax[AX_RHO].v[val[AX_RHO]];
-        pt->p.net.f0 = ax[AX_F0].v[val[AX_F0]];
+        if (job_axes_value(c, ax, AX_Q, val, &pt->p.net.Q) ||
+            job_axes_value(c, ax, AX_KAPPA, val, &pt->p.net.kappa) ||
+            job_axes_value(c, ax, AX_RHO, val, &pt->p.net.rho_m) ||
+            job_axes_value(c, ax, AX_F0, val, &pt->p.net.f0))
+            return -1;
         pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
         pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
         const yaml_node_t *rho_at = ax[AX_RHO].at ? ax[AX_RHO].at[val[AX_RHO]] : NULL;
@@ -402,6 +403,7 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
             return YC_FAIL(c, root, "%s", perr);
         job_point_canonical(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
         canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);
+        canon_point_relax(&pt->p, pt->relax, sizeof pt->relax);
         for (int d = nd - 1; d >= 0; d--) {
             if (++idx[d] < dim_len[d])
                 break;

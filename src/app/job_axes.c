@@ -18,13 +18,29 @@ static const struct {
 static const char *const axis_names[] = {"W",     "Q",     "kappa",      "rho_M", "f0",
                                          "motor", "n_sub", "motor_span", NULL};
 
-static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
+/* A value of axis a (or, for rel, a multiplier of a relative axis: >= 0, its product is
+ * checked at the point, job_axes_value), quoted as written at at where it is a scalar. */
+static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t);
+
+static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at, int rel)
 {
     char t[40];
+    if (rel) {
+        if (!(v >= 0))
+            return YC_FAIL(c, at, "%s: the multiple %s is out of range (>= 0)", axis_names[a],
+                           job_format_double(v, t, sizeof t));
+        return 0;
+    }
     if (at->type == YAML_SCALAR_NODE) /* quote the value as written */
         snprintf(t, sizeof t, "%s", yc_stext(at));
     else
         job_format_double(v, t, sizeof t);
+    return check_value_as(c, a, v, at, t);
+}
+
+/* The range check of a value of axis a, written t in the message, reported at at. */
+static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t)
+{
     switch (a) {
     case AX_W:
         if (v < 8 || v > JOB_MAX_W || fmod(v, 2) != 0)
@@ -76,7 +92,7 @@ static int axis_push(axis *ax, double v, yaml_node_t *at)
 }
 
 /* One written value of axis a (a scalar node). */
-static int axis_scalar(yaml_ctx *c, int a, yaml_node_t *n, double *v)
+static int axis_scalar(yaml_ctx *c, int a, yaml_node_t *n, double *v, int rel)
 {
     if (axis_def[a].kind == K_MOTOR || axis_def[a].kind == K_SPAN) {
         int i, motor = axis_def[a].kind == K_MOTOR;
@@ -95,7 +111,7 @@ static int axis_scalar(yaml_ctx *c, int a, yaml_node_t *n, double *v)
         *v = (double)i;
     } else if (yc_get_double(c, n, axis_def[a].key, v))
         return -1;
-    return check_axis_value(c, a, *v, n);
+    return check_axis_value(c, a, *v, n, rel);
 }
 
 /* Rounds a generated value to 15 significant digits, so that computed grid values are the
@@ -108,6 +124,9 @@ static double round15(double x)
 }
 
 #define MAX_RANGE_N 1000000
+
+static int range_values(yaml_ctx *c, int a, axis *ax, yaml_node_t *map, yaml_node_t *k,
+                        yaml_node_t *seq, int rel);
 
 static int axis_range(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
 {
@@ -124,8 +143,15 @@ static int axis_range(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
     int npairs = (int)(map->data.mapping.pairs.top - map->data.mapping.pairs.start);
     if (npairs != 1)
         return YC_FAIL(c, map, "%s: a range takes exactly one of logspace or linspace", key);
-    yaml_node_t *k = yc_node(c, map->data.mapping.pairs.start->key);
-    yaml_node_t *seq = yc_node(c, map->data.mapping.pairs.start->value);
+    return range_values(c, a, ax, map, yc_node(c, map->data.mapping.pairs.start->key),
+                        yc_node(c, map->data.mapping.pairs.start->value), 0);
+}
+
+/* The values of the range k: seq (logspace or linspace [a, b, n]) of the mapping map. */
+static int range_values(yaml_ctx *c, int a, axis *ax, yaml_node_t *map, yaml_node_t *k,
+                        yaml_node_t *seq, int rel)
+{
+    const char *key = axis_def[a].key;
     int logsp = !strcmp(yc_stext(k), "logspace");
     const char *rn = yc_stext(k);
     if (seq->type != YAML_SEQUENCE_NODE ||
@@ -170,7 +196,7 @@ static int axis_range(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
             return YC_FAIL(c, map, "%s: %s gives %s, not an integer", key, rn,
                            job_format_double(v, tv, sizeof tv));
         }
-        if (check_axis_value(c, a, v, map))
+        if (check_axis_value(c, a, v, map, rel))
             return -1;
         if (axis_push(ax, v, map))
             return YC_FAIL(c, map, "out of memory");
@@ -223,14 +249,18 @@ static int first_repeat(const double *rows, int n, int w, int *first, int *secon
     return found;
 }
 
-static int axis_parse(yaml_ctx *c, int a, axis *ax, yaml_node_t *n)
+static int axis_relative(yaml_ctx *c, int a, axis *ax, yaml_node_t *map);
+
+static int axis_parse(yaml_ctx *c, int a, axis *ax, yaml_node_t *n, int rel)
 {
     const char *key = axis_def[a].key;
     double v;
+    if (n->type == YAML_MAPPING_NODE && !rel && yc_lookup(c, n, "times", NULL))
+        return axis_relative(c, a, ax, n);
     if (n->type == YAML_MAPPING_NODE)
         return axis_range(c, a, ax, n);
     if (n->type == YAML_SCALAR_NODE) {
-        if (axis_scalar(c, a, n, &v))
+        if (axis_scalar(c, a, n, &v, rel))
             return -1;
         return axis_push(ax, v, n) ? YC_FAIL(c, n, "out of memory") : 0;
     }
@@ -244,7 +274,7 @@ static int axis_parse(yaml_ctx *c, int a, axis *ax, yaml_node_t *n)
         yaml_node_t *e = yc_node(c, *it);
         if (e->type != YAML_SCALAR_NODE)
             bad = YC_FAIL(c, e, "%s: a list of values cannot contain %s", key, yc_kind_name(e));
-        else if (axis_scalar(c, a, e, &v))
+        else if (axis_scalar(c, a, e, &v, rel))
             bad = -1;
         else if (axis_push(ax, v, e))
             return YC_FAIL(c, e, "out of memory");
@@ -256,6 +286,42 @@ static int axis_parse(yaml_ctx *c, int a, axis *ax, yaml_node_t *n)
         return YC_FAIL(c, ax->at[i], "%s: the value %s appears twice (first at line %d)", key,
                        yc_stext(ax->at[i]), (int)ax->at[j]->start_mark.line + 1);
     return bad;
+}
+
+/* An axis in multiples of another, {times: AXIS, values: [...]} or {times: AXIS, logspace:
+ * [...]} (or linspace): its value at a point is the multiple times the point's value of AXIS
+ * (job_axes_value), e.g. f0 in units of kappa. */
+static int axis_relative(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
+{
+    static const char *const rel_keys[] = {"times", "values", "logspace", "linspace", NULL};
+    const char *key = axis_def[a].key;
+    if (axis_def[a].kind != K_REAL)
+        return YC_FAIL(c, map,
+                       "%s: only Q, kappa, rho_M and f0 can be given in multiples of "
+                       "another axis",
+                       key);
+    if (yc_check_keys(c, map, "key of a relative axis", rel_keys))
+        return -1;
+    if (map->data.mapping.pairs.top - map->data.mapping.pairs.start != 2)
+        return YC_FAIL(
+            c, map, "%s: a relative axis takes times and one of values, logspace, linspace", key);
+    yaml_node_t *t = yc_lookup(c, map, "times", NULL);
+    if (yc_get_choice(c, t, "times", axis_names, &ax->times))
+        return -1;
+    if (axis_def[ax->times].kind != K_REAL || ax->times == a)
+        return YC_FAIL(c, t, "%s: times %s: the axis must be another of Q, kappa, rho_M, f0", key,
+                       yc_stext(t));
+    for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top;
+         pr++) {
+        yaml_node_t *k = yc_node(c, pr->key), *v = yc_node(c, pr->value);
+        if (!strcmp(yc_stext(k), "values"))
+            return v->type == YAML_MAPPING_NODE
+                       ? YC_FAIL(c, v, "%s: values: expected a value or a list", key)
+                       : axis_parse(c, a, ax, v, 1);
+        if (strcmp(yc_stext(k), "times"))
+            return range_values(c, a, ax, map, k, v, 1);
+    }
+    return 0;
 }
 
 static int parse_zip(yaml_ctx *c, yaml_node_t *n, axis *ax, int *n_groups)
@@ -313,18 +379,20 @@ static int parse_zip(yaml_ctx *c, yaml_node_t *n, axis *ax, int *n_groups)
     return 0;
 }
 
+static int check_relative(yaml_ctx *c, const axis *ax);
+
 int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, axis *ax)
 {
     memset(ax, 0, N_AX * sizeof *ax);
     for (int a = 0; a < N_AX; a++)
-        ax[a].group = -1;
+        ax[a].group = ax[a].times = -1;
     yaml_node_t *v, *k;
     int n_groups = 0, bad = 0;
     for (int a = 0; a < N_AX; a++) /* every axis checked, each error reported */
         if ((v = yc_lookup(c, root, axis_def[a].key, &k))) {
             ax[a].node = v;
             ax[a].keynode = k;
-            if (axis_parse(c, a, &ax[a], v))
+            if (axis_parse(c, a, &ax[a], v, 0))
                 bad = -1;
         }
     if (bad)
@@ -336,7 +404,47 @@ int job_axes_read(yaml_ctx *c, yaml_node_t *root, const realize_params *base, ax
             return yc_fail_at(c, 1, 1, "out of memory");
     if ((v = yc_lookup(c, root, "zip", NULL)) && parse_zip(c, v, ax, &n_groups))
         return -1;
+    return check_relative(c, ax);
+}
+
+/* A relative axis scales an axis that is not relative itself, and whose values are > 0 (a
+ * 0 would give every multiple the same value: one point many times). */
+static int check_relative(yaml_ctx *c, const axis *ax)
+{
+    for (int a = 0; a < N_AX; a++) {
+        int b = ax[a].times;
+        if (b < 0)
+            continue;
+        if (ax[b].times >= 0)
+            return YC_FAIL(c, ax[a].node, "%s: times %s, but %s is itself given in multiples",
+                           axis_def[a].key, axis_def[b].key, axis_def[b].key);
+        for (int i = 0; i < ax[b].n; i++)
+            if (!(ax[b].v[i] > 0)) {
+                char t[32];
+                job_format_double(ax[b].v[i], t, sizeof t);
+                return ax[b].at[i]
+                           ? YC_FAIL(c, ax[b].at[i],
+                                     "%s: %s cannot scale %s (given in multiples of %s): "
+                                     "every value must be > 0",
+                                     axis_def[b].key, t, axis_def[a].key, axis_def[b].key)
+                           : YC_FAIL(c, ax[a].node,
+                                     "%s: in multiples of %s, whose value is %s: give %s > 0",
+                                     axis_def[a].key, axis_def[b].key, t, axis_def[b].key);
+            }
+    }
     return 0;
+}
+
+int job_axes_value(yaml_ctx *c, const axis *ax, int a, const int *val, double *out)
+{
+    double m = ax[a].v[val[a]];
+    int b = ax[a].times;
+    if (b < 0)
+        return *out = m, 0;
+    *out = round15(m * ax[b].v[val[b]]);
+    char w[120];
+    snprintf(w, sizeof w, "%.6g x %s %.6g = %.6g", m, axis_def[b].key, ax[b].v[val[b]], *out);
+    return check_value_as(c, a, *out, ax[a].at[val[a]], w);
 }
 
 long long job_axes_dims(const axis *ax, int *dim_len, int *dim_first, int *nd)

@@ -46,16 +46,17 @@ static void count_realization(run_state *st, const store_task *t, int ok)
 }
 
 /* Under the critical section: records the outcome of one realization. */
-static void record(run_state *st, const store_task *t, int ok, const realize_result *r,
+static void record(run_state *st, const store_task *t, int kind, const realize_result *r,
                    const char *rerr, double wall)
 {
     char err[1024];
     int rc;
     double t0 = clock_now_s();
+    int ok = kind == REALIZE_RESULT;
     if (ok)
         rc = store_write_result(st->s, t, r, err, sizeof err);
     else
-        rc = store_fail(st->s, t, rerr, wall, err, sizeof err);
+        rc = store_fail(st->s, t, kind, rerr, wall, err, sizeof err);
     st->store_s += clock_now_s() - t0;
     st->compute_s += wall;
     st->n_ops++;
@@ -80,27 +81,24 @@ static void record(run_state *st, const store_task *t, int ok, const realize_res
     } else {
         if (!t->was_failed)
             st->pg.failed++;
-        size_t len = strlen(rerr), rep = sizeof STORE_REPEATS_ERROR - 1;
-        if (t->attempts >= st->max_attempts ||
-            !strncmp(rerr, STORE_PARAM_ERROR, sizeof STORE_PARAM_ERROR - 1) ||
-            (len >= rep && !strcmp(rerr + len - rep, STORE_REPEATS_ERROR)))
+        if (t->attempts >= st->max_attempts || kind != STORE_FAILED_RETRY)
             st->pg.exhausted++;
     }
     progress_show(&st->pg, 0);
 }
 
 /* Whether a realization that did not converge is a failure rather than a result (docs/
- * RELIABILITY.md): a relaxation stopped by the budget (relax.max_iter, or the method's own
- * cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input) leaves a state that
- * is no equilibrium, so nothing of it is stored as 'done'; the message says why. So is a
- * state that stalled (no_progress) above REALIZE_STALL_FACTOR ftol. A state that stalled at
- * the rounding floor (no_progress within that factor) or is a saddle stays a result with
- * converged = 0 and its stop_reason. Decided on the relax_status, not on its name. Returns 0
- * (a result), 1 (a failure another attempt may pass: a timeout, a broken run) or 2 (one that
- * repeats at every attempt: the iteration cap, a stall). */
+ * RELIABILITY.md; realize_outcome decides): a relaxation stopped by the budget (relax.max_iter,
+ * or the method's own cap, or relax.max_seconds) or broken (not_finite, no_memory, bad_input)
+ * leaves a state that is no equilibrium, so nothing of it is stored as 'done'; the message
+ * says why. So is a state that stalled (no_progress) above REALIZE_STALL_FACTOR ftol. Returns
+ * the outcome: REALIZE_RESULT, or REALIZE_FAILED_* with the message in msg. */
 static int budget_failure(const realize_params *p, const realize_result *r, double wall, char *msg,
                           size_t len)
 {
+    int kind = realize_outcome(p, r);
+    if (kind == REALIZE_RESULT)
+        return kind;
     char fb[64] = "";
     if (r->relax_fallback > 0)
         snprintf(fb, sizeof fb, ", %d relaxation%s continued by newton", r->relax_fallback,
@@ -121,15 +119,36 @@ static int budget_failure(const realize_params *p, const realize_result *r, doub
                  "stalled above the rounding floor: no step lowers the energy (no_progress) at "
                  "max force %.3g > %g ftol = %.3g (%d iterations%s, %.3g s): not the "
                  "equilibrium asked for, nothing stored",
-                 r->max_force, REALIZE_STALL_FACTOR, REALIZE_STALL_FACTOR * p->ftol,
-                 r->iterations, fb, wall);
-    else if (r->stop == RELAX_NOT_FINITE || r->stop == RELAX_NO_MEMORY ||
-             r->stop == RELAX_BAD_INPUT)
+                 r->max_force, REALIZE_STALL_FACTOR, REALIZE_STALL_FACTOR * p->ftol, r->iterations,
+                 fb, wall);
+    else
         snprintf(msg, len, "relaxation failed: %s (%d iterations%s, %.3g s): nothing stored",
                  realize_stop_name(r->stop), r->iterations, fb, wall);
-    else
-        return 0;
-    return r->stop == RELAX_MAX_ITER || r->stop == RELAX_NO_PROGRESS ? 2 : 1;
+    return kind;
+}
+
+/* The outcome of a realization: REALIZE_RESULT or a STORE_FAILED_* kind, its message in
+ * rerr. A run that fails (realize_run's -1) on parameters that fail the same way every time
+ * (the motors do not fit these networks: motor_check_deterministic) is a parameter error;
+ * any other failure may pass another time. */
+static int outcome(const realize_params *p, uint64_t seed, int run_rc, realize_result *r,
+                   double wall, char *rerr, size_t len)
+{
+    if (run_rc == 0 && !r->converged) {
+        int kind = budget_failure(p, r, wall, rerr, len);
+        if (kind != REALIZE_RESULT)
+            return kind;
+    }
+    if (run_rc == 0) {
+        r->wall_s = wall;
+        return REALIZE_RESULT;
+    }
+    if (!rerr[0]) {
+        snprintf(rerr, len, "realize_run failed");
+        return STORE_FAILED_RETRY;
+    }
+    return !r->converged || !motor_check_deterministic(p, seed) ? STORE_FAILED_RETRY
+                                                                : STORE_FAILED_PARAMETER;
 }
 
 /* How long an idle worker of an adaptive run waits before it looks for new rows again. */
@@ -174,27 +193,11 @@ static void run_loop(run_state *st, int threads)
             char rerr[512] = "";
             memset(&r, 0, sizeof r);
             double t0 = clock_now_s();
-            int ok = realize_run(&p, &r, rerr, sizeof rerr) == 0;
+            int run_rc = realize_run(&p, &r, rerr, sizeof rerr);
             double wall = clock_now_s() - t0;
-            int budget = ok && !r.converged ? budget_failure(&p, &r, wall, rerr, sizeof rerr) : 0;
-            ok = ok && !budget;
-            if (budget == 2) /* the same bytes at every attempt */
-                strncat(rerr, STORE_REPEATS_ERROR, sizeof rerr - strlen(rerr) - 1);
-            if (ok)
-                r.wall_s = wall;
-            else if (!rerr[0])
-                snprintf(rerr, sizeof rerr, "realize_run failed");
-            else if (!r.converged || !motor_check_deterministic(&p, t.seed))
-                ; /* a budget or a transient failure: retried (STORE_REPEATS_ERROR: only
-                   * under --retry-failed) */
-            else {
-                char m[sizeof rerr];
-                snprintf(m, sizeof m, STORE_PARAM_ERROR "%.*s",
-                         (int)(sizeof m - sizeof STORE_PARAM_ERROR), rerr);
-                snprintf(rerr, sizeof rerr, "%s", m);
-            }
+            int kind = outcome(&p, t.seed, run_rc, &r, wall, rerr, sizeof rerr);
 #pragma omp critical(motornet_store)
-            record(st, &t, ok, &r, rerr, wall);
+            record(st, &t, kind, &r, rerr, wall);
             realize_result_free(&r);
         }
     }

@@ -19,8 +19,8 @@
 int store_sql_fail(store *s, int rc, const char *what, char *err, size_t errlen)
 {
     int full = rc == SQLITE_FULL || sqlite3_extended_errcode(s->db) == SQLITE_FULL;
-    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,  s->ins_curve,
-                           s->set_done,      s->set_failed,   s->set_released};
+    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,   s->ins_curve,
+                           s->set_done,      s->set_failed,   s->set_released, s->ins_attempt};
     for (size_t i = 0; i < sizeof sts / sizeof sts[0]; i++)
         if (sts[i])
             sqlite3_reset(sts[i]);
@@ -111,8 +111,40 @@ static const char *os_reason_text(sqlite3 *db, const char *path, int part)
     return part == 0 ? " (" : part == 1 ? strerror(e) : ")";
 }
 
+/* motornet_point_identity(canonical) and motornet_hash(text) for the migrations (schema/
+ * 007_attempts.sql rehashes the points of older stores with canon.h's functions). */
+static void sql_point_identity(sqlite3_context *cx, int argc, sqlite3_value **argv)
+{
+    (void)argc;
+    const char *c = (const char *)sqlite3_value_text(argv[0]);
+    char buf[1024];
+    canon_identity_text(c ? c : "", buf, sizeof buf);
+    sqlite3_result_text(cx, buf, -1, SQLITE_TRANSIENT);
+}
+
+static void sql_hash(sqlite3_context *cx, int argc, sqlite3_value **argv)
+{
+    (void)argc;
+    const char *c = (const char *)sqlite3_value_text(argv[0]);
+    char h[17];
+    canon_hex64(job_fnv1a64(c ? c : "", c ? strlen(c) : 0), h);
+    sqlite3_result_text(cx, h, -1, SQLITE_TRANSIENT);
+}
+
+static int register_functions(sqlite3 *db)
+{
+    int flags = SQLITE_UTF8 | SQLITE_DETERMINISTIC;
+    int rc = sqlite3_create_function(db, "motornet_point_identity", 1, flags, NULL,
+                                     sql_point_identity, NULL, NULL);
+    return rc == SQLITE_OK
+               ? sqlite3_create_function(db, "motornet_hash", 1, flags, NULL, sql_hash, NULL, NULL)
+               : rc;
+}
+
 static int migrate(store *s, char *err, size_t errlen)
 {
+    if (s->version < store_n_migrations && register_functions(s->db) != SQLITE_OK)
+        return store_sql_fail(s, SQLITE_ERROR, "migrate", err, errlen);
     for (int v = s->version; v < store_n_migrations; v++) {
         if (store_exec(s, "BEGIN IMMEDIATE", "migrate", err, errlen))
             return STORE_ERROR;
@@ -241,8 +273,8 @@ void store_close(store *s)
 {
     if (!s)
         return;
-    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,  s->ins_curve,
-                           s->set_done,      s->set_failed,   s->set_released};
+    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,   s->ins_curve,
+                           s->set_done,      s->set_failed,   s->set_released, s->ins_attempt};
     for (size_t i = 0; i < sizeof sts / sizeof sts[0]; i++)
         sqlite3_finalize(sts[i]);
     if (s->db)

@@ -121,13 +121,13 @@ static const struct {
                    "m.mid JOIN shard.realizations sr ON sr.id = m.sid WHERE r.seed != sr.seed"},
     {"new realizations",
      "INSERT INTO main.realizations (point_id, idx, seed, status, attempts, error, runner, "
-     "started, finished, wall_s, iterations, n_nodes, n_bonds, stop_reason, relax_fallback) "
-     "SELECT m.mpoint, "
+     "started, finished, wall_s, iterations, n_nodes, n_bonds, stop_reason, relax_fallback, "
+     "failure, relax) SELECT m.mpoint, "
      "m.idx, sr.seed, CASE WHEN sr.status = 'running' THEN 'pending' ELSE sr.status END, "
      "sr.attempts, sr.error, CASE WHEN sr.status = 'running' THEN NULL ELSE sr.runner END, CASE "
      "WHEN sr.status = 'running' THEN NULL ELSE sr.started END, sr.finished, sr.wall_s, "
-     "sr.iterations, sr.n_nodes, sr.n_bonds, sr.stop_reason, sr.relax_fallback FROM "
-     "temp.merge_map m JOIN "
+     "sr.iterations, sr.n_nodes, sr.n_bonds, sr.stop_reason, sr.relax_fallback, sr.failure, "
+     "sr.relax FROM temp.merge_map m JOIN "
      "shard.realizations sr ON sr.id = m.sid WHERE m.mid IS NULL ORDER BY m.mpoint, m.idx"},
     {NULL, "UPDATE temp.merge_map SET mid = (SELECT r.id FROM main.realizations r WHERE "
            "r.point_id = merge_map.mpoint AND r.idx = merge_map.idx), mrank = 0 WHERE mid IS "
@@ -136,7 +136,8 @@ static const struct {
      "UPDATE main.realizations AS r SET status = sr.status, attempts = sr.attempts, error = "
      "sr.error, runner = sr.runner, started = sr.started, finished = sr.finished, wall_s = "
      "sr.wall_s, iterations = sr.iterations, n_nodes = sr.n_nodes, n_bonds = sr.n_bonds, "
-     "stop_reason = sr.stop_reason, relax_fallback = sr.relax_fallback FROM temp.merge_map m "
+     "stop_reason = sr.stop_reason, relax_fallback = sr.relax_fallback, failure = sr.failure, "
+     "relax = sr.relax FROM temp.merge_map m "
      "JOIN shard.realizations sr ON sr.id = "
      "m.sid WHERE r.id = m.mid AND m.mrank > 0 AND m.srank > m.mrank"},
     {"results",
@@ -156,6 +157,12 @@ static const struct {
                "c.bend_fraction FROM temp.merge_map m JOIN shard.curves c ON c.realization_id = "
                "m.sid WHERE m.srank = 3 AND m.mrank < 3 ORDER BY m.mid, c.step ON CONFLICT "
                "(realization_id, step) DO NOTHING"},
+    /* the attempts made in the shard (those the target has already stay) */
+    {NULL, "INSERT INTO main.attempts (realization_id, attempt, relax, status, failure, error, "
+           "wall_s, finished) SELECT m.mid, a.attempt, a.relax, a.status, a.failure, a.error, "
+           "a.wall_s, a.finished FROM temp.merge_map m JOIN shard.attempts a ON "
+           "a.realization_id = m.sid WHERE true ON CONFLICT (realization_id, attempt) DO "
+           "NOTHING"},
     {"missing", "SELECT count(*) FROM main.realizations r JOIN main.points p ON p.id = "
                 "r.point_id JOIN main.campaigns c ON c.id = p.campaign_id WHERE r.status != "
                 "'done' AND c.name IN (SELECT name FROM shard.campaigns)"},

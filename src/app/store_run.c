@@ -40,17 +40,20 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     s->n_grown = 0;
     free(pairs);
 
-    /* smod, srem: the run's realizations of a point are those with idx % smod = srem (one
+    /* relax: the relaxer settings the run gives the point's realizations (job_point.relax);
+     * smod, srem: the run's realizations of a point are those with idx % smod = srem (one
      * shard of a partitioned campaign; 1, 0 for all of them) */
     if ((rc = store_exec(s,
                          "CREATE TEMP TABLE IF NOT EXISTS run_points (point_id INTEGER PRIMARY "
-                         "KEY, nreal INTEGER NOT NULL, smod INTEGER NOT NULL DEFAULT 1, srem "
-                         "INTEGER NOT NULL DEFAULT 0); DELETE FROM temp.run_points;",
+                         "KEY, nreal INTEGER NOT NULL, relax TEXT NOT NULL, smod INTEGER NOT "
+                         "NULL DEFAULT 1, srem INTEGER NOT NULL DEFAULT 0); DELETE FROM "
+                         "temp.run_points;",
                          "run", err, errlen)))
         return rc;
     sqlite3_stmt *st;
-    if (sqlite3_prepare_v2(s->db, "INSERT INTO temp.run_points (point_id, nreal) VALUES (?1, ?2)",
-                           -1, &st, NULL) != SQLITE_OK)
+    if (sqlite3_prepare_v2(
+            s->db, "INSERT INTO temp.run_points (point_id, nreal, relax) VALUES (?1, ?2, ?3)", -1,
+            &st, NULL) != SQLITE_OK)
         return store_sql_fail(s, SQLITE_ERROR, "run", err, errlen);
     if ((rc = store_exec(s, "BEGIN", "run", err, errlen))) {
         sqlite3_finalize(st);
@@ -60,6 +63,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
         sqlite3_reset(st);
         sqlite3_bind_int64(st, 1, s->run_ids[i]);
         sqlite3_bind_int(st, 2, j->realizations);
+        store_bind_text(st, 3, j->points[s->run_index[i]].relax);
         if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
             sqlite3_finalize(st);
             return store_sql_fail(s, rc, "run", err, errlen);
@@ -121,6 +125,13 @@ static int run_index_of(const store *s, int64_t point_id)
     "t.srem ORDER BY r.idx, "                                                                      \
     "r.point_id LIMIT 1) RETURNING id, point_id, idx, seed, attempts"
 
+/* Whether the failed row r of the run's point t is tried again (store.h, store_claim): max
+ * the attempts, retry whether 'repeats' failures are too, runner this runner's name. */
+#define RETRIED_SQL(max, retry, runner)                                                            \
+    "(coalesce(r.failure, 'retry') <> 'parameter' AND (coalesce(r.relax, '') <> t.relax OR "       \
+    "(r.attempts < " max " AND (coalesce(r.failure, 'retry') = 'retry' OR (" retry " AND "         \
+    "coalesce(r.runner, '') <> " runner ")))))"
+
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
                 size_t errlen)
 {
@@ -128,18 +139,15 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
         sqlite3_stmt **st = pass ? &s->claim_failed : &s->claim_pending;
         int rc =
             store_prep(s, st,
-                       pass ? CLAIM_SQL("r.status = 'failed' AND r.attempts < ?2 AND "
-                                        "coalesce(r.error, '') NOT LIKE '" STORE_PARAM_ERROR "%' "
-                                        "AND (substr(coalesce(r.error, ''), -length(?3)) <> ?3 "
-                                        "OR (?4 AND coalesce(r.runner, '') <> ?1))")
+                       pass ? CLAIM_SQL("r.status = 'failed' AND " RETRIED_SQL("?2", "?4", "?1"))
                             : CLAIM_SQL("r.status = 'pending' AND r.idx >= ?3"),
                        err, errlen);
         if (rc)
             return rc;
         store_bind_text(*st, 1, runner);
+        snprintf(s->claim_runner, sizeof s->claim_runner, "%s", runner);
         if (pass) {
             sqlite3_bind_int(*st, 2, max_attempts);
-            store_bind_text(*st, 3, STORE_REPEATS_ERROR);
             sqlite3_bind_int(*st, 4, s->retry_repeats);
         } else
             sqlite3_bind_int(*st, 3, s->claim_floor);
@@ -176,6 +184,30 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
     return 0;
 }
 
+/* The relaxer settings the run gives t's point (job_point.relax). */
+static const char *task_relax(const store *s, const store_task *t)
+{
+    return s->run_job->points[t->point_index].relax;
+}
+
+/* The realization's row in attempts: what it just finished, as its row says, inside the
+ * caller's transaction. */
+static int record_attempt(store *s, const store_task *t, const char *what, char *err, size_t errlen)
+{
+    int rc = store_prep(s, &s->ins_attempt,
+                        "INSERT INTO attempts (realization_id, attempt, relax, status, failure, "
+                        "error, wall_s, finished) SELECT id, attempts, relax, status, failure, "
+                        "error, wall_s, finished FROM realizations WHERE id = ?1 ON CONFLICT "
+                        "(realization_id, attempt) DO NOTHING",
+                        err, errlen);
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(s->ins_attempt, 1, t->realization_id);
+    rc = sqlite3_step(s->ins_attempt);
+    sqlite3_reset(s->ins_attempt);
+    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, what, err, errlen);
+}
+
 /* The three statements of a result, prepared once per store. */
 static int prep_result(store *s, char *err, size_t errlen)
 {
@@ -196,9 +228,10 @@ static int prep_result(store *s, char *err, size_t errlen)
                          err, errlen)) ||
         (rc = store_prep(
              s, &s->set_done,
-             "UPDATE realizations SET status = 'done', error = NULL, finished = " NOW
-             ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, stop_reason = ?6, "
-             "relax_fallback = ?7 WHERE id = ?1 AND status = 'running'",
+             "UPDATE realizations SET status = 'done', error = NULL, failure = NULL, finished "
+             "= " NOW ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, "
+             "stop_reason = ?6, relax_fallback = ?7, relax = ?8 WHERE id = ?1 AND status = "
+             "'running'",
              err, errlen)))
         return rc;
     return 0;
@@ -276,6 +309,7 @@ static int mark_done(store *s, const store_task *t, const realize_result *r, cha
     sqlite3_bind_int(st, 5, r->n_bonds);
     store_bind_text(st, 6, r->stop_reason);
     sqlite3_bind_int(st, 7, r->relax_fallback);
+    store_bind_text(st, 8, task_relax(s, t));
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     if (sqlite3_changes(s->db) != 1) {
@@ -301,7 +335,8 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     bind_result(s, t, r);
     if ((rc = sqlite3_step(s->ins_result)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
-    if ((rc = insert_curves(s, t, r, err, errlen)) || (rc = mark_done(s, t, r, err, errlen)))
+    if ((rc = insert_curves(s, t, r, err, errlen)) || (rc = mark_done(s, t, r, err, errlen)) ||
+        (rc = record_attempt(s, t, "attempt", err, errlen)))
         return rc;
     if ((rc = store_grow_after(s, t->point_id)) < 0)
         return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
@@ -314,28 +349,28 @@ int store_write_result(store *s, const store_task *t, const realize_result *r, c
     return 0;
 }
 
-int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
-               size_t errlen)
+int store_fail(store *s, const store_task *t, int kind, const char *message, double wall_s,
+               char *err, size_t errlen)
 {
     int rc = store_prep(s, &s->set_failed,
-                        "UPDATE realizations SET status = 'failed', error = ?2, finished = " NOW
+                        "UPDATE realizations SET status = 'failed', failure = ?4, error = ?2, "
+                        "relax = ?5, finished = " NOW
                         ", wall_s = ?3 WHERE id = ?1 AND status = 'running'",
                         err, errlen);
-    if (rc)
-        return rc;
-    /* a failure may finish a batch: the decision commits with it */
-    int adaptive = s->run_job && s->run_job->rule.adaptive;
-    if (adaptive && (rc = store_exec(s, "BEGIN IMMEDIATE", "record failure", err, errlen)))
+    if (rc || (rc = store_exec(s, "BEGIN IMMEDIATE", "record failure", err, errlen)))
         return rc;
     sqlite3_bind_int64(s->set_failed, 1, t->realization_id);
     store_bind_text(s->set_failed, 2, message);
     store_bind_real(s->set_failed, 3, wall_s);
+    store_bind_text(s->set_failed, 4, store_failure_name(kind));
+    store_bind_text(s->set_failed, 5, task_relax(s, t));
     rc = sqlite3_step(s->set_failed);
     sqlite3_reset(s->set_failed);
     if (rc != SQLITE_DONE)
         return store_sql_fail(s, rc, "record failure", err, errlen);
-    if (!adaptive)
-        return 0;
+    if ((rc = record_attempt(s, t, "record failure", err, errlen)))
+        return rc;
+    /* a failure may finish a batch: the decision commits with it */
     if ((rc = store_grow_after(s, t->point_id)) < 0)
         return store_sql_fail(s, -rc, "adaptive growth", err, errlen);
     return store_exec(s, "COMMIT", "record failure", err, errlen);
@@ -365,19 +400,21 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
 {
     sqlite3_stmt *st;
     memset(c, 0, sizeof *c);
+#define STAYS "r.status = 'failed' AND NOT " RETRIED_SQL("?1", "?2", "?3")
     if (sqlite3_prepare_v2(
             s->db,
             "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
-            "total(r.status = 'pending'), total(r.status = 'running'), "
-            "total(r.status = 'failed' AND (r.attempts >= ?1 OR r.error LIKE '" STORE_PARAM_ERROR
-            "%' OR (NOT ?3 AND substr(r.error, -length(?2)) = ?2))) FROM temp.run_points "
-            "t JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal "
-            "AND r.idx % t.smod = t.srem",
+            "total(r.status = 'pending'), total(r.status = 'running'), total(" STAYS " AND "
+            "coalesce(r.failure, 'retry') = 'retry'), total(" STAYS " AND r.failure = "
+            "'repeats'), total(" STAYS " AND r.failure = 'parameter') FROM temp.run_points t "
+            "JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal AND r.idx % "
+            "t.smod = t.srem",
             -1, &st, NULL) != SQLITE_OK)
         return store_sql_fail(s, SQLITE_ERROR, "count", err, errlen);
+#undef STAYS
     sqlite3_bind_int(st, 1, max_attempts);
-    store_bind_text(st, 2, STORE_REPEATS_ERROR);
-    sqlite3_bind_int(st, 3, s->retry_repeats);
+    sqlite3_bind_int(st, 2, s->retry_repeats);
+    store_bind_text(st, 3, s->claim_runner); /* '' before the first claim: none is its own */
     int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         c->total = sqlite3_column_int64(st, 0);
@@ -385,8 +422,15 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
         c->failed = sqlite3_column_int64(st, 2);
         c->pending = sqlite3_column_int64(st, 3);
         c->running = sqlite3_column_int64(st, 4);
-        c->exhausted = sqlite3_column_int64(st, 5);
+        for (int k = STORE_FAILED_RETRY; k <= STORE_FAILED_PARAMETER; k++)
+            c->exhausted += c->exhausted_kind[k] = sqlite3_column_int64(st, 4 + k);
     }
     sqlite3_finalize(st);
     return rc == SQLITE_ROW ? 0 : store_sql_fail(s, rc, "count", err, errlen);
+}
+
+const char *store_failure_name(int kind)
+{
+    static const char *const names[] = {"?", "retry", "repeats", "parameter"};
+    return kind >= STORE_FAILED_RETRY && kind <= STORE_FAILED_PARAMETER ? names[kind] : "?";
 }

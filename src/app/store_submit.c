@@ -278,17 +278,20 @@ int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err,
     static const char *const sql[] = {
         "DELETE FROM curves WHERE realization_id IN (SELECT r.id FROM realizations r JOIN "
         "points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = ?1)",
+        "DELETE FROM attempts WHERE realization_id IN (SELECT r.id FROM realizations r JOIN "
+        "points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = ?1)",
         "DELETE FROM results WHERE realization_id IN (SELECT r.id FROM realizations r JOIN "
         "points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = ?1)",
         "DELETE FROM realizations WHERE point_id IN (SELECT p.id FROM points p JOIN campaigns c "
         "ON c.id = p.campaign_id WHERE c.name = ?1)",
         "DELETE FROM points WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = ?1)",
         "DELETE FROM submissions WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = ?1)",
-        "DELETE FROM campaign_rules WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = ?1)",
+        "DELETE FROM campaign_rules WHERE campaign_id IN (SELECT id FROM campaigns WHERE name = "
+        "?1)",
         "DELETE FROM campaigns WHERE name = ?1",
     };
-    long long *counts[] = {&d->curves, &d->results, &d->realizations, &d->points, NULL, NULL,
-                           &d->found};
+    long long *counts[] = {&d->curves, NULL, &d->results, &d->realizations,
+                           &d->points, NULL, NULL,        &d->found};
     int rc = store_exec(s, "BEGIN IMMEDIATE", "drop", err, errlen);
     for (size_t k = 0; !rc && k < sizeof sql / sizeof sql[0]; k++) {
         sqlite3_stmt *st;

@@ -161,14 +161,27 @@ static void set_stop(realize_result *r, int stop)
     snprintf(r->stop_reason, sizeof r->stop_reason, "%s", realize_stop_name(stop));
 }
 
-/* Whether a stop leaves no result (a campaign stores a failure): a budget, a broken run, a
- * stall above the rounding floor. A saddle or a stall at the floor is a result with
- * converged = 0. */
+/* The one list of the stops that leave no result (realize.h, realize_outcome): a budget, a
+ * broken run, a stall above the rounding floor (stalled). A saddle or a stall at the floor is
+ * a result with converged = 0. */
+static int stop_outcome(int stop, int stalled)
+{
+    if (stop == RELAX_MAX_ITER || (stop == RELAX_NO_PROGRESS && stalled))
+        return REALIZE_FAILED_REPEATS;
+    if (stop == RELAX_TIMEOUT || stop == RELAX_NOT_FINITE || stop == RELAX_NO_MEMORY ||
+        stop == RELAX_BAD_INPUT)
+        return REALIZE_FAILED_RETRY;
+    return REALIZE_RESULT;
+}
+
 static int stop_is_severe(const run_state *rs, int stop)
 {
-    return stop == RELAX_MAX_ITER || stop == RELAX_TIMEOUT || stop == RELAX_NOT_FINITE ||
-           stop == RELAX_NO_MEMORY || stop == RELAX_BAD_INPUT ||
-           (stop == RELAX_NO_PROGRESS && rs->stalled);
+    return stop_outcome(stop, rs->stalled) != REALIZE_RESULT;
+}
+
+int realize_outcome(const realize_params *p, const realize_result *r)
+{
+    return r->converged ? REALIZE_RESULT : stop_outcome(r->stop, realize_stalled(p, r));
 }
 
 /* The realization's stop: the first failure, unless a later one leaves no result where the
