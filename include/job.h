@@ -30,6 +30,8 @@ typedef struct {
     char settings[384];    /* measurement settings and tolerance as a JSON object */
     char relax[160];       /* the relaxer's budget as a JSON object (canon_point_relax) */
     int rho_line, rho_col; /* where its rho_M value is in the file (0 when defaulted) */
+    int group; /* the first point of the job that differs from it only in the axes of the
+                  rule's group (itself without a group): they get the same batches */
 } job_point;
 
 /* The quantity an adaptive rule watches (key realizations.of): G, G/G0, Gamma, sigma_c. */
@@ -46,8 +48,10 @@ extern const char *const job_of_names[];
 typedef struct {
     int adaptive;
     int min, max, batch;
-    double target; /* adaptive only; INFINITY: none */
-    int of;        /* JOB_OF_*, adaptive only */
+    double target;  /* adaptive only; INFINITY: none */
+    int of;         /* JOB_OF_*, adaptive only */
+    unsigned group; /* adaptive only (key group): bit a set for axis AX_a (job_axes.h); the
+                       points that differ only in those axes grow together (job_point.group) */
 } job_rule;
 
 /* What an adaptive rule samples until, as a clause: "the relative standard error of the mean

@@ -10,6 +10,9 @@
 
 enum { AX_W, AX_Q, AX_KAPPA, AX_RHO, AX_F0, AX_MOTOR, AX_NSUB, AX_SPAN, N_AX };
 
+/* The axes' keys in the job file, indexed by AX_*, NULL-terminated. */
+extern const char *const job_axis_keys[];
+
 typedef struct {
     int n, cap;
     double *v;        /* the values in order (a motor as its motor_model, a span as motor_span) */

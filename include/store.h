@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "job.h"
 #include "realize.h"
@@ -71,7 +72,14 @@ typedef struct {
     int new_points, new_realizations;
     int new_twins; /* new points with a stored twin: same parameters, other settings */
     char twin_old[384], twin_new[384]; /* the settings of one such pair */
+    char twin_point[160];              /* the stored one of that pair: "point ID (W=.. f0=..)" */
+    int near_twins; /* new points one of whose Q, kappa, rho_M, f0 is within STORE_NEAR of a
+                       stored point's, all else equal: a value typed another way? */
+    char near[320]; /* one of them: "f0 = 0.0063 is 0.38 % from the stored 0.0063245553 ..." */
 } store_added;
+
+/* How close a new axis value must be to a stored one to be called a near twin. */
+#define STORE_NEAR 0.01
 
 /* Adds the job's campaign, points and realizations (with their seeds) in one transaction;
  * what exists already is left alone, so resubmitting the same job adds nothing and a new
@@ -80,8 +88,12 @@ typedef struct {
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen);
 
-/* What store_add_campaign would add for j (new_points, new_realizations), without writing:
- * for validate --db. */
+/* The twins (changed settings) and near twins (a value within STORE_NEAR) among a's new
+ * points, one line each, naming a stored one; nothing if there are none. */
+void store_added_warn(FILE *f, const store_added *a, const char *campaign);
+
+/* What store_add_campaign would add for j (new_points, new_realizations, near_twins), without
+ * writing: for validate --db. */
 int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen);
 
 typedef struct {

@@ -14,6 +14,8 @@ struct store {
     int n_run;
     int64_t *run_ids;
     int *run_index;
+    int *run_next; /* the next run position of the same adaptive group (job_point.group), in a
+                      cycle: itself for a point without a group */
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
         *set_released, *ins_attempt;
     double last_sync;      /* monotonic time of the last commit synced to disk */

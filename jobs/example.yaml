@@ -8,6 +8,11 @@
 #   {logspace: [a, b, n]}  n values from a to b evenly spaced in log (a, b > 0: the values
 #                          themselves, not exponents)
 #   {linspace: [a, b, n]}  n values from a to b evenly spaced
+#   {times: AXIS, values: [...]} (or logspace, linspace instead of values)
+#                          multiples of another of Q, kappa, rho_M, f0 at the same point, e.g.
+#                          f0: {times: kappa, values: [0.5, 5, 50]} gives f0 = 0.5 kappa, ...
+#                          for each kappa (every value of AXIS must be > 0); each f0 is
+#                          checked against its range at its multiple's position
 # Computed values are rounded to 15 significant digits (1e-4, not 1.0000000000000002e-4).
 # The grid is the Cartesian product of the axes; a `zip` group varies together instead.
 
@@ -29,7 +34,8 @@ kappa: {logspace: [1e-4, 1e-2, 3]}
 rho_M: [0, 0.061]
 
 # Force per motor, 0 <= f0 <= 1 in units of mu (default 0). The motor stress is
-# sigma_M = rho_M * f0.
+# sigma_M = rho_M * f0. In units of kappa (the buckling onset scales with it):
+# f0: {times: kappa, values: [0, 10]}
 f0: [0, 0.01]
 
 # Motor model: dipole (the paper's Eq. 2, default) or restlength (shortened rest lengths).
@@ -46,7 +52,9 @@ zip: [[rho_M, f0]]
 # point with the same W and Q runs on the same network (common random numbers). A rule instead
 # of a count (docs/CAMPAIGNS.md, "Adaptive sampling"): {min: 4, max: 32, target: 0.1, of: G_G0}
 # samples until the mean's relative standard error is 10 %; {min: 4, max: 6} until 4 are
-# done, replacing a failed realization by the next seed (at most 6 seeds).
+# done, replacing a failed realization by the next seed (at most 6 seeds). A rule's
+# `group: [motor_span]` (any axes) grows the points that differ only in those axes together:
+# they get the same realization indices, so paired comparisons keep every network.
 realizations: 4
 
 # Campaign seed, an integer >= 0 (default 1). A realization's seed derives from the campaign
@@ -69,6 +77,9 @@ ramp: {min: 0.001, max: 1.0, steps: 20, spacing: log, sigma_c_factor: 2}
 # docs/ACCURACY.md), then any
 # of the explicit settings below on top of it, whatever the order of the two keys.
 preset: accurate
+# The relaxer's method and budget (method, max_iter, max_seconds, fallback) are not part of
+# the points: a larger budget or another method reruns the failed realizations of the same
+# points (docs/CAMPAIGNS.md, "Failures"); ftol is part of them.
 relax:
   method: newton     # a relaxer name (default newton; `motornet realize --help` lists them)
   ftol: 1e-9         # stop when the largest force on a node is below ftol (mu)

@@ -8,7 +8,8 @@
 # store on 1 and 2 threads, after SIGKILLs and resumes, and from shards run in rounds and
 # merged; a changed rule is caught up at the next run; status shows the rule and each
 # point's state; idx keeps its seed (the fixed campaign's results); a point that fails in
-# the majority stops growing. Run from the repository root.
+# the majority stops growing; a grouped rule grows the points of a group together. Run from
+# the repository root.
 set -u
 check_name=check_adaptive
 . tests/lib.sh
@@ -103,18 +104,21 @@ dump "$T/t2.db" | cmp -s - "$T/ref.txt" && ok "2 threads: the same rows and resu
 # it has recorded 1, 3, 5 more realizations (polled in the store), so the kills land
 # mid-campaign, in the adaptive batches, however fast the machine is (a fixed delay let the
 # whole run finish first on an idle machine).
-kills=0
 ndone() { sqlite3 "$1" "SELECT count(*) FROM realizations WHERE status = 'done'" 2>/dev/null || echo 0; }
-for i in 1 2 3; do
-    before=$(ndone "$T/k.db")
-    "$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet 2>/dev/null &
-    pid=$!
-    while kill -0 $pid 2>/dev/null && [ "$(ndone "$T/k.db")" -le $(( ${before:-0} + 2 * (i - 1) )) ]; do sleep 0.01; done
-    if kill -9 $pid 2>/dev/null; then kills=$((kills + 1)); fi
-    wait $pid 2>/dev/null
-    echo "     kill $i after $(( $(ndone "$T/k.db") - ${before:-0} )) more done: $(counts "$T/k.db")"
-done
-"$M" run "$T/a.yaml" --db "$T/k.db" --threads 2 --quiet || bad "resume"
+kill_resume() { # JOB DB: three runs killed mid-campaign, then one to the end; sets $kills
+    kills=0
+    for i in 1 2 3; do
+        before=$(ndone "$2")
+        "$M" run "$1" --db "$2" --threads 2 --quiet 2>/dev/null &
+        pid=$!
+        while kill -0 $pid 2>/dev/null && [ "$(ndone "$2")" -le $(( ${before:-0} + 2 * (i - 1) )) ]; do sleep 0.01; done
+        if kill -9 $pid 2>/dev/null; then kills=$((kills + 1)); fi
+        wait $pid 2>/dev/null
+        echo "     kill $i after $(( $(ndone "$2") - ${before:-0} )) more done: $(counts "$2")"
+    done
+    "$M" run "$1" --db "$2" --threads 2 --quiet || bad "resume"
+}
+kill_resume "$T/a.yaml" "$T/k.db"
 [ $kills -ge 2 ] && ok "killed $kills times mid-run, then resumed" || bad "only $kills runs were killed mid-run"
 dump "$T/k.db" | cmp -s - "$T/ref.txt" && ok "after SIGKILLs and a resume: the same rows and results" ||
     { bad "killed store differs"; dump "$T/k.db" | diff "$T/ref.txt" - | head -5; }
@@ -227,6 +231,30 @@ echo 'measure: [nonaffine]' >>"$T/ar.yaml"
 rse_table "$T/ad.db" 4 1 >"$T/rsed.txt"
 [ -z "$(violations "$T/rsed.txt" 1e308 8 4)" ] && ok "SQL: every batch of the no-target rule was due" ||
     { bad "no-target rule violated"; cat "$T/rsed.txt"; violations "$T/rsed.txt" 1e308 8 4; }
+
+# 10. a grouped rule: the points that differ only in motor_span grow together, so a paired
+# comparison keeps every network. At f0 = 0.004 alone the segment point stops at 2 and the
+# strand point grows to 8; grouped both get idx 0 .. 7, the same on 1 and 2 threads and after
+# SIGKILLs and a resume.
+sed -e 's/^name: adaptive/name: grouped/' -e 's/^f0: .*/f0: 0.004/' -e 's/max: 12/max: 8/' \
+    "$T/a.yaml" >"$T/g0.yaml"
+echo 'motor_span: [segment, strand]' >>"$T/g0.yaml"
+sed 's/of: G_G0}/of: G_G0, group: [motor_span]}/' "$T/g0.yaml" >"$T/g.yaml"
+spans() { q "$1" "SELECT group_concat(motor_span || ':' || ids, ' ') FROM (SELECT p.motor_span,
+    group_concat(r.idx, ',') AS ids FROM points p JOIN (SELECT * FROM realizations ORDER BY idx) r
+    ON r.point_id = p.id GROUP BY p.id ORDER BY p.motor_span)"; }
+"$M" run "$T/g0.yaml" --db "$T/g0.db" --threads 1 --quiet || bad "ungrouped run"
+"$M" run "$T/g.yaml" --db "$T/g1.db" --threads 1 --quiet || bad "grouped run"
+"$M" run "$T/g.yaml" --db "$T/g2.db" --threads 2 --quiet || bad "grouped run, 2 threads"
+kill_resume "$T/g.yaml" "$T/gk.db"
+[ "$(spans "$T/g0.db")" = "segment:0,1 strand:0,1,2,3,4,5,6,7" ] &&
+    [ "$(spans "$T/g1.db")" = "segment:0,1,2,3,4,5,6,7 strand:0,1,2,3,4,5,6,7" ] &&
+    ok "group: [motor_span]: both spans get idx 0..7 (alone: $(spans "$T/g0.db"))" ||
+    bad "grouped: $(spans "$T/g1.db"), alone: $(spans "$T/g0.db")"
+dump "$T/g1.db" >"$T/g1.txt"
+dump "$T/g2.db" | cmp -s - "$T/g1.txt" && dump "$T/gk.db" | cmp -s - "$T/g1.txt" && [ $kills -ge 2 ] &&
+    ok "grouped: the same rows and results on 1 and 2 threads and after $kills SIGKILLs" ||
+    { bad "grouped stores differ (kills $kills)"; dump "$T/gk.db" | diff "$T/g1.txt" - | head -5; }
 
 [ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
 [ $fails -eq 0 ]

@@ -3,7 +3,8 @@
 # unstable to shear (G < 0, W = 16 dipole f0 = 0.02 seed 1 idx 4) is marked, counted in
 # n_unstable and left out of point_summary's means (equal to a direct average over the G >= 0
 # rows), and run, status and summary say so; a rerun with another measure announces its twin
-# points and point_summary.settings tells them apart; the motor-free twin's G0 and Gamma0 equal the
+# points (naming a stored one) and point_summary.settings tells them apart, a value within 1 %
+# of a stored one is warned of; the motor-free twin's G0 and Gamma0 equal the
 # passive point's G and Gamma on the same network; `summary` prints NULL standard errors as
 # '-', keeps its columns aligned for any value, and --csv gives the exact numbers. Run from the
 # repository root.
@@ -49,11 +50,24 @@ grep -q '^1 realization unstable to shear (G < 0, column n_unstable) is left out
 # a rerun with another measure: twin points, announced before the run, told apart by settings
 sed 's/^measure: .*/measure: [linear, nonaffine]/; s/^realizations: .*/realizations: 1/' "$T/unstable.yaml" >"$T/twin_settings.yaml"
 "$M" run "$T/twin_settings.yaml" --db "$D" --threads 2 >/dev/null 2>"$T/tw.err" || bad "run twin_settings.yaml"
-grep -q "^1 of the new points are new only because their settings differ from points already stored under campaign 'unstable' .*stored {\"measure\":\"linear\",.*now {\"measure\":\"linear+nonaffine\"," "$T/tw.err" &&
+grep -q "^1 of the new points are new only because their settings differ from points already stored under campaign 'unstable' .*the stored point 1 (W=.*) has {\"measure\":\"linear\",.*the new one {\"measure\":\"linear+nonaffine\"," "$T/tw.err" &&
     [ "$(q "$D" "SELECT count(DISTINCT settings), count(*) FROM point_summary WHERE campaign = 'unstable'")" = "2|2" ] &&
     ok "run announces 1 new point whose settings differ; point_summary.settings tells the twins apart" ||
     { bad "twin settings:"; cat "$T/tw.err"; }
 q "$D" "SELECT n FROM point_summary WHERE campaign = 'unstable' AND settings LIKE '%nonaffine%'" | grep -qx 1 || bad "twin point n"
+
+# a near twin: a value typed another way (within 1 % of a stored one, all else equal) is
+# named by validate --db before the run and by run, with both values
+f0=$(q "$D" "SELECT f0 FROM points WHERE campaign_id = (SELECT id FROM campaigns WHERE name = 'unstable') LIMIT 1")
+near=$(awk -v x="$f0" 'BEGIN { printf "%.4g", x * 1.004 }')
+sed "s/^f0: .*/f0: $near/; s/^realizations: .*/realizations: 1/" "$T/unstable.yaml" >"$T/near.yaml"
+cp "$D" "$T/near.db"
+"$M" validate "$T/near.yaml" --db "$T/near.db" >"$T/nv.out" 2>&1
+"$M" run "$T/near.yaml" --db "$T/near.db" --threads 2 >/dev/null 2>"$T/nr.err"
+w="warning: 1 new points lie within 1 % of a point stored under campaign 'unstable' in one value: f0 = $near is 0.4 % from the stored f0 = $f0; if both mean the same point, write the stored value"
+grep -qxF "$w" "$T/nv.out" && grep -qxF "$w" "$T/nr.err" &&
+    ok "validate --db and run warn of the near twin: f0 = $near beside the stored $f0" ||
+    { bad "near twin: want $w"; cat "$T/nv.out" "$T/nr.err"; }
 
 # the motor-free twin: G0 and Gamma0 of the active point = G and Gamma of the passive point
 cat >"$T/twin.yaml" <<'YAML'

@@ -146,12 +146,7 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                 "%d new realizations)\n",
                 j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
                 add->new_realizations);
-    if (add->new_twins)
-        fprintf(stderr,
-                "%d of the new points are new only because their settings differ from points "
-                "already stored under campaign '%s' (same parameters; tell them apart by "
-                "point_summary.settings): stored %s, now %s\n",
-                add->new_twins, j->name, add->twin_old, add->twin_new);
+    store_added_warn(stderr, add, j->name);
     if (rs->reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "

@@ -110,7 +110,7 @@ static int print_new(const job *j, const char *db)
     char err[1024];
     store *s = NULL;
     store_added a;
-    if (store_open(db, STORE_READONLY, &s, err, sizeof err) ||
+    if (store_open(db, STORE_READ_CURRENT, &s, err, sizeof err) ||
         store_preview(s, j, &a, err, sizeof err)) {
         fprintf(stderr, "motornet validate: %s\n", err);
         store_close(s);
@@ -119,6 +119,7 @@ static int print_new(const job *j, const char *db)
     store_close(s);
     printf("in %s: %d of the %d points and %d of the %lld realizations would be new\n", db,
            a.new_points, j->n_points, a.new_realizations, job_total(j));
+    store_added_warn(stdout, &a, j->name);
     return 0;
 }
 

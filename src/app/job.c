@@ -199,11 +199,31 @@ static int rule_count(yaml_ctx *c, yaml_node_t *n, const char *key, long long lo
     return 0;
 }
 
-/* realizations as a mapping {min, max, target, of, batch}: an adaptive rule (job.h). Without
+/* realizations.group: an axis key or a list of them (job_rule.group). */
+static int parse_group(yaml_ctx *c, yaml_node_t *n, job_rule *r)
+{
+    int a;
+    if (n->type == YAML_SCALAR_NODE) {
+        if (yc_get_choice(c, n, "realizations.group", job_axis_keys, &a))
+            return -1;
+        r->group |= 1u << a;
+        return 0;
+    }
+    if (n->type != YAML_SEQUENCE_NODE)
+        return YC_FAIL(c, n,
+                       "realizations.group: expected an axis or a list of axes, e.g. "
+                       "[motor_span]");
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++)
+        if (parse_group(c, yc_node(c, *it), r))
+            return -1;
+    return 0;
+}
+
+/* realizations as a mapping {min, max, target, of, batch, group}: an adaptive rule (job.h). Without
  * target and of the rule only tops every point up to min done realizations. */
 static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
 {
-    static const char *const names[] = {"min", "max", "target", "of", "batch", NULL};
+    static const char *const names[] = {"min", "max", "target", "of", "batch", "group", NULL};
     if (yc_check_keys(c, n, "realizations key", names))
         return -1;
     for (int i = 0; i < 2; i++)
@@ -238,7 +258,7 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
     r->batch = t ? r->min : 1; /* a top-up replaces failures one at a time */
     if ((v = yc_lookup(c, n, "batch", NULL)) && rule_count(c, v, "batch", 1, &r->batch))
         return -1;
-    return 0;
+    return (v = yc_lookup(c, n, "group", NULL)) ? parse_group(c, v, r) : 0;
 }
 
 void job_rule_until(const job_rule *r, char *buf, size_t n)
@@ -300,7 +320,7 @@ static int walk_campaign(yaml_ctx *c, yaml_node_t *root, job *j)
     long long sd;
     int bad = 0; /* each key checked on its own, every error reported */
     j->realizations = 1;
-    j->rule = (job_rule){0, 1, 1, 1, 0, 0};
+    j->rule = (job_rule){0, 1, 1, 1, 0, 0, 0};
     if ((v = yc_lookup(c, root, "realizations", NULL)) && parse_realizations(c, v, j))
         bad = -1;
     j->seed = 1;
@@ -352,29 +372,30 @@ static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, j
     return bad;
 }
 
-/* The grid's points in odometer order (the last dimension varies fastest), each checked. */
-static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_params *base,
-                  int force, job *j)
+/* The mixed-radix number of a point's indices on the dimensions outside the group (a zip
+ * group is outside unless one of its axes is in the group): equal for the points that differ
+ * only in the group's axes, < n_points. */
+static long long group_key(const axis *ax, unsigned group, const int *idx, const int *dim_len,
+                           const int *dim_first, int nd)
 {
-    int dim_len[N_AX], dim_first[N_AX], nd;
-    long long n_points = job_axes_dims(ax, dim_len, dim_first, &nd);
-    long long total = n_points * j->realizations;
-    if (n_points > JOB_HARD_MAX_REALIZATIONS || total > JOB_HARD_MAX_REALIZATIONS)
-        return YC_FAIL(c, root,
-                       "the grid has more than %lld realizations, beyond what motornet can run",
-                       JOB_HARD_MAX_REALIZATIONS);
-    if (total > JOB_MAX_REALIZATIONS && !force)
-        return YC_FAIL(c, root,
-                       "the grid has %lld realizations (%lld points x %d%s), more than %d: "
-                       "use --force to run it anyway",
-                       total, n_points, j->realizations, j->rule.adaptive ? " at most" : "",
-                       JOB_MAX_REALIZATIONS);
-    j->points = calloc((size_t)n_points, sizeof *j->points);
-    if (!j->points)
-        return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
-    j->n_points = (int)n_points;
+    long long key = 0;
+    for (int d = 0; d < nd; d++) {
+        int a0 = dim_first[d], in = 0;
+        for (int a = 0; a < N_AX; a++)
+            if (a == a0 || (ax[a0].group >= 0 && ax[a].group == ax[a0].group))
+                in |= (group >> a) & 1u;
+        if (!in)
+            key = key * dim_len[d] + idx[d];
+    }
+    return key;
+}
+
+/* The points of expand, each checked. */
+static int expand_points(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_params *base,
+                         job *j, int *first, const int *dim_len, const int *dim_first, int nd)
+{
     int idx[N_AX] = {0};
-    for (long long pi = 0; pi < n_points; pi++) {
+    for (long long pi = 0; pi < j->n_points; pi++) {
         int val[N_AX];
         for (int d = 0; d < nd; d++) {
             int a0 = dim_first[d];
@@ -404,6 +425,10 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         job_point_canonical(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
         canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);
         canon_point_relax(&pt->p, pt->relax, sizeof pt->relax);
+        long long key = group_key(ax, j->rule.group, idx, dim_len, dim_first, nd);
+        if (first[key] < 0)
+            first[key] = (int)pi;
+        pt->group = first[key];
         for (int d = nd - 1; d >= 0; d--) {
             if (++idx[d] < dim_len[d])
                 break;
@@ -411,6 +436,37 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         }
     }
     return 0;
+}
+
+/* The grid's points in odometer order (the last dimension varies fastest), each checked. */
+static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_params *base,
+                  int force, job *j)
+{
+    int dim_len[N_AX], dim_first[N_AX], nd;
+    long long n_points = job_axes_dims(ax, dim_len, dim_first, &nd);
+    long long total = n_points * j->realizations;
+    if (n_points > JOB_HARD_MAX_REALIZATIONS || total > JOB_HARD_MAX_REALIZATIONS)
+        return YC_FAIL(c, root,
+                       "the grid has more than %lld realizations, beyond what motornet can run",
+                       JOB_HARD_MAX_REALIZATIONS);
+    if (total > JOB_MAX_REALIZATIONS && !force)
+        return YC_FAIL(c, root,
+                       "the grid has %lld realizations (%lld points x %d%s), more than %d: "
+                       "use --force to run it anyway",
+                       total, n_points, j->realizations, j->rule.adaptive ? " at most" : "",
+                       JOB_MAX_REALIZATIONS);
+    j->points = calloc((size_t)n_points, sizeof *j->points);
+    if (!j->points)
+        return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
+    j->n_points = (int)n_points;
+    int *first = malloc((size_t)n_points * sizeof *first); /* of each group key, -1: none */
+    for (long long i = 0; first && i < n_points; i++)
+        first[i] = -1;
+    if (!first)
+        return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
+    int rc = expand_points(c, root, ax, base, j, first, dim_len, dim_first, nd);
+    free(first);
+    return rc;
 }
 
 /* The whole document: top-level keys, axes, campaign keys, shared settings, the grid. */

@@ -15,8 +15,8 @@ static const struct {
     int kind;
 } axis_def[N_AX] = {{"W", K_INT},   {"Q", K_REAL},      {"kappa", K_REAL}, {"rho_M", K_REAL},
                     {"f0", K_REAL}, {"motor", K_MOTOR}, {"n_sub", K_INT},  {"motor_span", K_SPAN}};
-static const char *const axis_names[] = {"W",     "Q",     "kappa",      "rho_M", "f0",
-                                         "motor", "n_sub", "motor_span", NULL};
+const char *const job_axis_keys[] = {"W",     "Q",     "kappa",      "rho_M", "f0",
+                                     "motor", "n_sub", "motor_span", NULL};
 
 /* A value of axis a (or, for rel, a multiplier of a relative axis: >= 0, its product is
  * checked at the point, job_axes_value), quoted as written at at where it is a scalar. */
@@ -27,7 +27,7 @@ static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at, int r
     char t[40];
     if (rel) {
         if (!(v >= 0))
-            return YC_FAIL(c, at, "%s: the multiple %s is out of range (>= 0)", axis_names[a],
+            return YC_FAIL(c, at, "%s: the multiple %s is out of range (>= 0)", job_axis_keys[a],
                            job_format_double(v, t, sizeof t));
         return 0;
     }
@@ -306,7 +306,7 @@ static int axis_relative(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
         return YC_FAIL(
             c, map, "%s: a relative axis takes times and one of values, logspace, linspace", key);
     yaml_node_t *t = yc_lookup(c, map, "times", NULL);
-    if (yc_get_choice(c, t, "times", axis_names, &ax->times))
+    if (yc_get_choice(c, t, "times", job_axis_keys, &ax->times))
         return -1;
     if (axis_def[ax->times].kind != K_REAL || ax->times == a)
         return YC_FAIL(c, t, "%s: times %s: the axis must be another of Q, kappa, rho_M, f0", key,
@@ -339,7 +339,7 @@ static int parse_zip(yaml_ctx *c, yaml_node_t *n, axis *ax, int *n_groups)
              jt < grp->data.sequence.items.top; jt++) {
             yaml_node_t *e = yc_node(c, *jt);
             int a;
-            if (yc_get_choice(c, e, "zip axis", axis_names, &a))
+            if (yc_get_choice(c, e, "zip axis", job_axis_keys, &a))
                 return -1;
             if (!ax[a].node)
                 return YC_FAIL(c, e, "zip: '%s' is not given as an axis in this job",

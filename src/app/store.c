@@ -289,6 +289,7 @@ void store_close(store *s)
     }
     free(s->run_ids);
     free(s->run_index);
+    free(s->run_next);
     free(s);
 }
 

@@ -116,27 +116,23 @@ int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_poi
     return SQLITE_OK;
 }
 
-/* Adds the next batch of the run's point i (s->run_ids[i]) if it is due. Returns the rows
- * added (>= 0), or a SQLite error code as -rc. Inside the caller's write transaction. */
-static int grow_point(store *s, int i)
+/* Adds rows idx from .. to - 1 of the run's point i (those missing). Returns the rows added
+ * (>= 0), or a SQLite error code as -rc. */
+static int add_rows(store *s, int i, int from, int to)
 {
     const job *j = s->run_job;
     const net_params *np = &j->points[s->run_index[i]].p.net;
-    store_point_state ps;
-    int rc = store_point_eval(s->db, s->run_ids[i], &j->rule, &ps);
-    if (rc != SQLITE_OK)
-        return -rc;
-    if (ps.state != STORE_BATCH_DUE)
-        return 0;
-    int end = ps.n + j->rule.batch < j->rule.max ? ps.n + j->rule.batch : j->rule.max;
     sqlite3_stmt *st;
+    int rc;
+    if (from >= to)
+        return 0;
     if ((rc = sqlite3_prepare_v2(s->db,
                                  "INSERT INTO realizations (point_id, idx, seed) VALUES (?1, ?2, "
                                  "?3) ON CONFLICT (point_id, idx) DO NOTHING",
                                  -1, &st, NULL)) != SQLITE_OK)
         return -rc;
     int added = 0;
-    for (int k = ps.n; k < end; k++) {
+    for (int k = from; k < to; k++) {
         sqlite3_reset(st);
         sqlite3_bind_int64(st, 1, s->run_ids[i]);
         sqlite3_bind_int(st, 2, k);
@@ -149,8 +145,44 @@ static int grow_point(store *s, int i)
     }
     sqlite3_finalize(st);
     s->n_grown += added;
-    if (added && ps.n < s->claim_floor)
-        s->claim_floor = ps.n; /* the new rows lie below the claims so far */
+    if (added && from < s->claim_floor)
+        s->claim_floor = from; /* the new rows lie below the claims so far */
+    return added;
+}
+
+/* Adds the next batch of the run's point i (s->run_ids[i]) and of the points of its group
+ * (s->run_next, job_rule.group) if it is due. The group waits until every member's rows are
+ * finished; then each member is brought to the group's largest n, and one batch more is due
+ * when a member's is (store_point_eval) and none is failing: so they keep the same indices.
+ * Returns the rows added (>= 0), or a SQLite error code as -rc. Inside the caller's write
+ * transaction. */
+static int grow_point(store *s, int i)
+{
+    const job_rule *r = &s->run_job->rule;
+    int n_max = 0, due = 0, failing = 0, rc, added = 0;
+    int k = i;
+    do {
+        store_point_state ps;
+        if ((rc = store_point_eval(s->db, s->run_ids[k], r, &ps)) != SQLITE_OK)
+            return -rc;
+        if (ps.state == STORE_SAMPLING)
+            return 0;
+        n_max = ps.n > n_max ? ps.n : n_max;
+        due |= ps.state == STORE_BATCH_DUE;
+        failing |= ps.state == STORE_FAILING;
+        k = s->run_next[k];
+    } while (k != i);
+    int end = due && !failing ? (n_max + r->batch < r->max ? n_max + r->batch : r->max) : n_max;
+    do {
+        store_point_state ps;
+        if ((rc = store_point_eval(s->db, s->run_ids[k], r, &ps)) != SQLITE_OK)
+            return -rc;
+        int a = add_rows(s, k, ps.n, end);
+        if (a < 0)
+            return a;
+        added += a;
+        k = s->run_next[k];
+    } while (k != i);
     return added;
 }
 

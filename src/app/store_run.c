@@ -15,6 +15,32 @@ static int cmp_pair(const void *a, const void *b)
     return (x[0] > y[0]) - (x[0] < y[0]);
 }
 
+/* s->run_next: each run position's group (job_point.group) as a cycle of run positions. */
+static int link_groups(store *s, const job *j)
+{
+    free(s->run_next);
+    s->run_next = malloc((size_t)j->n_points * sizeof *s->run_next);
+    int *last = malloc((size_t)j->n_points * sizeof *last); /* per group: its last position */
+    if (!s->run_next || !last) {
+        free(last);
+        return -1;
+    }
+    for (int g = 0; g < j->n_points; g++)
+        last[g] = -1;
+    for (int i = 0; i < j->n_points; i++) {
+        int g = j->points[s->run_index[i]].group;
+        if (last[g] < 0) {
+            s->run_next[i] = i;
+        } else { /* insert i after the group's last position, before its first */
+            s->run_next[i] = s->run_next[last[g]];
+            s->run_next[last[g]] = i;
+        }
+        last[g] = i;
+    }
+    free(last);
+    return 0;
+}
+
 int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err, size_t errlen)
 {
     int rc;
@@ -33,6 +59,11 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     qsort(pairs, (size_t)j->n_points, 2 * sizeof *pairs, cmp_pair);
     for (int i = 0; i < j->n_points; i++)
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
+    if (link_groups(s, j)) {
+        free(pairs);
+        snprintf(err, errlen, "%s: out of memory", s->path);
+        return STORE_ERROR;
+    }
     s->n_run = j->n_points;
     s->claim_floor = 0;
     s->retry_repeats = 0;

@@ -169,45 +169,90 @@ static int add_submission(store *s, const job *j, const char *code_version, cons
     return rc;
 }
 
-static int max_point_id(store *s, int64_t *out)
+/* "point ID (W=.. Q=.. kappa=.. rho_M=.. f0=.. motor span)" of the points row id. */
+static void point_text(sqlite3_stmt *st, int col, char *buf, size_t len)
 {
-    sqlite3_stmt *st;
-    int rc = prepare(s, &st, "SELECT coalesce(max(id), 0) FROM points");
-    if (rc)
-        return rc;
-    rc = sqlite3_step(st);
-    *out = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return rc == SQLITE_ROW ? 0 : rc;
+    snprintf(buf, len, "point %lld (W=%d Q=%.6g kappa=%.6g rho_M=%.6g f0=%.6g %s %s)",
+             (long long)sqlite3_column_int64(st, col), sqlite3_column_int(st, col + 1),
+             sqlite3_column_double(st, col + 2), sqlite3_column_double(st, col + 3),
+             sqlite3_column_double(st, col + 4), sqlite3_column_double(st, col + 5),
+             (const char *)sqlite3_column_text(st, col + 6),
+             (const char *)sqlite3_column_text(st, col + 7));
 }
 
-/* The new points (id > max_id) that have a twin stored before them in the campaign: the same
- * parameters, other settings (measurements, relaxer). Their number and one example pair. */
-static int count_twins(store *s, store_added *a, int64_t max_id)
+/* What one stored row (hash, Q, kappa, rho_m, f0, settings, then point_text's columns) is to
+ * job point pt: 1 the point itself, 2 a twin (the same parameters, other settings), 3 a near
+ * twin (all equal but one of Q, kappa, rho_M, f0 within STORE_NEAR: its index into *k), 0
+ * none. */
+static int relation(sqlite3_stmt *st, const job_point *pt, int *k)
+{
+    const net_params *np = &pt->p.net;
+    const double mine[4] = {np->Q, np->kappa, np->rho_m, np->f0};
+    if (!strcmp((const char *)sqlite3_column_text(st, 0), pt->hash))
+        return 1;
+    int differ = 0;
+    for (int i = 0; i < 4; i++)
+        if (sqlite3_column_double(st, 1 + i) != mine[i])
+            differ++, *k = i;
+    int same = !strcmp((const char *)sqlite3_column_text(st, 5), pt->settings);
+    if (!differ)
+        return same ? 0 : 2;
+    double o = sqlite3_column_double(st, 1 + *k);
+    return differ == 1 && same && fabs(o - mine[*k]) <= STORE_NEAR * fmax(fabs(o), fabs(mine[*k]))
+               ? 3
+               : 0;
+}
+
+/* The job's points that are not stored yet and have a twin or a near twin stored under the
+ * campaign (relation): their numbers, and the first of each into a. */
+static int find_twins(store *s, const job *j, store_added *a)
 {
     sqlite3_stmt *st;
     int rc = prepare(s, &st,
-                     "SELECT count(*), min(o_s), min(n_s) FROM (SELECT n.id, n.settings AS n_s, "
-                     "(SELECT o.settings FROM points o WHERE o.campaign_id = n.campaign_id AND "
-                     "o.id <= ?2 AND o.W = n.W AND o.Q = n.Q AND o.kappa = n.kappa AND o.rho_m = "
-                     "n.rho_m AND o.f0 = n.f0 AND o.motor = n.motor AND o.n_sub = n.n_sub AND "
-                     "o.motor_span = n.motor_span AND "
-                     "o.settings <> n.settings LIMIT 1) AS o_s FROM points n WHERE "
-                     "n.campaign_id = ?1 AND n.id > ?2) WHERE o_s IS NOT NULL");
-    if (rc)
-        return rc;
-    sqlite3_bind_int64(st, 1, a->campaign_id);
-    sqlite3_bind_int64(st, 2, max_id);
-    rc = sqlite3_step(st);
-    if (rc == SQLITE_ROW) {
-        a->new_twins = sqlite3_column_int(st, 0);
-        if (a->new_twins > 0) {
-            snprintf(a->twin_old, sizeof a->twin_old, "%s", sqlite3_column_text(st, 1));
-            snprintf(a->twin_new, sizeof a->twin_new, "%s", sqlite3_column_text(st, 2));
+                     "SELECT p.hash, p.Q, p.kappa, p.rho_m, p.f0, p.settings, p.id, p.W, p.Q, "
+                     "p.kappa, p.rho_m, p.f0, p.motor, p.motor_span FROM points p JOIN campaigns "
+                     "c ON c.id = p.campaign_id WHERE c.name = ?1 AND p.W = ?2 AND p.motor = ?3 "
+                     "AND p.n_sub = ?4 AND p.motor_span = ?5 ORDER BY p.id");
+    static const char *const key[4] = {"Q", "kappa", "rho_M", "f0"};
+    for (int i = 0; i < j->n_points && !rc; i++) {
+        const job_point *pt = &j->points[i];
+        const net_params *np = &pt->p.net;
+        sqlite3_reset(st);
+        store_bind_text(st, 1, j->name);
+        sqlite3_bind_int(st, 2, np->W);
+        store_bind_text(st, 3, job_motor_name(np->motor));
+        sqlite3_bind_int(st, 4, np->n_sub);
+        store_bind_text(st, 5, span_name(np->span));
+        int found[4] = {0}, k = 0;
+        char twin[sizeof a->twin_point], old[sizeof a->twin_old], near[sizeof a->near];
+        while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+            int r = relation(st, pt, &k);
+            if (r == 2 && !found[2]) {
+                point_text(st, 6, twin, sizeof twin);
+                snprintf(old, sizeof old, "%s", (const char *)sqlite3_column_text(st, 5));
+            } else if (r == 3 && !found[3]) {
+                char v[32], w[32];
+                double o = sqlite3_column_double(st, 1 + k);
+                const double mine[4] = {np->Q, np->kappa, np->rho_m, np->f0};
+                snprintf(near, sizeof near, "%s = %s is %.2g %% from the stored %s = %s", key[k],
+                         job_format_double(mine[k], v, sizeof v), 100 * fabs(o - mine[k]) / fabs(o),
+                         key[k], job_format_double(o, w, sizeof w));
+            }
+            found[r] = 1;
         }
+        rc = rc == SQLITE_DONE ? 0 : rc;
+        if (found[1])
+            continue;
+        if (found[2] && !a->new_twins++) {
+            snprintf(a->twin_point, sizeof a->twin_point, "%s", twin);
+            snprintf(a->twin_old, sizeof a->twin_old, "%s", old);
+            snprintf(a->twin_new, sizeof a->twin_new, "%s", pt->settings);
+        }
+        if (found[3] && !a->near_twins++)
+            snprintf(a->near, sizeof a->near, "%s", near);
     }
     sqlite3_finalize(st);
-    return rc == SQLITE_ROW ? 0 : rc;
+    return rc;
 }
 
 /* The campaign's realizations rule: the job's, the latest submitted (campaign_rules). */
@@ -250,15 +295,12 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
     rc = find_campaign(s, j, code_version, a, old_hash, err, errlen);
     if (rc == STORE_CONFLICT)
         return rc;
-    int64_t max_id = 0;
-    if (!rc)
-        rc = max_point_id(s, &max_id);
     if (!rc)
         rc = set_rule(s, j, a->campaign_id);
     if (!rc)
+        rc = find_twins(s, j, a);
+    if (!rc)
         rc = add_points(s, j, a, point_ids);
-    if (!rc && a->new_points > 0)
-        rc = count_twins(s, a, max_id);
     if (!rc && strcmp(old_hash, j->yaml_hash) != 0)
         rc = add_submission(s, j, code_version, a);
     if (rc) {
@@ -342,5 +384,22 @@ int store_preview(store *s, const job *j, store_added *a, char *err, size_t errl
     }
     sqlite3_finalize(sel);
     sqlite3_finalize(cnt);
+    if (!rc)
+        rc = find_twins(s, j, a);
     return rc ? store_sql_fail(s, rc, "preview", err, errlen) : 0;
+}
+
+void store_added_warn(FILE *f, const store_added *a, const char *campaign)
+{
+    if (a->new_twins)
+        fprintf(f,
+                "%d of the new points are new only because their settings differ from points "
+                "already stored under campaign '%s' (same parameters; tell them apart by "
+                "point_summary.settings): the stored %s has %s, the new one %s\n",
+                a->new_twins, campaign, a->twin_point, a->twin_old, a->twin_new);
+    if (a->near_twins)
+        fprintf(f,
+                "warning: %d new points lie within %g %% of a point stored under campaign '%s' "
+                "in one value: %s; if both mean the same point, write the stored value\n",
+                a->near_twins, 100 * STORE_NEAR, campaign, a->near);
 }
