@@ -10,6 +10,7 @@ typedef struct {
     long long total, done0, done, failed, exhausted; /* done0: done when the run began */
     double t0, last;                                 /* clock_now_s() at the start, last shown */
     int drawn;
+    int provisional; /* the total grows (an adaptive rule adds batches): shown as "80+" */
 } progress;
 
 /* Shows the progress if due (always when final; a bar ends its line then). */

@@ -26,8 +26,11 @@ struct store {
     int n_grown;           /* rows added by adaptive growth since store_run_take_grown */
 };
 
-/* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. */
-int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_point_state *ps);
+/* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. relax: the
+ * run's relaxer settings for the point (its failures of other settings are still to be
+ * retried), NULL outside a run. */
+int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, const char *relax,
+                     store_point_state *ps);
 
 /* Inside a write transaction that just finished a realization of point_id: adds the point's
  * next batch if it is due under the run's adaptive rule. Rows added, or -(SQLite code). */

@@ -164,13 +164,21 @@ while [ $round -lt 8 ]; do
     for i in 1 2; do
         "$M" run "$T/a.yaml" --shard $i/2 --db "$T/s$i.db" --threads 1 --quiet || bad "shard $i round $round"
     done
-    "$M" merge "$T/m.db" "$T/s1.db" "$T/s2.db" --quiet || bad "merge round $round"
+    "$M" merge "$T/m.db" "$T/s1.db" "$T/s2.db" 2>"$T/merge$round.err" || bad "merge round $round"
+    [ $round -eq 1 ] && "$M" summary --db "$T/s1.db" >"$T/sum_s1.out" # the other shard's rows pending
     for i in 1 2; do "$M" merge "$T/s$i.db" "$T/m.db" --quiet || bad "merge back $i"; done
     "$M" status --db "$T/m.db" >"$T/sm.out"
     echo "     round $round: $(counts "$T/m.db"); $(grep 'points:' "$T/sm.out")"
     grep -q " 0 sampling, 0 batch due" "$T/sm.out" && break
 done
 [ $round -eq 4 ] && ok "4 rounds of shards (n = 2, 4, 6, 8 for the noisy point)" || bad "$round rounds"
+grep -q "every realization so far is done, but 1 points of an adaptive rule are due another batch" "$T/merge1.err" &&
+    grep -q "every realization is done$" "$T/merge4.err" &&
+    ok "merge says when a batch is due (rounds 1..3) and when none is (round 4)" ||
+    { bad "merge messages"; cat "$T/merge1.err" "$T/merge4.err"; }
+grep -Eq " sampling *$" "$T/sum_s1.out" && ! grep -q "(inf)" "$T/sum_s1.out" &&
+    ok "summary of a shard mid-campaign: 'sampling', no error yet (as status's '-')" ||
+    { bad "summary mid-campaign"; cat "$T/sum_s1.out"; }
 dump "$T/m.db" | cmp -s - "$T/ref.txt" && ok "merged shards: the same rows and results as one run" ||
     { bad "merged shards differ"; dump "$T/m.db" | diff "$T/ref.txt" - | head -5; }
 
@@ -255,6 +263,21 @@ dump "$T/g1.db" >"$T/g1.txt"
 dump "$T/g2.db" | cmp -s - "$T/g1.txt" && dump "$T/gk.db" | cmp -s - "$T/g1.txt" && [ $kills -ge 2 ] &&
     ok "grouped: the same rows and results on 1 and 2 threads and after $kills SIGKILLs" ||
     { bad "grouped stores differ (kills $kills)"; dump "$T/gk.db" | diff "$T/g1.txt" - | head -5; }
+
+# 11. a budget too small, then the job with a larger one: the first run fails every
+# realization on its iteration cap (exit 3, 'failing': no batch); the second retries them on
+# the same points before it decides any batch, so the store is that of a run with the larger
+# budget from the start
+echo 'relax: {max_iter: 2}' >>"$T/g.yaml"
+"$M" run "$T/g.yaml" --db "$T/gr.db" --threads 2 --quiet 2>/dev/null
+rc=$?
+sed -i 's/max_iter: 2}/max_iter: 5000}/' "$T/g.yaml"
+"$M" run "$T/g.yaml" --db "$T/gr.db" --threads 2 --quiet 2>/dev/null
+rc2=$?
+[ $rc -eq 3 ] && [ $rc2 -eq 0 ] && dump "$T/gr.db" | cmp -s - "$T/g1.txt" &&
+    [ "$(q "$T/gr.db" "SELECT count(*) FROM attempts WHERE status = 'failed' AND failure = 'repeats' AND relax ->> '$.max_iter' = 2")" = 4 ] &&
+    ok "max_iter 2 (exit 3, 4 failed), then 5000 (exit 0): the store of the larger budget alone" ||
+    { bad "retry with a larger budget: exit $rc then $rc2"; dump "$T/gr.db" | diff "$T/g1.txt" - | head -5; }
 
 [ $fails -eq 0 ] && echo "check_adaptive: all ok" || echo "check_adaptive: $fails failed"
 [ $fails -eq 0 ]

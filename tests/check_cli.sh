@@ -20,7 +20,7 @@ measure: [linear]
 YAML
 "$M" validate "$T/rho.yaml" >"$T/v.out" 2>"$T/v.err"; rc=$?
 [ $rc = 2 ] && [ "$(wc -l <"$T/v.err")" = 2 ] &&
-    grep -q "^$T/rho.yaml:5:14: rho_M = 5 asks for 277 motors but realization [01] (seed [0-9]*) of W = 8, Q = 0.25 has only [0-9]* segments between two crosslinks: at most rho_M = 0\.[0-9]* fits every realization$" "$T/v.err" &&
+    grep -q "^$T/rho.yaml:5:14: rho_M = 5 asks for 277 motors (motor_span: segment) but realization [01] (seed [0-9]*) of W = 8, Q = 0.25 has only [0-9]* segments between two crosslinks: at most rho_M = 0\.[0-9]* fits every realization of that span$" "$T/v.err" &&
     grep -q "^$T/rho.yaml:5:17: rho_M = 9 asks for 499 motors" "$T/v.err" &&
     ok "validate: rho_M = 5 and 9 refused at their FILE:LINE:COL in one pass, exit 2" ||
     { bad "validate rho_M = 5: exit $rc"; cat "$T/v.err"; }

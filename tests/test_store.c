@@ -3,30 +3,14 @@
  * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
  * results, the runner lock, and a full database followed by a resume. Run from the repository root.
  */
-#include "testutil.h"
+#define STORE_TEST_DIR "/tmp/motornet_test_store_XXXXXX"
+#include "store_testutil.h"
 
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "store.h"
-
-static char tmpdir[256];
-
-static int setup(void **state)
-{
-    (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/motornet_test_store_XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
 
 static void path_of(char *buf, size_t len, const char *name)
 {
@@ -46,28 +30,6 @@ static char *slurp(const char *path, size_t *len)
     b[*len] = 0;
     fclose(f);
     return b;
-}
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("%s\n", err);
-        fail();
-    }
-    return j;
-}
-
-static long long q1(store *s, const char *sql)
-{
-    sqlite3_stmt *st;
-    long long v = -1;
-    assert_int_equal(sqlite3_prepare_v2(store_db(s), sql, -1, &st, NULL), SQLITE_OK);
-    if (sqlite3_step(st) == SQLITE_ROW)
-        v = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return v;
 }
 
 static store *open_rw(const char *path)

@@ -2,51 +2,13 @@
  * column, the relaxer settings of every attempt, a retry under other relaxer settings on the
  * same point, and a store of schema version 6 that keeps its points and resumes without new
  * ones. */
-#include "testutil.h"
+#define STORE_TEST_DIR "/tmp/motornet_test_retry_XXXXXX"
+#include "store_testutil.h"
 
 #include <string.h>
 #include <unistd.h>
 
 #include "store.h"
-
-static char tmpdir[256];
-
-static int setup(void **state)
-{
-    (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/motornet_test_retry_XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("%s\n", err);
-        fail();
-    }
-    return j;
-}
-
-static long long q1(store *s, const char *sql)
-{
-    sqlite3_stmt *st;
-    long long v = -1;
-    assert_int_equal(sqlite3_prepare_v2(store_db(s), sql, -1, &st, NULL), SQLITE_OK);
-    if (sqlite3_step(st) == SQLITE_ROW)
-        v = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return v;
-}
 
 /* The point W = 16, kappa = 1e-3, rho_M = 0.061, f0 = 0.01 (hash 8eecc8f5cae4c9bf) as stores
  * before version 7 wrote it: the relaxer's budget in its canonical text and settings. */

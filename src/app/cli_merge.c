@@ -22,6 +22,22 @@
 #include "clock.h"
 #include "store.h"
 
+/* The points of the store whose adaptive rule calls for another batch (status's 'batch due'),
+ * 0 if it cannot tell. */
+static long long batches_due(store *s)
+{
+    store_rows *q;
+    store_status_row r;
+    char err[256];
+    long long due = 0;
+    if (store_status(s, NULL, &q, err, sizeof err))
+        return 0;
+    while (store_status_next(q, &r, err, sizeof err) == 1)
+        due += r.ad.state == STORE_BATCH_DUE;
+    store_rows_close(q);
+    return due;
+}
+
 static const char MERGE_USAGE[] = "motornet merge TARGET.db SHARD.db [SHARD.db ...] [--extend] "
                                   "[--quiet]";
 
@@ -181,9 +197,15 @@ int cmd_merge(int argc, char **argv)
     if (!quiet) {
         fprintf(stderr, "merged %d shards into %s in %.3f s; ", n_pos - 1, target,
                 clock_now_s() - t_all);
+        long long due = batches_due(s);
         if (missing)
             fprintf(stderr, "%lld realizations are not done (motornet status --db %s)\n", missing,
                     target);
+        else if (due)
+            fprintf(stderr,
+                    "every realization so far is done, but %lld points of an adaptive rule are "
+                    "due another batch: the next run of each shard adds it (docs/CLUSTER.md)\n",
+                    due);
         else
             fprintf(stderr, "every realization is done\n");
     }

@@ -137,7 +137,8 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
     if (j->rule.adaptive)
         fprintf(stderr,
                 "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until %s, "
-                "batches of %d), %lld so far (%d new points, %d new realizations)\n",
+                "batches of %d), %lld so far (%d new points, %d new realizations); the "
+                "progress total (N+) counts those so far and grows with each batch\n",
                 j->name, o->db, j->n_points, j->rule.min, j->rule.max, until, j->rule.batch,
                 c->total, add->new_points, add->new_realizations);
     else
@@ -247,6 +248,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     st.pg.failed = c.failed;
     st.pg.exhausted = c.exhausted;
     st.pg.t0 = st.pg.last = clock_now_s();
+    st.pg.provisional = j->rule.adaptive;
     long long to_run = c.total - c.done - c.exhausted, failed0 = c.failed;
     if (!o->quiet)
         print_plan(j, o, &c, add, rs);

@@ -117,8 +117,9 @@ static int print_new(const job *j, const char *db)
         return 1;
     }
     store_close(s);
-    printf("in %s: %d of the %d points and %d of the %lld realizations would be new\n", db,
-           a.new_points, j->n_points, a.new_realizations, job_total(j));
+    printf("in %s: %d of the %d points and %s%d of the %lld realizations would be new\n", db,
+           a.new_points, j->n_points, j->rule.adaptive ? "at most " : "", a.new_realizations,
+           job_total(j));
     store_added_warn(stdout, &a, j->name);
     return 0;
 }

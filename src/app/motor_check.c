@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "motor_check.h"
+#include "names.h"
 #include "net.h"
 
 int motor_check(const realize_params *p, uint64_t seed, int *want, int *have, char *err,
@@ -105,10 +106,10 @@ int motor_check_job(const job *j)
             if (seen)
                 continue;
             fprintf(stderr,
-                    "%s:%d:%d: rho_M = %g asks for %d motors but realization %d (seed %llu) of "
-                    "W = %d, Q = %g has only %d %s: at most "
-                    "rho_M = %.4g fits every realization\n",
-                    j->file, pk->rho_line, pk->rho_col, b->rho_m, want, idx,
+                    "%s:%d:%d: rho_M = %g asks for %d motors (motor_span: %s) but realization "
+                    "%d (seed %llu) of W = %d, Q = %g has only %d %s: at most rho_M = %.4g "
+                    "fits every realization of that span\n",
+                    j->file, pk->rho_line, pk->rho_col, b->rho_m, want, span_name(b->span), idx,
                     (unsigned long long)seed, b->W, b->Q, have,
                     b->span == MOTOR_SPAN_STRAND ? "strands (motor candidates)"
                                                  : "segments between two crosslinks",

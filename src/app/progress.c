@@ -34,19 +34,21 @@ void progress_show(progress *pg, int final)
     progress_duration(rate > 0 ? (double)left / rate : NAN, eta, sizeof eta);
     progress_duration(el, elapsed, sizeof elapsed);
     double frac = pg->total ? (double)pg->done / (double)pg->total : 1;
+    /* an adaptive total so far, the ETA of that total: both grow as batches are added */
+    const char *more = pg->provisional && !final ? "+" : "";
     if (pg->tty) {
         char bar[31];
         int w = (int)(frac * 30);
         for (int i = 0; i < 30; i++)
             bar[i] = i < w ? '#' : '.';
         bar[30] = 0;
-        fprintf(stderr, "\r[%s] %lld/%lld %3.0f%%  failed %lld  %.2f/s  ETA %s \033[K%s", bar,
-                pg->done, pg->total, 100 * frac, pg->failed, rate, eta, final ? "\n" : "");
+        fprintf(stderr, "\r[%s] %lld/%lld%s %3.0f%%  failed %lld  %.2f/s  ETA %s \033[K%s", bar,
+                pg->done, pg->total, more, 100 * frac, pg->failed, rate, eta, final ? "\n" : "");
     } else {
         fprintf(stderr,
-                "progress: %lld/%lld done (%.0f%%), %lld failed, %.2f/s, elapsed %s, "
+                "progress: %lld/%lld%s done (%.0f%%), %lld failed, %.2f/s, elapsed %s, "
                 "ETA %s\n",
-                pg->done, pg->total, 100 * frac, pg->failed, rate, elapsed, eta);
+                pg->done, pg->total, more, 100 * frac, pg->failed, rate, elapsed, eta);
     }
     fflush(stderr);
 }

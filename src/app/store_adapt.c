@@ -20,19 +20,28 @@
 static const char *const of_sql[JOB_N_OF] = {"s.G", "s.G / s.G0", "s.Gamma", "s.sigma_c"};
 
 /* The rows of the point below max (the rule, as the run, sees only those): n (max idx + 1:
- * they are idx 0 .. n - 1), how many, how many of them are finished and how many failed. */
-static int count_rows(sqlite3 *db, int64_t point_id, int max, store_point_state *ps)
+ * they are idx 0 .. n - 1), how many, how many of them are finished and how many failed. A
+ * run (relax: its relaxer settings for the point, NULL outside a run) retries every failure
+ * of other settings first (store_claim): those are not finished yet, so no decision is made
+ * on them. */
+static int count_rows(sqlite3 *db, int64_t point_id, int max, const char *relax,
+                      store_point_state *ps)
 {
     sqlite3_stmt *st;
+#define FINAL_FAILURE                                                                              \
+    "status = 'failed' AND (?3 IS NULL OR coalesce(relax, '') = ?3 OR failure = 'parameter')"
     int rc = sqlite3_prepare_v2(db,
-                                "SELECT coalesce(max(idx) + 1, 0), count(*), total(status IN "
-                                "('done', 'failed')), total(status = 'failed') FROM realizations "
-                                "WHERE point_id = ?1 AND idx < ?2",
+                                "SELECT coalesce(max(idx) + 1, 0), count(*), total(status = "
+                                "'done' OR (" FINAL_FAILURE ")), total(" FINAL_FAILURE
+                                ") FROM realizations WHERE point_id = ?1 AND idx < ?2",
                                 -1, &st, NULL);
+#undef FINAL_FAILURE
     if (rc != SQLITE_OK)
         return rc;
     sqlite3_bind_int64(st, 1, point_id);
     sqlite3_bind_int(st, 2, max);
+    if (relax)
+        sqlite3_bind_text(st, 3, relax, -1, SQLITE_STATIC);
     rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         ps->n = sqlite3_column_int(st, 0);
@@ -91,12 +100,13 @@ static int quantity_stats(sqlite3 *db, int64_t point_id, int of, int max, store_
     return rc;
 }
 
-int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_point_state *ps)
+int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, const char *relax,
+                     store_point_state *ps)
 {
     memset(ps, 0, sizeof *ps);
     ps->mean = NAN;
     ps->rse = INFINITY;
-    int rc = count_rows(db, point_id, r->max, ps);
+    int rc = count_rows(db, point_id, r->max, relax, ps);
     if (rc == SQLITE_OK && ps->finished == ps->rows)
         rc = quantity_stats(db, point_id, r->of, r->max, ps);
     if (rc != SQLITE_OK)
@@ -163,7 +173,8 @@ static int grow_point(store *s, int i)
     int k = i;
     do {
         store_point_state ps;
-        if ((rc = store_point_eval(s->db, s->run_ids[k], r, &ps)) != SQLITE_OK)
+        if ((rc = store_point_eval(s->db, s->run_ids[k], r,
+                                   s->run_job->points[s->run_index[k]].relax, &ps)) != SQLITE_OK)
             return -rc;
         if (ps.state == STORE_SAMPLING)
             return 0;
@@ -175,7 +186,8 @@ static int grow_point(store *s, int i)
     int end = due && !failing ? (n_max + r->batch < r->max ? n_max + r->batch : r->max) : n_max;
     do {
         store_point_state ps;
-        if ((rc = store_point_eval(s->db, s->run_ids[k], r, &ps)) != SQLITE_OK)
+        if ((rc = store_point_eval(s->db, s->run_ids[k], r,
+                                   s->run_job->points[s->run_index[k]].relax, &ps)) != SQLITE_OK)
             return -rc;
         int a = add_rows(s, k, ps.n, end);
         if (a < 0)

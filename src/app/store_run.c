@@ -221,22 +221,29 @@ static const char *task_relax(const store *s, const store_task *t)
     return s->run_job->points[t->point_index].relax;
 }
 
+/* Runs the persistent statement *st (prepared from sql once) on the realization id. */
+static int step_on(store *s, sqlite3_stmt **st, const char *sql, int64_t id, const char *what,
+                   char *err, size_t errlen)
+{
+    int rc = store_prep(s, st, sql, err, errlen);
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(*st, 1, id);
+    rc = sqlite3_step(*st);
+    sqlite3_reset(*st);
+    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, what, err, errlen);
+}
+
 /* The realization's row in attempts: what it just finished, as its row says, inside the
  * caller's transaction. */
 static int record_attempt(store *s, const store_task *t, const char *what, char *err, size_t errlen)
 {
-    int rc = store_prep(s, &s->ins_attempt,
-                        "INSERT INTO attempts (realization_id, attempt, relax, status, failure, "
-                        "error, wall_s, finished) SELECT id, attempts, relax, status, failure, "
-                        "error, wall_s, finished FROM realizations WHERE id = ?1 ON CONFLICT "
-                        "(realization_id, attempt) DO NOTHING",
-                        err, errlen);
-    if (rc)
-        return rc;
-    sqlite3_bind_int64(s->ins_attempt, 1, t->realization_id);
-    rc = sqlite3_step(s->ins_attempt);
-    sqlite3_reset(s->ins_attempt);
-    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, what, err, errlen);
+    return step_on(s, &s->ins_attempt,
+                   "INSERT INTO attempts (realization_id, attempt, relax, status, failure, error, "
+                   "wall_s, finished) SELECT id, attempts, relax, status, failure, error, wall_s, "
+                   "finished FROM realizations WHERE id = ?1 ON CONFLICT (realization_id, "
+                   "attempt) DO NOTHING",
+                   t->realization_id, what, err, errlen);
 }
 
 /* The three statements of a result, prepared once per store. */
@@ -409,17 +416,10 @@ int store_fail(store *s, const store_task *t, int kind, const char *message, dou
 
 int store_release(store *s, const store_task *t, char *err, size_t errlen)
 {
-    int rc =
-        store_prep(s, &s->set_released,
+    return step_on(s, &s->set_released,
                    "UPDATE realizations SET status = 'pending', attempts = max(attempts - 1, 0), "
                    "runner = NULL, started = NULL WHERE id = ?1 AND status = 'running'",
-                   err, errlen);
-    if (rc)
-        return rc;
-    sqlite3_bind_int64(s->set_released, 1, t->realization_id);
-    rc = sqlite3_step(s->set_released);
-    sqlite3_reset(s->set_released);
-    return rc == SQLITE_DONE ? 0 : store_sql_fail(s, rc, "release", err, errlen);
+                   t->realization_id, "release", err, errlen);
 }
 
 void store_run_retry_repeats(store *s, int on)

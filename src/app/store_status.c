@@ -19,7 +19,7 @@ static int eval(store_rows *q, int64_t point_id, const job_rule *r, store_point_
                 char *err, size_t errlen)
 {
     memset(ps, 0, sizeof *ps);
-    if (!r->adaptive || store_point_eval(q->db, point_id, r, ps) == SQLITE_OK)
+    if (!r->adaptive || store_point_eval(q->db, point_id, r, NULL, ps) == SQLITE_OK)
         return 0;
     snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
     return STORE_ERROR;

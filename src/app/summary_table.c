@@ -48,7 +48,7 @@ static void fill(table_row *t, const store_point_row *r, int csv)
     num(t->c[12], r->has_G_G0, r->G_G0, csv, 0);
     num(t->c[13], r->has_G_G0_se, r->G_G0_se, csv, 1);
     /* where the point stands under an adaptive rule (the column is shown only then) */
-    if (r->ad.state && !csv && !isnan(r->ad.rse))
+    if (r->ad.state && !csv && isfinite(r->ad.rse)) /* none below 2 values: as status, no (inf) */
         snprintf(t->c[14], CELL, "%s (%.3g)", store_state_name(r->ad.state), r->ad.rse);
     else if (r->ad.state)
         snprintf(t->c[14], CELL, "%s", store_state_name(r->ad.state));
