@@ -40,10 +40,12 @@ int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t er
 
 /* A rough cost model of one realization in CPU seconds (measured with the default relaxer:
  * 0.084 s for a passive W = 16, n_sub = 2 network, growing as nodes^1.5, x5.7 with motors
- * above the buckling load of a segment, x(1 + steps) with a ramp, x1.2 with the
- * non-affinity). The first two were measured side by side on the 2-core EPYC (loaded):
- * 16 realizations each of W = 16, kappa = 1e-3, rho_M = 0.061 at f0 = 0 and f0 = 0.02,
- * `/usr/bin/time motornet run JOB --threads 1`: 1.34 and 7.67 CPU s (user + sys). */
+ * above the buckling load of a segment, x1.5 with strand motors, x(1 + steps) with a ramp,
+ * x1.2 with the non-affinity). The first two were measured side by side on the 2-core EPYC
+ * (loaded): 16 realizations each of W = 16, kappa = 1e-3, rho_M = 0.061 at f0 = 0 and f0 =
+ * 0.02, `/usr/bin/time motornet run JOB --threads 1`: 1.34 and 7.67 CPU s (user + sys). The
+ * strand factor likewise: 4 realizations each of W = 24, rho_M = 0.061, kappa = 1e-3 and
+ * 1e-2, f0 = 20 kappa (preset fast), segment 4.36 and strand 6.70 CPU s (1.54x). */
 double shard_cost_estimate(const realize_params *p);
 
 /* Estimated CPU seconds of each of nshards shards of j into cost[0 .. nshards - 1]; returns

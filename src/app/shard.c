@@ -65,6 +65,8 @@ double shard_cost_estimate(const realize_params *p)
     double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
     if (p->net.rho_m > 0 && p->net.f0 > f_buckle)
         t *= 5.7;
+    if (p->net.span == MOTOR_SPAN_STRAND && p->net.rho_m > 0)
+        t *= 1.5;
     if (p->measure & MEASURE_RAMP)
         t *= 1 + p->ramp_steps;
     if (p->measure & MEASURE_NONAFFINE)
