@@ -12,6 +12,12 @@
  * went wrong): told apart from a run-time error (1). */
 #define CLI_EXIT_FAILED 3
 
+/* "s" unless n is 1: "1 thread", "2 threads". */
+static inline const char *cli_plural(long long n)
+{
+    return n == 1 ? "" : "s";
+}
+
 int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */
 int cmd_run(int argc, char **argv);      /* cli_run.c: run a job grid into the store */

@@ -55,7 +55,8 @@ typedef struct {
 } job_rule;
 
 /* What an adaptive rule samples until, as a clause: "the relative standard error of the mean
- * of G_G0 <= 0.2", or "8 are done (...)" without a target. */
+ * of G_G0 <= 0.2", or "8 are done (...)" without a target; with a group, "; grown together
+ * across motor_span". */
 void job_rule_until(const job_rule *r, char *buf, size_t n);
 
 typedef struct {

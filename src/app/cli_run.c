@@ -162,7 +162,7 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
         fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
                 o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
     fprintf(stderr, "%lld done, %lld to run on %d thread%s\n", c->done, to_run, o->threads,
-            o->threads == 1 ? "" : "s");
+            cli_plural(o->threads));
 }
 
 /* What stays failed after a run, by kind (store.h, STORE_FAILED_*), and what can rescue it. */
@@ -264,7 +264,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
         fprintf(stderr,
                 "this run: %lld realizations (%lld attempts) in %s on %d thread%s; the store "
                 "took %.2f ms per attempt (%.3f %% of the compute)\n",
-                st.n_real, st.n_ops, el, o->threads, o->threads == 1 ? "" : "s",
+                st.n_real, st.n_ops, el, o->threads, cli_plural(o->threads),
                 1e3 * st.store_s / (double)st.n_ops,
                 st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
     }

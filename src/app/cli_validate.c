@@ -34,9 +34,9 @@ static int print_shards(const job *j, int nshards, int threads)
     }
     progress_duration(lo / threads, c1, sizeof c1);
     progress_duration(hi / threads, c2, sizeof c2);
-    printf("%d shards: estimated %s .. %s each on %d threads; imbalance (slowest / mean) "
+    printf("%d shards: estimated %s .. %s each on %d thread%s; imbalance (slowest / mean) "
            "%.3f\n",
-           nshards, c1, c2, threads, imb);
+           nshards, c1, c2, threads, cli_plural(threads), imb);
     for (int k = 0; k < nshards && nshards <= 64; k++)
         printf("  shard %d/%d: %.1f CPU s\n", k + 1, nshards, cost[k]);
     free(cost);
@@ -147,22 +147,22 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
                j->n_points, j->rule.min, j->rule.max, j->rule.batch, until, job_total_min(j),
                job_total(j));
         print_axes(j);
-        printf("estimated cost: %s .. %s CPU (h:mm:ss), about %s .. %s on %d threads (a rough "
+        printf("estimated cost: %s .. %s CPU (h:mm:ss), about %s .. %s on %d thread%s (a rough "
                "model: the first results give the real rate)\n",
-               c0, c1, c3, c2, threads);
+               c0, c1, c3, c2, threads, cli_plural(threads));
     } else {
         printf("%d points x %d realizations = %lld realizations\naxes (the expanded values):\n",
                j->n_points, j->realizations, job_total(j));
         print_axes(j);
-        printf("estimated cost: %s CPU (h:mm:ss), about %s on %d threads (a rough model: the "
+        printf("estimated cost: %s CPU (h:mm:ss), about %s on %d thread%s (a rough model: the "
                "first results give the real rate)\n",
-               c1, c2, threads);
+               c1, c2, threads, cli_plural(threads));
     }
     double mem = 0;
     for (int i = 0; i < j->n_points; i++)
         mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));
-    printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d threads\n", mem / 1e6,
-           mem * threads / 1e6, threads);
+    printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d thread%s\n", mem / 1e6,
+           mem * threads / 1e6, threads, cli_plural(threads));
     if (nshards > 0 && print_shards(j, nshards, threads))
         return 1;
     return db ? print_new(j, db) : 0;

@@ -268,6 +268,12 @@ void job_rule_until(const job_rule *r, char *buf, size_t n)
                  r->target);
     else
         snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)", r->min);
+    for (int a = 0, k = 0; a < N_AX; a++) /* the group, as "; grown together across motor_span" */
+        if (r->group >> a & 1u) {
+            size_t l = strlen(buf);
+            snprintf(buf + l, n - l, "%s%s", k++ ? ", " : "; grown together across ",
+                     job_axis_keys[a]);
+        }
 }
 
 /* realizations: an integer (a fixed count) or a mapping (an adaptive rule). */
