@@ -31,6 +31,9 @@ over=$(awk -v f="$fit" 'BEGIN { printf "%.4g", f * 1.03 }')
 sed "s/^rho_M: .*/rho_M: $over/" "$T/rho.yaml" >"$T/over.yaml"
 "$M" validate "$T/fit.yaml" >/dev/null 2>&1 && ! "$M" validate "$T/over.yaml" >/dev/null 2>&1 &&
     ok "validate: rho_M = $fit (the bound printed) fits, $over does not" || bad "the bound $fit / $over"
+"$M" validate "$T/fit.yaml" --threads 1 >"$T/v1.out" 2>&1
+grep -q "about .* on 1 thread (a rough" "$T/v1.out" && grep -q "MB on 1 thread$" "$T/v1.out" &&
+    ! grep -q "1 threads" "$T/v1.out" && ok "validate --threads 1: '1 thread'" || { bad "1 thread"; cat "$T/v1.out"; }
 
 # six independent mistakes: all six reported in one pass, in file order of the checks
 printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0\nmeasure: [linaer]\nperturb: -1\n' >"$T/multi.yaml"
