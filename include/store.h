@@ -197,6 +197,7 @@ typedef struct {
     long long total, done, failed, pending, running;
     long long exhausted; /* failed and not claimed again by this run (store_claim) */
     long long exhausted_kind[STORE_FAILED_PARAMETER + 1]; /* of those, by STORE_FAILED_* */
+    long long other_relax; /* failed with other relaxer settings than the run's: retried */
 } store_counts;
 
 /* Counts over the run's realizations (after store_run_begin). */

@@ -97,10 +97,12 @@ static void test_old_store_retries_on_same_point(void **state)
     assert_int_equal(c.done, 1);
     assert_int_equal(c.exhausted, 1);
     assert_int_equal(c.exhausted_kind[STORE_FAILED_REPEATS], 1);
+    assert_int_equal(c.other_relax, 0);
     assert_int_equal(store_claim(s, 3, "me:1", &t, err, sizeof err), 0);
 
     resubmit(s, larger, &c);
     assert_int_equal(c.exhausted, 0);
+    assert_int_equal(c.other_relax, 1);
     assert_int_equal(store_claim(s, 3, "me:1", &t, err, sizeof err), 1);
     assert_int_equal(t.idx, 1);
     assert_int_equal(t.was_failed, 1);

@@ -49,7 +49,7 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
          "N", "3"},
         {"--retry-failed", OPT_FLAG, &o->retry_failed,
          "retry the iteration caps and stalls too, within --max-attempts (after a change of "
-         "the relaxer)",
+         "the relaxer's code; other relax settings in the job retry them by themselves)",
          NULL, "off"},
         {"--shard", OPT_TEXT, &o->shard_s,
          "run only shard I of N (1 <= I <= N; the store still lists the whole grid; "
@@ -148,6 +148,11 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                 j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
                 add->new_realizations);
     store_added_warn(stderr, add, j->name);
+    if (c->other_relax)
+        fprintf(stderr,
+                "%lld failed realizations ran with other relaxer settings than this job's: "
+                "they are retried with these first\n",
+                c->other_relax);
     if (rs->reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "

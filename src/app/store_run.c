@@ -437,7 +437,9 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
             "SELECT count(*), total(r.status = 'done'), total(r.status = 'failed'), "
             "total(r.status = 'pending'), total(r.status = 'running'), total(" STAYS " AND "
             "coalesce(r.failure, 'retry') = 'retry'), total(" STAYS " AND r.failure = "
-            "'repeats'), total(" STAYS " AND r.failure = 'parameter') FROM temp.run_points t "
+            "'repeats'), total(" STAYS " AND r.failure = 'parameter'), total(r.status = "
+            "'failed' AND coalesce(r.failure, 'retry') <> 'parameter' AND coalesce(r.relax, '') "
+            "<> t.relax) FROM temp.run_points t "
             "JOIN realizations r ON r.point_id = t.point_id AND r.idx < t.nreal AND r.idx % "
             "t.smod = t.srem",
             -1, &st, NULL) != SQLITE_OK)
@@ -455,6 +457,7 @@ int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, siz
         c->running = sqlite3_column_int64(st, 4);
         for (int k = STORE_FAILED_RETRY; k <= STORE_FAILED_PARAMETER; k++)
             c->exhausted += c->exhausted_kind[k] = sqlite3_column_int64(st, 4 + k);
+        c->other_relax = sqlite3_column_int64(st, 8);
     }
     sqlite3_finalize(st);
     return rc == SQLITE_ROW ? 0 : store_sql_fail(s, rc, "count", err, errlen);
