@@ -7,7 +7,8 @@
 # quick campaign (jobs/quick.yaml; under MOTORNET_ASAN=1 with 2 realizations a point, not 8).
 # A block whose fence says ```sh norun (make check itself, SLURM, hour-long runs, packages that
 # are not installed) is listed, not run; ```text is output; any other fence fails the check.
-# docs/REPRODUCTION.md's SQL needs the figure campaigns' store: tests/check_figures.sh runs it.
+# The SQL of docs/REPRODUCTION*.md needs the figure campaigns' store: tests/check_figures.sh
+# runs it.
 set -u
 check_name=check_docs
 . tests/lib.sh
@@ -50,7 +51,7 @@ for b in "$T"/blocks/[0-9]*; do
 done
 # SQL: one session per file (a block may use a TEMP view of an earlier one), a marker per block
 for f in README.md docs/*.md; do
-    [ "$f" = docs/REPRODUCTION.md ] && continue
+    case $f in docs/REPRODUCTION*.md) continue ;; esac
     n=$(echo "$f" | tr / _)
     set -- "$T"/blocks/[0-9]*_"${n}"_[0-9]*.sql
     [ -e "$1" ] || continue

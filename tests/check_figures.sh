@@ -5,8 +5,8 @@
 # unchanged below their threshold and raise G/G0 above 2 beyond it, and the threshold moves
 # with kappa; restlength motors barely change G; Gamma with motors above threshold < without.
 # Then tools/plot_figures.py writes non-empty PNGs whose plotted values equal direct queries,
-# and motornet draw writes its SVG and extended XYZ; docs/REPRODUCTION.md's SQL runs on the
-# store. Run from the repository root.
+# and motornet draw writes its SVG and extended XYZ; the SQL of docs/REPRODUCTION*.md runs on
+# the store. Run from the repository root.
 set -u
 : "${MOTORNET:?set MOTORNET to the motornet binary}"
 case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
@@ -32,26 +32,30 @@ done
 [ "$(q "SELECT count(*) FROM realizations WHERE status != 'done'")" = 0 ] &&
     ok "every realization done" || bad "realizations not done"
 
-# 1b. docs/REPRODUCTION.md's SQL (printed against docs/data/figures.db and out/figures.db)
-# runs as printed on this store, its campaign names (W = 32 and the _paper ones at W = 64)
-# mapped to the _ci companions (fig4_nsub, fig4_perturb_check, the _strand campaigns and
-# finite_size have none: their queries run and return no rows), all blocks in one session
-# (act and active_sigma_c are views of the store)
+# 1b. the SQL of docs/REPRODUCTION*.md (printed against docs/data/figures.db)
+# runs as printed on this store, its campaign names (the _paper ones, and any without a
+# suffix) mapped to the _ci companions (the _strand campaigns and finite_size have none: their
+# queries run and return no rows), all blocks in one session (act and active_sigma_c are views
+# of the store)
 mkdir -p "$T/blocks"
-awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION.md
+awk -v out="$T/blocks" -f tests/doc_blocks.awk docs/REPRODUCTION*.md
+where() { # BLOCKFILE -> FILE.md:LINE
+    b=$(basename "$1"); b=${b#*_}; b=${b%%.sql*}
+    echo "$(echo "${b%_*}" | sed 's/^docs_/docs\//'):${b##*_}"
+}
 for b in "$T"/blocks/[0-9]*.sql; do
-    echo ".print -- block docs/REPRODUCTION.md:${b##*_}" | sed 's/\.sql$//'
+    echo ".print -- block $(where "$b")"
     sed -e "s/'\(fig[0-9]_[a-z_]*\)_paper'/'\1'/g" -e "s/'\(fig[0-9]_[a-z_]*\)'/'\1_ci'/g" "$b"
 done >"$T/repro.sql"
 nb=$(grep -c '^\.print -- block' "$T/repro.sql")
 if sqlite3 -bail "$T/ci.db" <"$T/repro.sql" >"$T/repro.out" 2>&1 && [ "$nb" -ge 8 ]; then
-    ok "docs/REPRODUCTION.md: its $nb SQL blocks run on the CI store ($(wc -l <"$T/repro.out") lines)"
+    ok "docs/REPRODUCTION*.md: their $nb SQL blocks run on the CI store ($(wc -l <"$T/repro.out") lines)"
 else
-    bad "docs/REPRODUCTION.md SQL ($nb blocks) fails in $(grep '^-- block' "$T/repro.out" | tail -1):"
+    bad "docs/REPRODUCTION*.md SQL ($nb blocks) fails in $(grep '^-- block' "$T/repro.out" | tail -1):"
     tail -n 5 "$T/repro.out"
 fi
 
-# 1c. the shipped W = 64 store (docs/data/figures.db): every SQL block of REPRODUCTION.md that
+# 1c. the shipped W = 64 store (docs/data/figures.db): every SQL block of REPRODUCTION*.md that
 # reads a _paper campaign runs on it read-only and prints exactly the ```text block that
 # follows it in the document (its numbers are the store's, not copied by hand)
 SHIPPED=docs/data/figures.db
@@ -60,17 +64,17 @@ if [ -f "$SHIPPED" ]; then
     for b in "$T"/blocks/[0-9]*.sql; do
         grep -q "_paper'" "$b" || continue
         np=$((np + 1))
-        w=${b##*_}; w=${w%.sql}
+        w=$(where "$b")
         k=$(basename "$b" | cut -c1-3)
         txt=$(ls "$T"/blocks/"$(printf %03d "$(expr "$k" + 1)")"_*.text 2>/dev/null)
-        if [ -z "$txt" ]; then bad "REPRODUCTION.md:$w: a _paper query without its printed output"
+        if [ -z "$txt" ]; then bad "$w: a _paper query without its printed output"
             continue; fi
         sqlite3 -readonly -header -column "$SHIPPED" <"$b" >"$T/shipped.out" 2>&1
         if diff -b "$txt" "$T/shipped.out" >"$T/shipped.diff"; then
-            ok "REPRODUCTION.md:$w on $SHIPPED prints what the document prints"
-        else bad "REPRODUCTION.md:$w on $SHIPPED differs from the document:"; head -20 "$T/shipped.diff"; fi
+            ok "$w on $SHIPPED prints what the document prints"
+        else bad "$w on $SHIPPED differs from the document:"; head -20 "$T/shipped.diff"; fi
     done
-    [ $np -ge 1 ] && ok "$np queries of the W = 64 store checked" || bad "no _paper query in REPRODUCTION.md"
+    [ $np -ge 1 ] && ok "$np queries of the W = 64 store checked" || bad "no _paper query in docs/REPRODUCTION*.md"
 fi
 
 # 2. passive G ~ kappa at low kappa: least-squares slope of ln G vs ln kappa, kappa <= 1e-3

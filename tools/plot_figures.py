@@ -485,7 +485,7 @@ class Figures:
             ax.set_title("finite size, dipole motors, %s span: Q = 1/4, $\kappa$ = 1e-3" % span,
                          fontsize=9)
             ax.legend(fontsize=7, loc="upper left")
-        # one point per size, so that each network counts once (docs/REPRODUCTION.md, pW)
+        # one point per size, so that each network counts once (docs/REPRODUCTION_QUERIES.md, pW)
         g0 = """SELECT p.W, count(*) AS n, avg(s.G0) AS G0, avg(s.G0 * s.G0) AS G02
                 FROM results s JOIN realizations r ON r.id = s.realization_id
                 JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id

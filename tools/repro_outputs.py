@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""repro_outputs.py - rewrite the printed output of docs/REPRODUCTION.md's W = 64 queries.
+"""repro_outputs.py - rewrite the printed output of the W = 64 queries of docs/REPRODUCTION_QUERIES.md.
 
 Every ```sql block that reads a *_paper campaign is run read-only on the shipped store
 (docs/data/figures.db) with `sqlite3 -header -column`, exactly as a reader would run it, and
@@ -7,7 +7,7 @@ the ```text block right after it is replaced by what sqlite3 prints (inserted if
 tests/check_figures.sh checks that the two agree, so run this after shipping a new store and
 before writing the verdicts:
 
-  /usr/bin/python3 tools/repro_outputs.py [--doc docs/REPRODUCTION.md] [--db docs/data/figures.db]
+  /usr/bin/python3 tools/repro_outputs.py [--doc docs/REPRODUCTION_QUERIES.md] [--db docs/data/figures.db]
 """
 import argparse
 import re
@@ -42,7 +42,7 @@ def run(db, sql):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--doc", default="docs/REPRODUCTION.md")
+    ap.add_argument("--doc", default="docs/REPRODUCTION_QUERIES.md")
     ap.add_argument("--db", default="docs/data/figures.db")
     a = ap.parse_args()
     lines = open(a.doc).read().split("\n")
