@@ -1,5 +1,5 @@
 /* energy.h - the discretized extensible wormlike chain with motors under Lees-Edwards shear
- * (MODEL.md "Energy"): energy, gradient, xy virial stress and the second derivatives that
+ * (docs/MODEL.md "Energy"): energy, gradient, xy virial stress and the second derivatives that
  * exact linear response needs. Works on any net; no I/O, no globals. */
 #ifndef MOTORNET_ENERGY_H
 #define MOTORNET_ENERGY_H

@@ -1,4 +1,4 @@
-/* net.h - the diluted phantom triangular network (MODEL.md): generation, pruning, motors.
+/* net.h - the diluted phantom triangular network (docs/MODEL.md): generation, pruning, motors.
  * A network is plain data (nodes, bonds, bending triples, motors); the energy works on any
  * such struct, so tests may also build tiny networks by hand with net_alloc. No I/O here. */
 #ifndef MOTORNET_NET_H
@@ -9,7 +9,7 @@
 
 typedef enum { MOTOR_DIPOLE = 0, MOTOR_RESTLENGTH = 1 } motor_model;
 
-/* Which two crosslinks a motor joins (MODEL.md "Motor span"): the two ends of one lattice
+/* Which two crosslinks a motor joins (docs/MODEL.md "Motor span"): the two ends of one lattice
  * segment, both crosslinks (span l0), or the two ends of a strand, the run of one filament
  * between two consecutive crosslinks of it (m >= 1 segments). */
 typedef enum { MOTOR_SPAN_SEGMENT = 0, MOTOR_SPAN_STRAND = 1 } motor_span;
@@ -28,7 +28,7 @@ typedef struct {
     uint64_t seed;     /* seeds the realization's single RNG stream */
 } net_params;
 
-/* Fills p with the defaults of MODEL.md (W = 16, Q = 0.25, kappa = 1e-3, no motors,
+/* Fills p with the defaults of docs/MODEL.md (W = 16, Q = 0.25, kappa = 1e-3, no motors,
  * dipole, segment span, n_sub = 2, eps = 1e-4, seed = 1). */
 void net_params_default(net_params *p);
 

@@ -1,5 +1,5 @@
 # fig4_motor_density_strand.yaml - jobs/fig4_motor_density.yaml with motor_span: strand
-# (MODEL.md "Motor span": a motor joins two consecutive crosslinks of a filament, m >= 1
+# (docs/MODEL.md "Motor span": a motor joins two consecutive crosslinks of a filament, m >= 1
 # segments apart), as its own campaign so that the segment figures stay as they are; the
 # same seeds, so the same networks. Issue 10's (model, span) comparison reads both.
 # 4 realizations: the collapse of G/G0 on sigma_M is decided on these points.

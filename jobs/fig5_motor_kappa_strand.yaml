@@ -1,5 +1,5 @@
 # fig5_motor_kappa_strand.yaml - jobs/fig5_motor_kappa.yaml with motor_span: strand
-# (MODEL.md "Motor span": a motor joins two consecutive crosslinks of a filament, m >= 1
+# (docs/MODEL.md "Motor span": a motor joins two consecutive crosslinks of a filament, m >= 1
 # segments apart), as its own campaign so that the segment figures stay as they are; the
 # same seeds, so the same networks. Issue 10's (model, span) comparison reads both.
 name: fig5_motor_kappa_strand

@@ -1,4 +1,4 @@
-# strand_onset.yaml - a first look at the motor span (MODEL.md "Motor span", issue 10): dipole
+# strand_onset.yaml - a first look at the motor span (docs/MODEL.md "Motor span"): dipole
 # motors at rho_M = 0.061, kappa = 1e-3, W = 32 on segments and on strands of the same networks,
 # f0 from 1 to 10 kappa, where the segment span has its threshold (8 kappa at n_sub = 2) and
 # strands of m = 2..4 segments buckle at 2.3, 1.1 and 0.6 kappa (docs/MODEL_CHOICES.md).

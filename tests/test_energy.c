@@ -390,7 +390,7 @@ static void test_segment_buckling_threshold(void **st)
     for (int k = 0; k < 2; k++) {
         int ns = subs[k];
         double sn = sin(M_PI / (2 * ns));
-        double Fb = 4 * kappa * ns * ns * sn * sn; /* MODEL.md, l0 = 1 */
+        double Fb = 4 * kappa * ns * ns * sn * sn; /* docs/MODEL.md, l0 = 1 */
         /* The axial compression shifts the threshold by a factor ~ (1 - F) ~ 1 %. */
         assert_true(buckling_eigenvalue(ns, kappa, 0.97 * Fb) > 0);
         assert_true(buckling_eigenvalue(ns, kappa, 1.03 * Fb) < 0);

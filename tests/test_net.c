@@ -436,7 +436,7 @@ static void test_statistics(void **state)
     assert_abs_le(mean - 1 / Q, 4 * se_l);
     double pruned = 1.0 - (double)n_after / n_dil;
     print_message("fraction of surviving segments pruned at Q = 1/4, W = %d: %.4f\n", W, pruned);
-    /* MODEL.md: "about 30 %". */
+    /* docs/MODEL.md: "about 30 %". */
     assert_true(pruned > 0.2 && pruned < 0.4);
 }
 

@@ -115,7 +115,7 @@ static void test_extreme_ramp(void **state)
                       end->sigma, s, end->K, K, r.sigma_c);
         assert_rel(end->gamma, 1.0, 1e-12);
         assert_true(end->K > 0 && end->sigma > 0);
-        /* sigma_c is the passive one (MODEL.md): along an active ramp K starts above c G0. */
+        /* sigma_c is the passive one (docs/MODEL.md): along an active ramp K starts above c G0. */
         if (!m)
             assert_true(isfinite(r.sigma_c) && r.sigma_c > 0);
         realize_result_free(&r);

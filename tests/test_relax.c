@@ -130,7 +130,7 @@ static double chain_fdf(void *ctx, const double *x, double *g)
 }
 
 /* A ring of m nodes with nearest (rest 1) and next-nearest (rest 1.9) springs and two
- * dipole motors E = f0 sqrt(r^2 + eps^2) (MODEL.md, eps = 1e-4) pulling node pairs two
+ * dipole motors E = f0 sqrt(r^2 + eps^2) (docs/MODEL.md, eps = 1e-4) pulling node pairs two
  * apart together: f0 beats the spring between them, so each folds to r ~ 3 eps, where the
  * motor is ~1e3 times stiffer than the ring's soft modes. Nonconvex, prestressed. */
 typedef struct {

@@ -11,7 +11,7 @@ is also written as DIR/figN.json, so a test can compare a plotted value with a d
       [--scale full|ci|paper] [--span segment|strand] [--dump]
       [--only 2,5] [--field PASSIVE.xyz ACTIVE.xyz]
 
-Active sigma_c (MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
+Active sigma_c (docs/MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
 ordered by sigma_M = rho_M f0), the first sigma_M at which the mean over realizations of G/G0
 (G0 the motor-free twin of the same network) reaches c = 2, interpolated linearly in
 log(G/G0) vs log(sigma_M) between the last point below and the first point at or above c. If
@@ -42,7 +42,7 @@ def n_range(points):
 
 
 def affine_curve(Q, gammas):
-    """sigma_aff(gamma), K_aff(gamma) of MODEL.md (mu = l0 = 1)."""
+    """sigma_aff(gamma), K_aff(gamma) of docs/MODEL.md (mu = l0 = 1)."""
     C = 0.5 * (2 / math.sqrt(3)) * (1 - Q)
     sig, K = [], []
     for g in gammas:

@@ -1,9 +1,9 @@
 /* strand_buckling.c - one strand of m = 1..4 lattice segments (m n_sub bonds, no crosslink
- * inside, ends free to hinge) under a dipole motor f0 between its ends (MODEL.md "Motor span"):
- * its buckling load (the f0 at which the straight, compressed strand stops being a minimum:
- * the lowest Hessian eigenvalue beside the three rigid-body zero modes crosses zero) and its
- * folding load (the smallest f0 at which the relaxed strand has |r_ij| < 0.3 m l0, relaxed
- * by Newton from the straight state plus a 1e-3 l0 half-sine), beside the discrete chain's
+ * inside, ends free to hinge) under a dipole motor f0 between its ends (docs/MODEL.md "Motor
+ * span"): its buckling load (the f0 at which the straight, compressed strand stops being a
+ * minimum: the lowest Hessian eigenvalue beside the three rigid-body zero modes crosses zero)
+ * and its folding load (the smallest f0 at which the relaxed strand has |r_ij| < 0.3 m l0,
+ * relaxed by Newton from the straight state plus a 1e-3 l0 half-sine), beside the discrete chain's
  * 4 kappa n^2 sin^2(pi / (2 n)) / L^2 (n = m n_sub bonds, L = m l0) and the continuum
  * pi^2 kappa / (m l0)^2. Built with tools/strand_buckling.sh; prints a Markdown table.
  *

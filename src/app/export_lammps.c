@@ -2,7 +2,7 @@
  * it (`motornet realize --export-lammps FILE`), the project's peer check against LAMMPS and
  * the way users take networks into LAMMPS and OVITO. docs/LAMMPS.md is the user's page.
  *
- * Mapping (MODEL.md "Energy", "Motors"; mu = 1, s = l0/n_sub):
+ * Mapping (docs/MODEL.md "Energy", "Motors"; mu = 1, s = l0/n_sub):
  *   stretch  mu/(2s) (|d| - l)^2      bond_style harmonic  K (r - r0)^2, K = mu/(2s), r0 = l
  *            bond type 1 = filament bonds (r0 = s); restlength motors: the bonds of the
  *            motor strands (one segment for the segment span) are type 2, same K,

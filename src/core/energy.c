@@ -1,5 +1,5 @@
 /* energy.c - energy, gradient, virial stress and Hessian of the discretized extensible
- * wormlike chain with motors under Lees-Edwards shear (MODEL.md "Energy", "Motors").
+ * wormlike chain with motors under Lees-Edwards shear (docs/MODEL.md "Energy", "Motors").
  * Every term depends on node positions only through bond vectors d, so each term first
  * computes dE/dd ("bond gradients"); one final pass scatters those to the nodes and sums the
  * xy virial (1/A) sum (dE/dd)_x d_y. The stress is then exactly what LAMMPS reports. */

@@ -1,4 +1,4 @@
-/* net.c - builds the diluted phantom triangular network of MODEL.md: phantoms, dilution,
+/* net.c - builds the diluted phantom triangular network of docs/MODEL.md: phantoms, dilution,
  * pruning (net_lattice.c), then nodes, bonds and bending triples, symmetry-breaking noise,
  * strands (net_strand.c) and motors. No I/O and no globals: errors go out through err. */
 #include "net.h"

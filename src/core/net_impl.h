@@ -64,7 +64,7 @@ static inline int lattice_run_vertex(const lattice *L, const lattice_run *r, int
 /* Number of filament pieces (intact rings included). */
 int lattice_piece_count(lattice *L);
 
-/* MODEL.md's pruning to a fixpoint (ends beyond a piece's last crosslink, pieces with fewer
+/* docs/MODEL.md's pruning to a fixpoint (ends beyond a piece's last crosslink, pieces with fewer
  * than two crosslinks), then every cluster but the largest. 0, or -1 out of memory. */
 int lattice_prune(lattice *L, int n_sub);
 

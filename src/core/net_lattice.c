@@ -1,6 +1,6 @@
 /* net_lattice.c - the lattice during generation (net_impl.h): neighbours, crosslink rules,
  * the one walk along filament lines, pruning to a fixpoint and the largest cluster
- * (MODEL.md "Crosslinks, phantoms, dilution"). No RNG here: net.c draws the lattice. */
+ * (docs/MODEL.md "Crosslinks, phantoms, dilution"). No RNG here: net.c draws the lattice. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -170,7 +170,7 @@ int lattice_piece_ids(lattice *L, int *seg_fil)
     return id;
 }
 
-/* One pass of MODEL.md's pruning over every line: segments beyond a piece's first and last
+/* One pass of docs/MODEL.md's pruning over every line: segments beyond a piece's first and last
  * crosslink go, pieces (and intact rings) with fewer than two crosslinks go. Returns how many
  * segments were removed; the caller repeats until 0, because removals change crosslinks. */
 static int prune_sweep(lattice *L)

@@ -1,5 +1,5 @@
 /* net_strand.c - strands (the run of one filament between two consecutive crosslinks of it,
- * MODEL.md "Motor span") and what motors on them report: where a motor acts, its rest
+ * docs/MODEL.md "Motor span") and what motors on them report: where a motor acts, its rest
  * lengths, the folded fraction overall and by length. Works on any net, built or by hand. */
 #include <math.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* realize.c - one realization, from parameters to measurements (MODEL.md protocol):
+/* realize.c - one realization, from parameters to measurements (docs/MODEL.md protocol):
  * build the network, perturb, relax at the working strain (the prestressed state when there
  * are motors), then measure linear response, non-affinity and the strain ramp from there.
  * G0 comes from the very same network (same seed) without motors. */
