@@ -16,7 +16,7 @@ void chol_free(chol *c);
  * Returns 0 on success, 1 if that matrix is not positive definite, -1 on failure. After a
  * failure at column k whose elimination subtree is small, the next calls first factor the
  * principal submatrix on that subtree and return 1 at once if it fails (the same answer,
- * for a fraction of the cost: docs/PERFORMANCE.md, "Failed factorizations"). */
+ * for a fraction of the cost: docs/PERFORMANCE.md, "Factorizations"). */
 int chol_factor(chol *c, const double *val, double shift);
 
 /* How many of chol_factor's "not positive definite" answers came from the probe. */
