@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""accuracy.py - the speed/accuracy study of docs/ACCURACY.md (issue 3 "Benchmarks").
+"""accuracy.py - the speed/accuracy study of docs/ACCURACY.md.
 
     /usr/bin/python3 tools/accuracy.py run  [OUT]   runs motornet realize for every point (results
                                            appended to OUT/results.jsonl, default build/accuracy;

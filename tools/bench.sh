@@ -1,5 +1,5 @@
 #!/bin/sh
-# make bench: the benchmarks of issues 2 and 3, side by side in one run, results in
+# make bench: the benchmarks of docs/PERFORMANCE.md, side by side in one run, results in
 # build/bench/ (energy.txt, relax.tsv, lammps_*.log, linear.tsv) and tables on stdout.
 # Benchmarks compare (ratios), they are not timed tests. Times are CPU seconds of one core
 # (the machine is shared; wall seconds are printed too). Environment knobs:
@@ -8,7 +8,7 @@
 #                     status timeout; the row says so)
 #   BENCH_LAMMPS="passive restlength dipole prestressed"  the LAMMPS cases
 #   BENCH_SKIP="..."  space-separated parts to skip: energy relax lammps linear active
-#                     (active = tools/bench_active.sh, issue 11: realize of active networks
+#                     (active = tools/bench_active.sh: realize of active networks
 #                     against the passive one, newton and trust; its knobs are in that file)
 set -e
 cd "$(dirname "$0")/.."
@@ -29,7 +29,7 @@ echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc --all) cores; lo
 echo
 
 if ! skip energy; then
-    echo "== energy + gradient (issue 2 Speed) =="
+    echo "== energy + gradient =="
     $OUT/bench_energy 64 9 | tee $OUT/energy.txt
     echo
 fi
@@ -92,7 +92,7 @@ if ! skip lammps; then
     for c in ${BENCH_LAMMPS:-passive restlength dipole prestressed}; do
         mkdir -p $OUT/lammps_$c
         if [ $c = prestressed ]; then
-            # issue 11: the prestressed dipole state of realize (gamma = 0, perturbed,
+            # the prestressed dipole state of realize (gamma = 0, perturbed,
             # unrelaxed), the start of bench_active.sh's dipole f0 = 0.01 row; its ftol
             build/motornet realize --W $W --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 \
                 --no-relax --export-lammps $OUT/lammps_$c/state.data --json > /dev/null
@@ -111,7 +111,7 @@ if ! skip lammps; then
 fi
 
 if ! skip active; then
-    echo "== active vs passive realize (issue 11) =="
+    echo "== active vs passive realize =="
     sh tools/bench_active.sh
     echo
 fi

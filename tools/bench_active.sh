@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench_active.sh - issue 11's benchmark: `motornet realize` of active networks (the
+# bench_active.sh - the active-realization benchmark: `motornet realize` of active networks (the
 # prestressed state at gamma = 0 and G by linear response, as a campaign runs them) against
 # the passive realization of the same network, one process per row, side by side in one run.
 # Rows go to $OUT/active.tsv: case W f0 method seed status iterations cpu_s wall_s G G0 folded

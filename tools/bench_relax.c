@@ -1,4 +1,4 @@
-/* bench_relax.c - the relaxer benchmark of issue 3: W = 64, Q = 0.25, kappa = 1e-3 at
+/* bench_relax.c - the relaxer benchmark: W = 64, Q = 0.25, kappa = 1e-3 at
  * gamma = 0.01 from the perturbed affine state (net_initial_state, perturb 1e-3), relaxed to
  * max force <= ftol by each method, timed in one process. Also writes the same initial state
  * for LAMMPS (export_lammps), so LAMMPS minimizes exactly the state motornet starts from.

@@ -443,7 +443,7 @@ class Figures:
         self.save(fig, "fig7", data)
 
 
-    # The finite-size figure (issue 12): the headline points of jobs/finite_size_paper.yaml
+    # The finite-size figure: the headline points of jobs/finite_size_paper.yaml
     # at W = 32 and 96, with W = 64 from the same points of the Fig. 4 campaigns (the same
     # networks), per motor span; the last panel is their passive G0 per size.
     def finite_size(self):

@@ -1,9 +1,9 @@
 #!/bin/sh
 # ship_store.sh - a consistent, compact copy of a campaign store for the repository
-# (docs/data/figures.db, issue 12): SQLite's online backup (safe while a runner writes to the
+# (docs/data/figures.db): SQLite's online backup (safe while a runner writes to the
 # source), then rollback-journal mode (a reader of the shipped file needs no -wal/-shm beside
 # it; `motornet run` switches a store it writes to back to WAL) and VACUUM. Refuses a result
-# above the size limit, since the repository must stay small (issue 12: 25 MB).
+# above the size limit, since the repository must stay small (25 MB).
 #   sh tools/ship_store.sh SRC.db [DST.db]     (DST: docs/data/figures.db; LIMIT_MB=25)
 set -eu
 src=${1:?usage: sh tools/ship_store.sh SRC.db [DST.db]}

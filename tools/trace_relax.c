@@ -1,4 +1,4 @@
-/* trace_relax.c - why a relaxation takes the iterations it takes (issue 11): runs one method
+/* trace_relax.c - why a relaxation takes the iterations it takes: runs one method
  * on the prestressed state of realize (gamma = 0, perturb 1e-3) and, seen from outside the
  * method through its two callbacks, prints one line per Hessian request (= one Newton-type
  * iteration): the energy evaluations since the last one (1 = full step taken, k = k - 1
