@@ -7,6 +7,12 @@
 /* The store of run and status when --db is not given. */
 #define CLI_DEFAULT_DB "results.db"
 
+/* The exit status of a run stopped by SIGINT/SIGTERM after finishing the realizations in
+ * progress: resume with the same command. 75 is EX_TEMPFAIL of sysexits.h ("try again
+ * later"), apart from the 0-3 of an ended run, so a batch script can requeue on it
+ * (tools/slurm/motornet-array.sbatch; docs/RELIABILITY.md). */
+#define CLI_EXIT_INTERRUPTED 75
+
 int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */
 int cmd_run(int argc, char **argv);      /* cli_run.c: run a job grid into the store */

@@ -31,7 +31,9 @@ typedef struct {
 } run_state;
 
 /* Runs on threads workers until nothing is left to claim, a store error (st->error) or a
- * signal. Returns the signal that stopped the claims, 0 if none. */
+ * signal. SIGINT and SIGTERM are blocked in every thread of the run and taken by one thread
+ * of their own (runner.c says why); a second SIGINT 2 s or more after the first ends the
+ * process at once. Returns the signal that stopped the claims, 0 if none. */
 int runner_run(run_state *st, int threads);
 
 #endif

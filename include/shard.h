@@ -40,10 +40,13 @@ int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t er
 
 /* A rough cost model of one realization in CPU seconds (measured with the default relaxer:
  * 0.084 s for a passive W = 16, n_sub = 2 network, growing as nodes^1.5, x5.7 with motors
- * above the buckling load of a segment, x(1 + steps) with a ramp, x1.2 with the
- * non-affinity). The first two were measured side by side on the 2-core EPYC (loaded):
- * 16 realizations each of W = 16, kappa = 1e-3, rho_M = 0.061 at f0 = 0 and f0 = 0.02,
- * `/usr/bin/time motornet run JOB --threads 1`: 1.34 and 7.67 CPU s (user + sys). */
+ * above the buckling load of a segment; a ramp adds 0.65 of the passive cost per step, 3x
+ * that with those motors; x1.2 with the non-affinity). The first two were measured side by
+ * side on the 2-core EPYC (loaded): 16 realizations each of W = 16, kappa = 1e-3, rho_M =
+ * 0.061 at f0 = 0 and f0 = 0.02, `/usr/bin/time motornet run JOB --threads 1`: 1.34 and
+ * 7.67 CPU s (user + sys). The ramp's, as the CPU s of 8 seeds of `motornet realize --W 16
+ * --measure linear[,ramp --ramp 1e-3:1:20:log]`: passive 0.45 -> 6.28, f0 = 0.02 5.37 ->
+ * 23.6, i.e. 0.65 and 2.0 passive realizations per step, not a whole relaxation each. */
 double shard_cost_estimate(const realize_params *p);
 
 /* Estimated CPU seconds of each of nshards shards of j into cost[0 .. nshards - 1]; returns

@@ -36,8 +36,10 @@ typedef struct store store;
 
 /* STORE_READ_CURRENT: for reading through this build's views (status, summary): an older
  * store is migrated first where the file can be written, else refused with the reason.
- * STORE_READONLY never writes (merge's shards are read as they are). */
-enum { STORE_READWRITE = 0, STORE_READONLY = 1, STORE_READ_CURRENT = 2 };
+ * STORE_READONLY never writes (merge's shards are read as they are). STORE_READWRITE_ROLLBACK
+ * writes with a rollback journal instead of WAL: no -wal and -shm files beside the database,
+ * not even while it is read (a merge target on a shared file system, docs/CLUSTER.md). */
+enum { STORE_READWRITE = 0, STORE_READONLY = 1, STORE_READ_CURRENT = 2, STORE_READWRITE_ROLLBACK = 3 };
 
 /* Opens (and with STORE_READWRITE creates) the database at path, refusing a file that is not
  * SQLite, a SQLite file of another application (application_id, or tables without it) and a

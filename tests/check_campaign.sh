@@ -137,7 +137,8 @@ kill -0 $pid 2>/dev/null && live="while the runner was live" || live="(the runne
 [ $readers = 5 ] && ok "5 sqlite3 reads $live" || { bad "reader failed"; cat "$T/reader.err"; }
 kill -TERM $pid 2>/dev/null # it has shown what it had to
 wait $pid
-[ $? -le 1 ] && ok "the first runner ended cleanly" || bad "first runner failed"
+rc=$? # 75: interrupted (0: it finished first)
+[ $rc = 75 ] || [ $rc = 0 ] && ok "the first runner ended cleanly" || bad "first runner failed: exit $rc"
 
 # 7. bad jobs: exit 2, the exact message, the database byte-identical (and none created)
 cp "$T/ref.db" "$T/bad.db"

@@ -3,9 +3,11 @@
 # merge of the 4 complete shards of a campaign equals the single-machine run (same results,
 # same counts); a shard killed with SIGKILL mid-run merges what it has done and `status` shows
 # the rest missing, and once resumed and merged again the result is complete, once; merging
-# twice or overlapping shards changes nothing; a shard of another campaign, another schema
-# version or a non-motornet file is refused with exit 2 and the target left byte-identical;
-# bad --shard values exit 2. Run from the repository root.
+# twice or overlapping shards changes nothing; a shard of the same campaign with another
+# seed or job hash, another schema version or a non-motornet file is refused with exit 2 and
+# the target left byte-identical;
+# a shard of another campaign merges beside the target's; bad --shard values exit 2. Run from
+# the repository root.
 set -u
 check_name=check_merge
 . tests/lib.sh
@@ -122,9 +124,6 @@ refuse "another seed" "a shard of another campaign: campaign 'shards' has seed 6
 sed 's/realizations: 4/realizations: 5/' "$T/c.yaml" >"$T/grown.yaml"
 "$M" run "$T/grown.yaml" --shard 1/32 --db "$T/f_hash.db" --threads 2 --quiet
 refuse "another job hash" "has job hash" "$T/f_hash.db"
-sed 's/name: shards/name: other/' "$T/c.yaml" >"$T/other.yaml"
-"$M" run "$T/other.yaml" --shard 1/32 --db "$T/f_name.db" --threads 2 --quiet
-refuse "another campaign name" "its campaign 'other' is not in" "$T/f_name.db"
 cp "$T/s2.db" "$T/f_old.db"; q "$T/f_old.db" "PRAGMA user_version = 1" >/dev/null
 refuse "an older schema version" "schema version 1, but this motornet writes version" "$T/f_old.db"
 cp "$T/s2.db" "$T/f_new.db"; q "$T/f_new.db" "PRAGMA user_version = 99" >/dev/null
@@ -140,6 +139,18 @@ refuse "the target itself" "is the target itself" "$T/m.db"
 "$M" merge "$T/m.db" "$T/f_hash.db" --extend --quiet && [ "$(q "$T/m.db" "SELECT count(*) FROM realizations")" = 40 ] &&
     [ "$(q "$T/m.db" "SELECT count(*) FROM results")" = $((N + $(q "$T/f_hash.db" "SELECT count(*) FROM results WHERE realization_id IN (SELECT id FROM realizations WHERE idx = 4)"))) ] &&
     ok "--extend merges a grown grid of the same campaign (40 realizations)" || bad "--extend"
+
+# a shard of another campaign comes in beside the target's campaign, which it leaves alone
+sed 's/name: shards/name: other/' "$T/c.yaml" >"$T/other.yaml"
+"$M" run "$T/other.yaml" --shard 1/4 --db "$T/f_name.db" --threads 2 --quiet
+per_campaign="SELECT c.name, count(*), sum(r.status = 'done'), (SELECT count(*) FROM results s JOIN realizations r2 ON r2.id = s.realization_id JOIN points p2 ON p2.id = r2.point_id WHERE p2.campaign_id = c.id) FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id GROUP BY c.name ORDER BY c.name"
+before=$(q "$T/m.db" "$per_campaign")
+other_done=$(q "$T/f_name.db" "SELECT count(*) FROM realizations WHERE status = 'done'")
+"$M" merge "$T/m.db" "$T/f_name.db" --quiet
+rc=$?
+[ $rc = 0 ] && [ "$(q "$T/m.db" "$per_campaign")" = "other|$N|$other_done|$other_done
+$before" ] && ok "a shard of another campaign merges beside the store's own (other: $other_done of $N done; shards unchanged)" ||
+    bad "another campaign: exit $rc, $(q "$T/m.db" "$per_campaign" | tr '\n' ' ')"
 
 # 6. bad --shard values
 for v in 0/4 5/4 x 4 1/0 2/; do

@@ -2,12 +2,13 @@
 # tests/torture.sh [KILLS] - crash torture of the campaign runner ($MOTORNET, run from the
 # repository root): a small campaign is started again and again and killed each time after a
 # random 0-300 ms (during startup, claims, realizations and commits alike) with SIGKILL,
-# SIGTERM, SIGINT, or SIGTERM followed 0-50 ms later by SIGINT (the second signal quits at
+# SIGTERM, SIGINT, or SIGTERM followed 0-50 ms later by SIGINT (the same request to stop: only a
+# second SIGINT 2 s or more after the first quits at
 # once), resuming from the same database every time. When a run completes on its own the round
 # is checked: PRAGMA integrity_check, every (point, idx) done exactly once, nothing orphaned,
 # results identical (every stored digit) to an undisturbed one-thread run; then a new round
 # starts on a fresh database, until KILLS kills (default 300) have landed. A killed run must
-# end by its signal or as a clean interruption (status 1 with "interrupted"/"stopping"),
+# end by its signal or as a clean interruption (status 75 with "interrupted"/"stopping"),
 # never with a crash or a sanitizer report. Prints "survived N kills" at the end.
 # TORTURE_SEED fixes the random moments (printed, to replay a failure).
 set -u
@@ -93,8 +94,8 @@ while IFS=' ' read -r ms sig ms2; do
     if [ $landed = 1 ] && [ $rc -ne 0 ]; then
         case $rc in
             137|143|130) ;;                                  # ended by the signal itself
-            1) grep -Eq "interrupted|stopping" "$T/err" ||
-                   { bad "attempt $attempts ($sig): status 1 without an interruption:"; cat "$T/err"; } ;;
+            75) grep -Eq "interrupted|stopping" "$T/err" ||
+                   { bad "attempt $attempts ($sig): status 75 without an interruption:"; cat "$T/err"; } ;;
             *) bad "attempt $attempts ($sig after $ms ms): exit status $rc"; cat "$T/err" ;;
         esac
         kills=$((kills + 1))

@@ -4,8 +4,9 @@
  * merged store knows the grid even when shards are missing, and `status` shows what is left.
  *
  * All shards are checked before anything is written: each must be a motornet store of this
- * schema version whose campaigns are those of the target (same name, seed and job hash; or,
- * into a new target, those of the first shard). Then one shard at a time, one transaction
+ * schema version whose campaigns agree with those of the target and of the shards before it
+ * (same seed and job hash for the same name); a campaign of another name comes in beside
+ * the target's own. Then one shard at a time, one transaction
  * each (store_merge_shard, store_merge.c): a done realization of the shard replaces a pending
  * or failed one of the target, and a done one of the target is never touched. Merging twice,
  * or overlapping shards, adds nothing. */
@@ -23,7 +24,7 @@
 #include "store.h"
 
 static const char MERGE_USAGE[] = "motornet merge TARGET.db SHARD.db [SHARD.db ...] [--extend] "
-                                  "[--quiet]";
+                                  "[--rollback-journal] [--quiet]";
 
 static const store_campaign_id *set_find(const store_campaigns *cs, const char *name)
 {
@@ -34,7 +35,7 @@ static const store_campaign_id *set_find(const store_campaigns *cs, const char *
 }
 
 /* Checks one shard without writing to it: a motornet store of this schema version whose
- * campaigns agree with ref (filled from it when ref is empty). 0, or STORE_REFUSED or
+ * campaigns agree with those of the same name in ref (its others are added to ref). 0, or STORE_REFUSED or
  * STORE_ERROR with a message. */
 static int check_shard(const char *path, const char *target, store_campaigns *ref, int extend,
                        char *err, size_t errlen)
@@ -67,18 +68,13 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
         free(cs.c);
         return STORE_ERROR;
     }
-    int fresh = ref->n == 0;
     for (int i = 0; i < cs.n && !rc; i++) {
         const store_campaign_id *c = &cs.c[i], *r = set_find(ref, c->name);
-        if (fresh) {
+        /* a campaign the target does not hold comes in whole, beside the others: every row
+         * of the merge is keyed by the campaign's name, so it touches no other campaign */
+        if (!r) {
             if (store_campaigns_add(ref, c))
                 rc = STORE_ERROR;
-        } else if (!r) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: its campaign '%s' is not in "
-                     "%s (refusing; merge it into another database)",
-                     path, c->name, target);
-            rc = STORE_REFUSED;
         } else if (r->seed != c->seed) {
             snprintf(err, errlen,
                      "%s: a shard of another campaign: campaign '%s' has seed %lld "
@@ -100,7 +96,7 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
 
 int cmd_merge(int argc, char **argv)
 {
-    int quiet = 0, extend = 0, n_pos = 0;
+    int quiet = 0, extend = 0, rollback = 0, n_pos = 0;
     const char **pos = calloc((size_t)argc, sizeof *pos);
     if (!pos)
         return 1;
@@ -108,9 +104,14 @@ int cmd_merge(int argc, char **argv)
     const opt o[] = {
         {"--extend", OPT_FLAG, &extend,
          "accept shards of a grown job of the same campaign (same name and seed)", NULL, NULL},
+        {"--rollback-journal", OPT_FLAG, &rollback,
+         "write TARGET with a rollback journal, not WAL: no -wal and -shm files beside it, even "
+         "when it is read (a file on a shared file system: docs/CLUSTER.md)",
+         NULL, NULL},
         {"--quiet", OPT_FLAG, &quiet, "no report per shard", NULL, NULL},
     };
-    int rc = opts_parse_args("merge", o, 2, argc, argv, pos, argc, &n_pos);
+    const int n_o = (int)(sizeof o / sizeof o[0]);
+    int rc = opts_parse_args("merge", o, n_o, argc, argv, pos, argc, &n_pos);
     if (rc == 1) {
         opts_print_help(stdout, MERGE_USAGE,
                         "Merges shard databases (motornet run --shard I/N) into TARGET "
@@ -119,7 +120,7 @@ int cmd_merge(int argc, char **argv)
                         "result is never replaced. Every shard is\nchecked first (a motornet "
                         "store of this schema version, of the target's\ncampaign: same name, "
                         "seed and job hash) and nothing is written if one is refused.",
-                        o, 2);
+                        o, n_o);
         free(pos);
         return 0;
     }
@@ -154,7 +155,8 @@ int cmd_merge(int argc, char **argv)
         }
     /* 2. the merge, one shard at a time */
     status = 1;
-    if ((rc = store_open(target, STORE_READWRITE, &s, err, sizeof err)) ||
+    if ((rc = store_open(target, rollback ? STORE_READWRITE_ROLLBACK : STORE_READWRITE, &s, err,
+                         sizeof err)) ||
         (rc = store_lock(s, err, sizeof err))) {
         fprintf(stderr, "motornet merge: %s\n", err);
         status = rc == STORE_REFUSED ? 2 : 1;

@@ -145,7 +145,8 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
         fprintf(stderr,
                 "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
                 "%d new realizations)\n",
-                j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
+                j->name, o->db, j->n_points, j->realizations,
+                o->nshards > 1 ? job_total(j) : c->total, add->new_points,
                 add->new_realizations);
     if (add->new_twins)
         fprintf(stderr,
@@ -164,34 +165,57 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                 "them\n",
                 rs->grown);
     if (o->nshards > 1)
-        fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
-                o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
+        fprintf(stderr, "shard %d/%d: its share is %lld of the %s%lld realizations of the grid\n",
+                o->shard + 1, o->nshards, c->total, j->rule.adaptive ? "at most " : "",
+                job_total(j));
     fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
+}
+
+/* The command that resumes this run, as it works when printed: the job, the store and the
+ * shard. A batch script whose store is a scratch copy names its own resume command in
+ * MOTORNET_RESUME and the copy users can read in MOTORNET_HINT_DB (docs/CLUSTER.md). */
+static void resume_hint(const run_opts *o, char *buf, size_t len)
+{
+    const char *cmd = getenv("MOTORNET_RESUME");
+    if (cmd && *cmd)
+        snprintf(buf, len, "%s", cmd);
+    else if (o->nshards > 1)
+        snprintf(buf, len, "motornet run %s --db %s --shard %d/%d", o->job_path, o->db,
+                 o->shard + 1, o->nshards);
+    else
+        snprintf(buf, len, "motornet run %s --db %s", o->job_path, o->db);
+}
+
+static const char *hint_db(const run_opts *o)
+{
+    const char *db = getenv("MOTORNET_HINT_DB");
+    return db && *db ? db : o->db;
 }
 
 /* The outcome after the run and its exit status. */
 static int print_outcome(const job *j, const run_opts *o, const run_state *st,
                          const store_counts *c, int stopped)
 {
+    char resume[1024];
+    resume_hint(o, resume, sizeof resume);
     if (st->error) {
         fprintf(stderr, "motornet run: stopped: %s\n", st->err);
-        fprintf(stderr, "nothing written is lost; resume with: motornet run %s --db %s\n",
-                o->job_path, o->db);
+        fprintf(stderr, "nothing written is lost; resume with: %s\n", resume);
         return 1;
     }
     if (stopped) {
         fprintf(stderr,
-                "motornet run: interrupted with %lld of %lld done; resume with: "
-                "motornet run %s --db %s\n",
-                c->done, c->total, o->job_path, o->db);
-        return 1;
+                "motornet run: interrupted with %lld of %lld done (exit status %d); resume "
+                "with: %s\n",
+                c->done, c->total, CLI_EXIT_INTERRUPTED, resume);
+        return CLI_EXIT_INTERRUPTED;
     }
     if (c->exhausted > 0 || c->done < c->total) {
         fprintf(stderr,
                 "motornet run: %lld realizations stay failed (after %d attempts, or at once "
                 "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, seed, error FROM "
                 "realizations WHERE status = 'failed'\"\n",
-                c->total - c->done, o->max_attempts, o->db);
+                c->total - c->done, o->max_attempts, hint_db(o));
         return 1;
     }
     if (!o->quiet && o->nshards > 1)

@@ -20,23 +20,41 @@
 static const char VALIDATE_USAGE[] = "motornet validate JOB.yaml [--force] [--threads N] "
                                      "[--shards N] [--max-memory GB] [--db FILE]";
 
-/* The estimated cost of each of nshards shards. Returns 0, or -1 out of memory. */
+/* The estimated cost of each of nshards shards: the slowest and the fastest, over the same
+ * range of realizations a point as the total (min .. max of an adaptive rule), and the
+ * shards that get no realization at all. Returns 0, or -1 out of memory. */
 static int print_shards(const job *j, int nshards, int threads)
 {
-    char c1[32], c2[32];
     double *cost = malloc((size_t)nshards * sizeof *cost);
     if (!cost)
         return -1;
     double imb = shard_costs(j, nshards, cost), lo = cost[0], hi = cost[0];
+    int empty = 0;
     for (int k = 0; k < nshards; k++) {
         lo = cost[k] < lo ? cost[k] : lo;
         hi = cost[k] > hi ? cost[k] : hi;
+        empty += cost[k] <= 0;
     }
-    progress_duration(lo / threads, c1, sizeof c1);
-    progress_duration(hi / threads, c2, sizeof c2);
-    printf("%d shards: estimated %s .. %s each on %d threads; imbalance (slowest / mean) "
-           "%.3f\n",
-           nshards, c1, c2, threads, imb);
+    /* shard_costs counts the adaptive rule's max realizations a point; its min scales down */
+    double at_min = j->rule.adaptive ? (double)j->rule.min / j->rule.max : 1;
+    char s1[32], s2[32], f1[32], f2[32];
+    progress_duration(hi * at_min / threads, s1, sizeof s1);
+    progress_duration(hi / threads, s2, sizeof s2);
+    progress_duration(lo * at_min / threads, f1, sizeof f1);
+    progress_duration(lo / threads, f2, sizeof f2);
+    if (j->rule.adaptive)
+        printf("%d shards on %d thread%s each: the slowest estimated %s .. %s, the fastest %s .. "
+               "%s (%d..%d realizations a point); imbalance (slowest / mean) %.3f\n",
+               nshards, threads, threads > 1 ? "s" : "", s1, s2, f1, f2, j->rule.min,
+               j->rule.max, imb);
+    else
+        printf("%d shards on %d thread%s each: the slowest estimated %s, the fastest %s; "
+               "imbalance (slowest / mean) %.3f\n",
+               nshards, threads, threads > 1 ? "s" : "", s2, f2, imb);
+    if (empty)
+        printf("warning: %d of the %d shards get no realization (more shards than "
+               "realizations a point spread over the points): --shards %d or fewer\n",
+               empty, nshards, j->realizations);
     for (int k = 0; k < nshards && nshards <= 64; k++)
         printf("  shard %d/%d: %.1f CPU s\n", k + 1, nshards, cost[k]);
     free(cost);

@@ -1,5 +1,6 @@
 /* runner.c - the run engine of a campaign (runner.h). */
 #include <omp.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,16 +13,71 @@
 #include "realize.h"
 #include "runner.h"
 
-/* The one global of the program: set by SIGINT/SIGTERM, read by the workers. */
+/* Set by the signal thread (stop_wait) at the first SIGINT/SIGTERM, read by the workers. */
 static volatile sig_atomic_t stop_signal;
 
-static void on_signal(int sig)
+/* Signals during a run. METIS (inside CHOLMOD's analysis) installs GKlib's own SIGTERM and
+ * SIGABRT handler, gk_sigthrow, for each call (gk_sigtrap, with signal()) and puts back what
+ * it found when the call returns (gk_siguntrap). gk_sigthrow longjmps to the jump buffer of
+ * the calling thread's METIS call: entered from any other thread or after the call, it
+ * jumps through a dead buffer and crashes. Two threads in METIS at once also interleave the
+ * save and the restore, so gk_sigthrow stays installed after both calls (chol.c now keeps
+ * METIS to one thread at a time, so each call puts back what it found). No handler can
+ * therefore be trusted while realizations run, so none is used: SIGINT and SIGTERM are
+ * blocked in every thread of the run (the main thread before the OpenMP team starts, each
+ * worker again as it enters the team), and one thread that runs no library code takes them
+ * with sigwait, whatever handler is installed. GKlib raises SIGTERM itself only on an
+ * internal error of METIS; its memory errors raise SIGABRT, which stays unblocked. */
+#define STOP_QUIT_AFTER_S 2.0 /* a second SIGINT this long after the first quits at once */
+
+static const char STOP_MSG[] = "\nmotornet: stopping: finishing the realizations in progress "
+                               "(Ctrl-C again after 2 s to quit at once; they will rerun)\n";
+static const char QUIT_MSG[] = "\nmotornet: quitting at once: the realizations in progress "
+                               "will rerun\n";
+
+static void stop_set(sigset_t *set)
 {
-    static const char msg[] = "\nmotornet: stopping: finishing the realizations in progress "
-                              "(interrupt again to quit at once; they will rerun)\n";
-    stop_signal = sig;
-    ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+    sigemptyset(set);
+    sigaddset(set, SIGINT);
+    sigaddset(set, SIGTERM);
+}
+
+static void stop_write(const char *msg, size_t len)
+{
+    ssize_t n = write(STDERR_FILENO, msg, len);
     (void)n;
+}
+
+/* The signal thread: the first SIGINT or SIGTERM stops the claims; more of them are the same
+ * request (SLURM signals every process of a job, and the batch script forwards its own
+ * SIGTERM), except a SIGINT STOP_QUIT_AFTER_S or more after the first signal: a user's second
+ * Ctrl-C, which ends the process by SIGINT at once (rows left running are taken back by the
+ * next run). Ends by pthread_cancel (sigwait is a cancellation point). */
+static void *stop_wait(void *arg)
+{
+    (void)arg;
+    sigset_t set;
+    stop_set(&set);
+    double first = 0;
+    for (;;) {
+        int sig = 0;
+        if (sigwait(&set, &sig))
+            continue;
+        if (!stop_signal) {
+            first = clock_now_s();
+            stop_signal = sig;
+            stop_write(STOP_MSG, sizeof STOP_MSG - 1);
+        } else if (sig == SIGINT && clock_now_s() - first >= STOP_QUIT_AFTER_S) {
+            stop_write(QUIT_MSG, sizeof QUIT_MSG - 1);
+            signal(SIGINT, SIG_DFL);
+            sigset_t one;
+            sigemptyset(&one);
+            sigaddset(&one, SIGINT);
+            pthread_sigmask(SIG_UNBLOCK, &one, NULL);
+            raise(SIGINT);
+        }
+    }
+    return NULL;
 }
 
 /* Counts t in st->n_real unless it is a retry of a realization that failed earlier in this
@@ -140,6 +196,9 @@ static void run_loop(run_state *st, int threads)
     omp_set_max_active_levels(1); /* each realization single-threaded */
 #pragma omp parallel num_threads(threads)
     {
+        sigset_t set; /* a pool thread started before this run has its own mask */
+        stop_set(&set);
+        pthread_sigmask(SIG_BLOCK, &set, NULL);
         for (;;) {
             store_task t;
             int got = 0, wait = 0;
@@ -202,19 +261,37 @@ static void run_loop(run_state *st, int threads)
 
 int runner_run(run_state *st, int threads)
 {
-    struct sigaction sa, old_int, old_term;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND | SA_RESTART; /* a second signal acts as usual */
-    sigemptyset(&sa.sa_mask);
+    sigset_t set, old_mask;
+    struct sigaction old_int, old_term, old_abrt;
+    stop_set(&set);
+    sigaction(SIGINT, NULL, &old_int);
+    sigaction(SIGTERM, NULL, &old_term);
+    sigaction(SIGABRT, NULL, &old_abrt);
     stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    pthread_sigmask(SIG_BLOCK, &set, &old_mask);
+    pthread_t waiter;
+    int waiting = pthread_create(&waiter, NULL, stop_wait, NULL) == 0;
     run_loop(st, threads);
+    if (waiting) {
+        pthread_cancel(waiter);
+        pthread_join(waiter, NULL);
+    }
+    /* a signal that came after the last realization: the run is over, but say it stopped */
+    struct timespec now = {0, 0};
+    int sig = sigtimedwait(&set, NULL, &now);
+    if (sig > 0 && !stop_signal) {
+        stop_signal = sig;
+        stop_write(STOP_MSG, sizeof STOP_MSG - 1);
+    }
+    while (sigtimedwait(&set, NULL, &now) > 0)
+        ;
+    /* whatever a library left installed goes: the dispositions found before the run */
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    sigaction(SIGABRT, &old_abrt, NULL);
+    pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
     free(st->failed_ids);
     st->failed_ids = NULL;
     st->n_failed_ids = st->cap_failed_ids = 0;
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
     return stop_signal;
 }

@@ -60,13 +60,16 @@ double shard_cost_estimate(const realize_params *p)
     const double pi = 3.14159265358979323846;
     double nodes = (double)p->net.W * p->net.W * (0.5 + 0.75 * p->net.n_sub);
     double ref = 16.0 * 16 * (0.5 + 0.75 * 2);
-    double t = 0.084 * pow(nodes / ref, 1.5);
+    double base = 0.084 * pow(nodes / ref, 1.5), t = base;
     double ns = p->net.n_sub, sn = sin(pi / (2 * ns));
     double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
-    if (p->net.rho_m > 0 && p->net.f0 > f_buckle)
+    int active = p->net.rho_m > 0 && p->net.f0 > f_buckle;
+    if (active)
         t *= 5.7;
+    /* a ramp step relaxes from the previous step's state: a fraction of a relaxation from
+     * the perturbed network, not a whole one */
     if (p->measure & MEASURE_RAMP)
-        t *= 1 + p->ramp_steps;
+        t += p->ramp_steps * 0.65 * base * (active ? 3 : 1);
     if (p->measure & MEASURE_NONAFFINE)
         t *= 1.2;
     return t;

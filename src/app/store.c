@@ -151,7 +151,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return STORE_ERROR;
     }
     s->lock_fd = -1;
-    s->readonly = mode != STORE_READWRITE;
+    s->readonly = mode != STORE_READWRITE && mode != STORE_READWRITE_ROLLBACK;
     snprintf(s->path, sizeof s->path, "%s", path);
     int flags = s->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &s->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
@@ -214,14 +214,19 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return *out = s, 0;
     }
     char mode_s[16] = "";
+    const char *journal = mode == STORE_READWRITE_ROLLBACK ? "delete" : "wal";
     sqlite3_stmt *st;
-    if (sqlite3_prepare_v2(s->db, "PRAGMA journal_mode = WAL", -1, &st, NULL) == SQLITE_OK) {
+    char pragma[64];
+    snprintf(pragma, sizeof pragma, "PRAGMA journal_mode = %s", journal);
+    if (sqlite3_prepare_v2(s->db, pragma, -1, &st, NULL) == SQLITE_OK) {
         if (sqlite3_step(st) == SQLITE_ROW)
             snprintf(mode_s, sizeof mode_s, "%s", (const char *)sqlite3_column_text(st, 0));
         sqlite3_finalize(st);
     }
-    if (strcmp(mode_s, "wal") != 0) {
-        snprintf(err, errlen, "%s: cannot switch to WAL mode: %s", path, sqlite3_errmsg(s->db));
+    if (strcmp(mode_s, journal) != 0) {
+        snprintf(err, errlen, "%s: cannot switch to %s mode: %s", path,
+                 mode == STORE_READWRITE_ROLLBACK ? "rollback-journal" : "WAL",
+                 sqlite3_errmsg(s->db));
         store_close(s);
         return STORE_ERROR;
     }

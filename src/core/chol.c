@@ -147,7 +147,16 @@ static int subtrees(chol *c)
 static int order_and_permute(chol *c)
 {
     choose_orderings(&c->cc, c->m);
-    cholmod_factor *L0 = cholmod_analyze(c->A, &c->cc);
+    cholmod_factor *L0;
+    /* METIS (GKlib) installs its signal handlers for each call and puts back what it found;
+     * two threads in it at once interleave that save and restore and leave its handler
+     * installed (runner.c explains the crash). One METIS call at a time: the analysis is a
+     * small part of a relaxation's factorizations. */
+    if (c->cc.nmethods > 1) {
+#pragma omp critical(motornet_metis)
+        L0 = cholmod_analyze(c->A, &c->cc);
+    } else
+        L0 = cholmod_analyze(c->A, &c->cc);
     int *pos = malloc(sizeof(int) * (size_t)(c->m ? c->m : 1));
     if (!L0 || !pos) {
         cholmod_free_factor(&L0, &c->cc);
