@@ -14,9 +14,22 @@ WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
 build/gen/version.txt: FORCE
 	@mkdir -p $(@D); [ -f $@ ] && [ "$$(cat $@)" = '$(VERSION)' ] || echo '$(VERSION)' > $@
 FORCE:
-INCS     = -Iinclude -I/usr/include/suitesparse
+# Where the libraries are (docs/CLUSTER.md, "Building without root"): pkg-config for those
+# that ship a .pc (GSL, SQLite, libyaml); SUITESPARSE_INC and SUITESPARSE_LIB for CHOLMOD
+# (SuiteSparse 5 ships none); PREFIX, one prefix holding them all (a conda or spack
+# environment, a site's install), searched first and linked with its rpath.
+PREFIX          ?=
+PKG_CONFIG      ?= pkg-config
+PKGS             = gsl sqlite3 yaml-0.1
+SUITESPARSE_INC ?= $(if $(PREFIX),$(PREFIX)/include/suitesparse,/usr/include/suitesparse)
+SUITESPARSE_LIB ?= $(if $(PREFIX),-L$(PREFIX)/lib -Wl$(comma)-rpath$(comma)$(PREFIX)/lib)
+comma := ,
+PKG_ENV   = $(if $(PREFIX),PKG_CONFIG_PATH=$(PREFIX)/lib/pkgconfig:$$PKG_CONFIG_PATH)
+PKG_CFLAGS := $(shell $(PKG_ENV) $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   := $(or $(shell $(PKG_ENV) $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null),-lgsl -lgslcblas -lsqlite3 -lyaml)
+INCS     = -Iinclude $(if $(PREFIX),-I$(PREFIX)/include) -I$(SUITESPARSE_INC) $(PKG_CFLAGS)
 OMP      = -fopenmp
-LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm
+LIBS     = $(SUITESPARSE_LIB) -lcholmod $(PKG_LIBS) -lm
 TESTLIBS = -lcmocka
 
 CORE_SRC = $(wildcard src/core/*.c)

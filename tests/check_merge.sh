@@ -6,8 +6,9 @@
 # twice or overlapping shards changes nothing; a shard of the same campaign with another
 # seed or job hash, another schema version or a non-motornet file is refused with exit 2 and
 # the target left byte-identical;
-# a shard of another campaign merges beside the target's; bad --shard values exit 2. Run from
-# the repository root.
+# a shard of another campaign merges beside the target's; bad --shard values exit 2;
+# tools/slurm/submit.sh --dry-run writes nothing and empty shards are refused. Run from the
+# repository root.
 set -u
 check_name=check_merge
 . tests/lib.sh
@@ -159,6 +160,21 @@ for v in 0/4 5/4 x 4 1/0 2/; do
     if [ $rc = 2 ] && grep -q -- "--shard" "$T/bad.err" && [ ! -e "$T/bad.db" ]; then :; else bad "--shard $v: exit $rc"; fi
 done
 ok "--shard 0/4 5/4 x 4 1/0 2/ refused (exit 2), e.g. '$(cat "$T/bad.err")'"
+
+# 7. tools/slurm/submit.sh: a dry run writes nothing (so a second one with another --shards is
+# not refused), and --shards that leave shards empty (40 for 32 realizations) are refused
+out=$(MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 4 --dir "$T/dry" --dry-run 2>&1) &&
+    MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 2 --dir "$T/dry" --dry-run >/dev/null 2>&1 &&
+    [ ! -e "$T/dry" ] && echo "$out" | grep -q "^#SBATCH --array=1-4" &&
+    echo "$out" | grep -q "^dry run (nothing written): sbatch --parsable --array=1-4 " &&
+    ok "submit.sh --dry-run prints the script and writes nothing (a second with --shards 2 too)" ||
+    { bad "dry run: $(echo "$out" | tail -2)"; ls -R "$T/dry" 2>/dev/null; }
+MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 40 --dir "$T/dry" --dry-run >"$T/e.out" 2>"$T/e.err"
+rc=$?
+[ $rc = 2 ] && grep -q "warning: 18 of the 40 shards get no realization" "$T/e.out" &&
+    grep -q "submit.sh: --shards 40 leaves shards without a realization" "$T/e.err" && [ ! -e "$T/dry" ] &&
+    ok "submit.sh --shards 40 for 32 realizations: refused (exit 2), 18 shards would be empty" ||
+    { bad "--shards 40: exit $rc"; cat "$T/e.out" "$T/e.err" | tail -4; }
 
 echo "$fails failed"
 [ $fails -eq 0 ]

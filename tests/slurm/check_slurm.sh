@@ -4,8 +4,11 @@
 # array of 4 tasks, cancelled (scancel: SIGTERM, each task copies its shard back) once some
 # shard has been copied back, resubmitted into the same directory (every task resumes from
 # its copied-back shard), waited for, merged, and compared with the single-machine run of the
-# same job: identical results. Stops the daemons it started. Run from the repository root as
-# root, with $MOTORNET the binary under test (default build/motornet).
+# same job: identical results; a second live submission is refused, a complete campaign is
+# not submitted again, no -wal/-shm file appears in DIR, and a plain scancel of a shard with
+# realizations in progress lets them finish and copies them back. Stops the daemons it
+# started. Run from the repository root as root, with $MOTORNET the binary under test (default
+# build/motornet).
 set -u
 MOTORNET=${MOTORNET:-build/motornet}
 case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
@@ -77,6 +80,11 @@ out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 1
 id1=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
 jobs_all=$id1
 [ -n "$id1" ] && ok "submitted array job $id1" || { bad "no job id in: $out"; exit 1; }
+out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 10 2>&1)
+rc=$?
+[ $rc = 2 ] && echo "$out" | grep -q "has job $id1 still queued or running" &&
+    ok "a second submission into the same DIR is refused while job $id1 is live" ||
+    bad "second live submission: exit $rc: $out"
 [ "$(squeue -h -r -j "$id1" -o %i | wc -l)" = 4 ] && ok "4 array tasks in the queue" || bad "tasks: $(squeue -h -r -j "$id1" -o %i | tr '\n' ' ')"
 i=0
 while [ "$(done_in)" -lt 2 ] && [ $i -lt 240 ]; do sleep 0.25; i=$((i + 1)); done
@@ -97,23 +105,42 @@ else
     echo "note: no task was running at the cancel (all running ones had finished): SIGTERM not exercised"
 fi
 
-# 2. resubmit into the same directory: every task resumes its shard
+for i in 1 2 3 4; do # what each shard copied back
+    d=0 # (sqlite3 would create a missing file)
+    [ -f "$T/camp/shard_$i.db" ] && d=$(q "$T/camp/shard_$i.db" "SELECT count(*) FROM realizations WHERE status = 'done'")
+    eval "d1_$i=$d"
+done
+
+# 2. resubmit into the same directory: the incomplete shards' tasks resume
 out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 10) || bad "resubmit: $out"
 id2=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
 jobs_all="$id1 $id2"
 wait_queue "$id2" 240 || bad "job $id2 not finished after 240 s"
 resumed=$(grep -l "resuming from" "$T"/camp/logs/shard_*.out | wc -l)
 [ "$resumed" -ge 1 ] && ok "$resumed tasks resumed from their copied-back shard" || bad "no task resumed"
-# what the second run found done (motornet run: "D done, R to run") is what the first copied back
-# (the last such line of each task's log)
-d2=$(awk '/ done, [0-9]+ to run on /{ last[FILENAME] = $1 } END { for (f in last) n += last[f]; print n + 0 }' "$T"/camp/logs/shard_*.out)
-[ "$d2" -ge "$d1" ] && ok "the resubmitted tasks started with $d2 done (>= $d1 copied back): nothing done ran again" ||
-    bad "the resubmitted tasks started with $d2 done, $d1 were copied back"
+# what a resumed task found done (motornet run: "D done, R to run", the last such line of its
+# log) is at least what its shard had copied back
+short=0
+for f in $(grep -l "resuming from" "$T"/camp/logs/shard_*.out); do
+    i=$(basename "$f" .out | sed 's/shard_//')
+    d2=$(awk '/ done, [0-9]+ to run on /{ d = $1 } END { print d + 0 }' "$f")
+    [ "$d2" -ge "$(eval echo \$d1_$i)" ] || { short=1; echo "     shard $i started with $d2 done, had $(eval echo \$d1_$i)"; }
+done
+[ $short = 0 ] && ok "each resumed task started with at least what its shard had copied back: nothing done ran again" ||
+    bad "a resumed task started with less than its shard had copied back"
 [ "$(done_in)" = $N ] && ok "all $N done in the 4 shard files" || bad "$(done_in) of $N done"
 ls "$T"/camp/shard_*.db.part.* >/dev/null 2>&1 && bad "partial copies left" || ok "no partial copies left"
 
-# 3. merge and compare with the single-machine run
-"$M" merge "$T/camp/campaign.db" "$T"/camp/shard_*.db 2>"$T/merge.err" || { bad "merge"; cat "$T/merge.err"; }
+out=$(sh tools/slurm/submit.sh "$T/job.yaml" --shards 4 --dir "$T/camp" --time 10) &&
+    echo "$out" | grep -q "every shard in .* is complete: nothing to submit" &&
+    ok "a resubmission of a complete campaign submits nothing" || bad "resubmission of complete shards: $out"
+
+# 3. merge (as docs/CLUSTER.md says) and compare with the single-machine run
+"$M" merge --rollback-journal "$T/camp/campaign.db" "$T"/camp/shard_*.db 2>"$T/merge.err" || { bad "merge"; cat "$T/merge.err"; }
+"$M" status --db "$T/camp/campaign.db" >/dev/null
+wal=$(ls "$T"/camp/*-wal "$T"/camp/*-shm 2>/dev/null | wc -l)
+[ "$wal" = 0 ] && ok "no -wal or -shm file in DIR after the tasks, the merge and status" ||
+    bad "$wal -wal/-shm files in DIR: $(ls "$T"/camp/*-wal "$T"/camp/*-shm)"
 dump "$T/camp/campaign.db" >"$T/merged.txt"
 cmp -s "$T/ref.txt" "$T/merged.txt" && ok "merged results identical to the single-machine run ($N realizations, $(q "$T/camp/campaign.db" "SELECT count(*) FROM curves") curve rows)" ||
     { bad "merged results differ"; diff "$T/ref.txt" "$T/merged.txt" | head -5; }
@@ -145,6 +172,43 @@ if [ -n "$id3" ] && [ "$id3" -le $((id2 + 40)) ]; then
 else
     bad "job id '$id3' beyond the 40 planted ones: the stale-directory check did not run"
 fi
+# 5. a plain scancel of a shard with realizations in progress (W = 32, each one a few s): they
+# finish, are copied back and run never again. SLURM signals every process of the job, and the
+# script forwards one more SIGTERM: one request to motornet.
+cat >"$T/slow.yaml" <<'YAML'
+name: slurm_cancel
+W: 32
+kappa: 1e-3
+f0: 0
+realizations: 6
+seed: 3
+measure: [linear]
+YAML
+mkdir -p "$T/scratch5"
+out=$(TMPDIR=$T/scratch5 sh tools/slurm/submit.sh "$T/slow.yaml" --shards 1 --cpus 2 --dir "$T/camp5" --time 10) ||
+    bad "submit 5: $out"
+id5=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
+jobs_all="$id1 $id2 $id3 $id5"
+live=
+i=0
+while [ -z "$live" ] && [ $i -lt 400 ]; do
+    for f in "$T"/scratch5/motornet_*_shard_1/shard_1.db; do
+        [ -f "$f" ] && live=$(q "$f" "SELECT group_concat(idx) FROM (SELECT idx FROM realizations WHERE status = 'running' ORDER BY idx)" 2>/dev/null)
+    done
+    [ -n "$live" ] || sleep 0.1
+    i=$((i + 1))
+done
+scancel "$id5"
+wait_queue "$id5" 60 || bad "job $id5 still queued 60 s after scancel"
+done5=$(q "$T/camp5/shard_1.db" "SELECT group_concat(idx) FROM (SELECT idx FROM realizations WHERE status = 'done' AND idx IN (${live:-''}) ORDER BY idx)" 2>/dev/null)
+if [ -n "$live" ] && [ "$done5" = "$live" ] && grep -q "motornet run exited with 75" "$T"/camp5/logs/shard_1.out &&
+    [ "$(q "$T/camp5/shard_1.db" "SELECT count(*) FROM realizations WHERE status != 'done' AND attempts > 0")" = 0 ]; then
+    ok "scancel: the realizations in progress ($live) finished and were copied back (exit 75)"
+else
+    bad "scancel: in progress '$live', done after '$done5'"; tail -n 8 "$T"/camp5/logs/shard_1.out
+fi
+grep "stopping\|interrupted\|exited" "$T"/camp5/logs/shard_1.out | sed 's/^/     /'
+
 echo "check_slurm: $(($(date +%s) - t0)) s"
 echo "$fails failed"
 [ $fails -eq 0 ]
