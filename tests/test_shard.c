@@ -251,6 +251,36 @@ static double hashed_imbalance(const job *j, int N)
     return max / (tot / N);
 }
 
+/* The cost model against measured CPU seconds per realization (include/shard.h: 8 seeds of
+ * `motornet realize --W 16 --kappa 1e-3 [--rho-m 0.061 --f0 0.02] --measure linear[,ramp
+ * --ramp 1e-3:1:20:log]` on this machine): within 1.6x each, the ramps included (a model
+ * that counts a whole relaxation per ramp step is 3.4x high with motors). */
+static void test_cost_measured(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *yaml;
+        double measured;
+    } cases[] = {
+        {"W: 16\nkappa: 1e-3\nf0: 0\nrealizations: 1\n", 0.45 / 8},
+        {"W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.02\nrealizations: 1\n", 5.37 / 8},
+        {"W: 16\nkappa: 1e-3\nf0: 0\nrealizations: 1\nmeasure: [linear, ramp]\n"
+         "ramp: {min: 0.001, max: 1, steps: 20}\n",
+         6.28 / 8},
+        {"W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.02\nrealizations: 1\n"
+         "measure: [linear, ramp]\nramp: {min: 0.001, max: 1, steps: 20}\n",
+         23.6 / 8},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        job *j = load(cases[k].yaml);
+        double e = shard_cost_estimate(&j->points[0].p), r = e / cases[k].measured;
+        printf("  case %zu: estimated %.3f s, measured %.3f s (x%.2f)\n", k, e, cases[k].measured,
+               r);
+        assert_true(r > 1 / 1.6 && r < 1.6);
+        job_free(j);
+    }
+}
+
 static void test_balance(void **state)
 {
     (void)state;
@@ -303,6 +333,7 @@ int main(void)
         cmocka_unit_test(test_claim_floor),
         cmocka_unit_test(test_stable),
         cmocka_unit_test(test_balance),
+        cmocka_unit_test(test_cost_measured),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
