@@ -2,7 +2,8 @@
 # check_signals.sh - a run stopped by SIGTERM, by two SIGTERMs 0.2 s apart (SLURM signals every
 # process of a job and its batch script forwards one more) or by SIGINT finishes the
 # realizations in progress, writes them and exits with status 75 (interrupted: resume with the
-# same command), on 2 threads and on 1; a second Ctrl-C 2 s after the first quits at once.
+# same command, which the hint prints with --shard for a shard), on 2 threads and on 1; a
+# second Ctrl-C 2 s after the first quits at once.
 # The signals land while the networks (W = 32: METIS orders them, whose signal handlers once
 # crashed a 2-thread run, runner.c) are factorized. Each case runs on the same store, so it
 # also checks that nothing is left running or pending with an attempt spent.
@@ -23,14 +24,17 @@ EOF
 db="$T/s.db"
 count() { q "$db" "SELECT count(*) FROM realizations WHERE $1"; }
 
-# start_run THREADS: a run in the background (SIGINT at its default, as from a terminal),
-# returning once THREADS realizations are running; $pid, and the ids running in $T/ids.
+# start_run THREADS [ARGS]: a run in the background (SIGINT at its default, as from a
+# terminal), returning once THREADS realizations are running; $pid, and the ids running in
+# $T/ids.
 start_run() {
-    env --default-signal=INT "$M" run "$T/job.yaml" --db "$db" --threads "$1" --quiet \
+    n=$1
+    shift
+    env --default-signal=INT "$M" run "$T/job.yaml" --db "$db" --threads "$n" --quiet "$@" \
         2>"$T/err" &
     pid=$!
     i=0
-    while [ "$(count "status = 'running'" 2>/dev/null)" != "$1" ] && [ $i -lt 600 ]; do
+    while [ "$(count "status = 'running'" 2>/dev/null)" != "$n" ] && [ $i -lt 600 ]; do
         sleep 0.05
         i=$((i + 1))
     done
@@ -73,9 +77,11 @@ sleep 0.2
 kill -INT $pid # within 2 s: the same request
 check_stop "two SIGINTs 0.2 s apart, 2 threads" 2
 
-start_run 1
+start_run 1 --shard 2/3
 kill -TERM $pid
-check_stop "SIGTERM, 1 thread" 1
+check_stop "SIGTERM, 1 thread, shard 2/3" 1
+grep -q "resume with: motornet run $T/job.yaml --db $db --shard 2/3\$" "$T/err" &&
+    ok "the resume hint of a shard names it: --shard 2/3" || { bad "shard resume hint"; cat "$T/err"; }
 
 # quit at once: a second SIGINT 2 s or more after the first; the rows it leaves running are
 # taken back by the next run. Only while the realizations are still in progress at 2.2 s.

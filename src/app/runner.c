@@ -2,6 +2,7 @@
 #include <omp.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,15 +15,15 @@
 #include "runner.h"
 
 /* Set by the signal thread (stop_wait) at the first SIGINT/SIGTERM, read by the workers. */
-static volatile sig_atomic_t stop_signal;
+static _Atomic int stop_signal;
 
 /* Signals during a run. METIS (inside CHOLMOD's analysis) installs GKlib's own SIGTERM and
  * SIGABRT handler, gk_sigthrow, for each call (gk_sigtrap, with signal()) and puts back what
  * it found when the call returns (gk_siguntrap). gk_sigthrow longjmps to the jump buffer of
  * the calling thread's METIS call: entered from any other thread or after the call, it
  * jumps through a dead buffer and crashes. Two threads in METIS at once also interleave the
- * save and the restore, so gk_sigthrow stays installed after both calls (chol.c now keeps
- * METIS to one thread at a time, so each call puts back what it found). No handler can
+ * save and the restore, so gk_sigthrow stays installed after both calls (chol.c keeps METIS
+ * to one thread at a time, so that each call puts back what it found). No handler can
  * therefore be trusted while realizations run, so none is used: SIGINT and SIGTERM are
  * blocked in every thread of the run (the main thread before the OpenMP team starts, each
  * worker again as it enters the team), and one thread that runs no library code takes them

@@ -207,6 +207,9 @@ if [ -n "$live" ] && [ "$done5" = "$live" ] && grep -q "motornet run exited with
 else
     bad "scancel: in progress '$live', done after '$done5'"; tail -n 8 "$T"/camp5/logs/shard_1.out
 fi
+grep -q "resume with: tools/slurm/submit.sh $T/slow.yaml .*--dir $T/camp5 " "$T"/camp5/logs/shard_1.out &&
+    ok "the task's resume hint is the submit.sh command, not the scratch database" ||
+    bad "resume hint in the task log"
 grep "stopping\|interrupted\|exited" "$T"/camp5/logs/shard_1.out | sed 's/^/     /'
 
 echo "check_slurm: $(($(date +%s) - t0)) s"
