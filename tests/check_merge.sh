@@ -161,6 +161,14 @@ for v in 0/4 5/4 x 4 1/0 2/; do
 done
 ok "--shard 0/4 5/4 x 4 1/0 2/ refused (exit 2), e.g. '$(cat "$T/bad.err")'"
 
+# a shard's plan states the grid's total and the shard's share apart
+"$M" run "$T/c.yaml" --shard 1/4 --db "$T/plan.db" --threads 2 >/dev/null 2>"$T/plan.err"
+share=$(q "$T/plan.db" "SELECT count(*) FROM realizations WHERE status = 'done'")
+grep -q "^campaign 'shards' in .*: 8 points x 4 realizations = $N (8 new points" "$T/plan.err" &&
+    grep -q "^shard 1/4: its share is $share of the $N realizations of the grid" "$T/plan.err" &&
+    ok "a shard's plan: 8 points x 4 realizations = $N, its share $share" ||
+    { bad "shard plan"; head -3 "$T/plan.err"; }
+
 # 7. tools/slurm/submit.sh: a dry run writes nothing (so a second one with another --shards is
 # not refused), and --shards that leave shards empty (40 for 32 realizations) are refused
 out=$(MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 4 --dir "$T/dry" --dry-run 2>&1) &&
