@@ -193,38 +193,41 @@ typedef struct store_rows store_rows;
 /* One point from the point_summary view: the run's (after store_run_begin) or a campaign's. */
 typedef struct {
     char campaign[128];
+    long long point_id; /* points.id: what draw --point takes */
     int W, n_sub, n, n_unstable;
     double Q, kappa, rho_m, f0;
-    char motor[24]; /* the model, with "/strand" for a strand-span point */
+    char motor[24], motor_span[16]; /* the model (dipole, restlength); segment or strand */
     int has_G, has_G_se, has_G_G0, has_G_G0_se; /* 0 where the view has NULL */
     double G, G_se, G_G0, G_G0_se;
     store_point_state ad; /* under the run's adaptive rule (ad.state 0 for a fixed count) */
 } store_point_row;
 
-/* The run's points in point order. */
+/* The run's points, ordered by their parameters: W, Q, kappa, rho_M, f0, motor, motor_span,
+ * n_sub, then settings (so that added values take their place among the others). */
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen);
-/* Every stored point (only the named campaign's if not NULL) in point order. */
+/* Every stored point (only the named campaign's if not NULL): campaign by campaign (in the
+ * order they were created), each ordered by its parameters. */
 int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
 /* 1 with the next row in *r, 0 after the last one, STORE_ERROR with the message in err. */
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen);
 
 /* One point of a campaign with its realizations counted by status. */
 typedef struct {
-    long long campaign_id;
+    long long campaign_id, point_id;
     char name[128], created[40];
     int W, n_sub;
     double Q, kappa, rho_m, f0;
-    char motor[24];     /* the model, with "/strand" for a strand-span point */
-    long long count[5]; /* realizations: total, done, failed, pending, running */
-    int has_wall;       /* a done realization exists: wall is their mean wall time */
+    char motor[24], motor_span[16]; /* the model (dipole, restlength); segment or strand */
+    long long count[5];             /* realizations: total, done, failed, pending, running */
+    int has_wall;                   /* a done realization exists: wall is their mean wall time */
     double wall;
     long long unstable;   /* done realizations unstable to shear (G < 0) */
     job_rule rule;        /* the campaign's (rule.adaptive 0 for a fixed count) */
     store_point_state ad; /* under an adaptive rule (ad.state 0 for a fixed count) */
 } store_status_row;
 
-/* Every point of every campaign (only of the one named campaign if not NULL), ordered by
- * campaign and point. */
+/* Every point of every campaign (only of the one named campaign if not NULL), campaign by
+ * campaign, each ordered by its parameters. */
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
 int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errlen);
 

@@ -1,6 +1,6 @@
 /* summary_table.h - the table of point means that run prints at its end and summary prints for
- * a store: one row per point (parameters, n, n_unstable, G and G/G0 with standard errors), as
- * aligned text or as CSV. */
+ * a store: one row per point (its id, parameters with the motor span, n, n_unstable, G and G/G0
+ * with standard errors), ordered by the parameters, as aligned text or as CSV. */
 #ifndef MOTORNET_SUMMARY_TABLE_H
 #define MOTORNET_SUMMARY_TABLE_H
 

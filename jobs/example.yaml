@@ -3,8 +3,8 @@
 # Units: lengths in l0 (lattice spacing), forces in mu (stretch modulus). docs/CAMPAIGNS.md
 # describes the format, the store and example queries.
 #
-# Each network parameter below (W, Q, kappa, rho_M, f0, motor, n_sub) is an axis of the grid,
-# written as one value, a list of values, or a range:
+# Each network parameter below (W, Q, kappa, rho_M, f0, motor, motor_span, n_sub) is an axis
+# of the grid, written as one value, a list of values, or a range:
 #   {logspace: [a, b, n]}  n values from a to b evenly spaced in log (a, b > 0: the values
 #                          themselves, not exponents)
 #   {linspace: [a, b, n]}  n values from a to b evenly spaced
@@ -34,6 +34,13 @@ f0: [0, 0.01]
 
 # Motor model: dipole (the paper's Eq. 2, default) or restlength (shortened rest lengths).
 motor: dipole
+
+# Motor span: which two crosslinks a motor joins. segment (default): the two ends of one
+# lattice segment, a span of exactly l0; strand: two consecutive crosslinks of one filament,
+# m >= 1 segments apart (MODEL.md "Motor span", docs/MODEL_CHOICES.md). [segment, strand]
+# compares the two on the same networks; summary, status and point_summary show it in the
+# column motor_span.
+motor_span: segment
 
 # Bonds per lattice segment, 1 <= n_sub <= 64 (default 2, the paper's one mid-node).
 n_sub: 2

@@ -5,8 +5,10 @@
 # rows), and run, status and summary say so; a rerun with another measure announces its twin
 # points and point_summary.settings tells them apart; the motor-free twin's G0 and Gamma0 equal the
 # passive point's G and Gamma on the same network; `summary` prints NULL standard errors as
-# '-', keeps its columns aligned for any value, and --csv gives the exact numbers. Run from the
-# repository root.
+# '-', keeps its columns aligned for any value, and --csv gives the exact numbers; summary,
+# its CSV and status give the motor span its own column and each point its id (what draw
+# --point takes), and order the points by their parameters, so that a value added later takes
+# its place among the others. Run from the repository root.
 set -u
 check_name=check_summary
 . tests/lib.sh
@@ -100,14 +102,49 @@ grep -q '^odd_values .* 0\.00234035 .*  -$' "$T/sum.txt" && ! grep -q '+-' "$T/s
     ok "summary: f0 = 0.00234035 printed exactly, a NULL standard error as '-'" ||
     { bad "summary cells:"; cat "$T/sum.txt"; }
 "$M" summary --db "$D" odd_values --csv >"$T/sum.csv" || bad "summary --csv exits non-zero"
-[ "$(sed -n 1p "$T/sum.csv")" = "campaign,W,Q,kappa,rho_M,f0,motor,n_sub,n,n_unstable,G,G_se,G_G0,G_G0_se" ] &&
+[ "$(sed -n 1p "$T/sum.csv")" = "campaign,point_id,W,Q,kappa,rho_M,f0,motor,motor_span,n_sub,n,n_unstable,G,G_se,G_G0,G_G0_se" ] &&
     [ "$(wc -l <"$T/sum.csv")" = 4 ] && ok "summary --csv: header and one line per point of the campaign" ||
     { bad "summary --csv:"; cat "$T/sum.csv"; }
-got=$(awk -F, '$6 == "0.1" { print $11 }' "$T/sum.csv")
-[ -n "$got" ] && [ "$(q "$D" "SELECT G = $got FROM point_summary WHERE campaign = 'odd_values' AND f0 = 0.1")" = 1 ] && awk -F, 'NR > 1 && $12 != "" { exit 1 }' "$T/sum.csv" &&
+got=$(awk -F, '$7 == "0.1" { print $13 }' "$T/sum.csv")
+[ -n "$got" ] && [ "$(q "$D" "SELECT G = $got FROM point_summary WHERE campaign = 'odd_values' AND f0 = 0.1")" = 1 ] && awk -F, 'NR > 1 && $14 != "" { exit 1 }' "$T/sum.csv" &&
     ok "summary --csv: G reads back as the stored double ($got), empty G_se" || bad "csv G '$got' is not the stored G"
 "$M" summary --db "$D" nosuch 2>"$T/e"; rc=$?
 [ $rc = 1 ] && grep -q "no campaign named 'nosuch'" "$T/e" && ok "summary of an absent campaign: exit 1, named" ||
     bad "summary nosuch: rc $rc $(cat "$T/e")"
+
+# the span in its own column, the point's id, the rows in parameter order: f0 = 0.01 added by
+# a second job file (its points get ids 5 and 6) comes between 0 and 0.02
+cat >"$T/span.yaml" <<'YAML'
+name: span
+W: 8
+rho_M: 0.2
+f0: [0, 0.02]
+motor_span: [segment, strand]
+realizations: 1
+measure: [linear]
+YAML
+S=$T/s.db
+"$M" run "$T/span.yaml" --db "$S" --quiet || bad "run span.yaml"
+sed 's/^f0: .*/f0: 0.01/' "$T/span.yaml" >"$T/span2.yaml"
+"$M" run "$T/span2.yaml" --db "$S" --quiet || bad "run span2.yaml"
+want="1,0,dipole,segment 2,0,dipole,strand 5,0.01,dipole,segment 6,0.01,dipole,strand 3,0.02,dipole,segment 4,0.02,dipole,strand"
+[ "$(q "$S" "SELECT group_concat(point_id || ':' || f0 || ':' || motor_span, ' ') FROM point_summary")" = \
+  "1:0.0:segment 2:0.0:strand 3:0.02:segment 4:0.02:strand 5:0.01:segment 6:0.01:strand" ] ||
+    bad "span store: point ids not as this test assumes"
+"$M" summary --db "$S" --csv >"$T/span.csv" || bad "summary --csv span"
+got=$(tail -n +2 "$T/span.csv" | cut -d, -f2,7,8,9 | tr '\n' ' ' | sed 's/ $//')
+[ "$got" = "$want" ] &&
+    ok "summary --csv: point_id, f0, motor, motor_span of point_summary, ordered by f0 then span: $got" ||
+    { bad "summary --csv span rows '$got'"; cat "$T/span.csv"; }
+"$M" summary --db "$S" >"$T/span.txt" || bad "summary span"
+got=$(awk 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $1 == "span" {
+             print $c["point_id"] "," $c["f0"] "," $c["motor"] "," $c["motor_span"] }' "$T/span.txt" |
+      tr '\n' ' ' | sed 's/ $//')
+[ "$got" = "$want" ] && ok "summary: columns point_id, motor and motor_span, in the same order" ||
+    { bad "summary span text '$got':"; cat "$T/span.txt"; }
+"$M" status --db "$S" >"$T/span.st" || bad "status span"
+n=$(grep -Ec '^ +[0-9.]+ s  W=8 Q=0.25 kappa=0.001 rho_M=0.2 f0=[0-9.]+ motor=dipole motor_span=(segment|strand) n_sub=2 point_id=[1-6]$' "$T/span.st")
+[ "$n" = 3 ] && ! grep -q '/strand' "$T/span.st" &&
+    ok "status: the slowest points with motor, motor_span and point_id" || { bad "status span:"; cat "$T/span.st"; }
 echo "$fails failed"
 [ $fails -eq 0 ]

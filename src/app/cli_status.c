@@ -111,8 +111,10 @@ static int add_point(campaign_sum *cs, const store_status_row *r)
         cs->tot[k] += r->count[k];
     cs->unstable += r->unstable;
     slow_point sp;
-    snprintf(sp.desc, sizeof sp.desc, "W=%d Q=%g kappa=%g rho_M=%g f0=%g %s n_sub=%d", r->W, r->Q,
-             r->kappa, r->rho_m, r->f0, r->motor, r->n_sub);
+    /* the job file's names; point_id is what draw --db --point takes */
+    snprintf(sp.desc, sizeof sp.desc,
+             "W=%d Q=%g kappa=%g rho_M=%g f0=%g motor=%s motor_span=%s n_sub=%d point_id=%lld",
+             r->W, r->Q, r->kappa, r->rho_m, r->f0, r->motor, r->motor_span, r->n_sub, r->point_id);
     if (r->ad.state && add_adaptive(cs, r, sp.desc))
         return -1;
     if (!r->has_wall)

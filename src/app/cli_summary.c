@@ -24,10 +24,11 @@ int cmd_summary(int argc, char **argv)
     int n_pos, rc = opts_parse_args("summary", o, n_o, argc, argv, pos, 1, &n_pos);
     if (rc == 1) {
         opts_print_help(stdout, SUMMARY_USAGE,
-                        "Per point of every campaign (or only CAMPAIGN): n done, n_unstable (G < "
-                        "0, left\nout of the means), mean G and G/G0 with standard errors ('-' "
-                        "where there is\nnone). The point_summary view, as run prints it at its "
-                        "end. Reads only.",
+                        "Per point of every campaign (or only CAMPAIGN), ordered by the "
+                        "parameters: its\npoint_id (for draw --point), parameters with "
+                        "motor_span, n done, n_unstable (G < 0,\nleft out of the means), mean G "
+                        "and G/G0 with standard errors ('-' where there\nis none). The "
+                        "point_summary view, as run prints it at its end. Reads only.",
                         o, n_o);
         return 0;
     }

@@ -69,15 +69,21 @@ void store_rows_close(store_rows *q)
 }
 
 #define SUMMARY_COLS                                                                               \
-    "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor || CASE ps.motor_span "   \
-    "WHEN 'strand' THEN '/strand' ELSE '' END, ps.n_sub, ps.n, "                                   \
-    "ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id "
+    "SELECT ps.campaign, ps.W, ps.Q, ps.kappa, ps.rho_m, ps.f0, ps.motor, ps.motor_span, "         \
+    "ps.n_sub, ps.n, ps.n_unstable, ps.G, ps.G_se, ps.G_G0, ps.G_G0_se, ps.point_id "
+
+/* The order of a table's points (store.h): by the parameters in the order of the columns,
+ * then settings (twin points); t is the alias of the points' table, with its dot. */
+#define PARAM_ORDER(t)                                                                             \
+    t "W, " t "Q, " t "kappa, " t "rho_m, " t "f0, " t "motor, " t "motor_span, " t "n_sub, " t    \
+      "settings"
 
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
 {
     int rc = rows_open(s,
-                       SUMMARY_COLS "FROM point_summary ps JOIN temp.run_points t ON "
-                                    "t.point_id = ps.point_id ORDER BY ps.point_id",
+                       SUMMARY_COLS
+                       "FROM point_summary ps JOIN temp.run_points t ON "
+                       "t.point_id = ps.point_id ORDER BY " PARAM_ORDER("ps.") ", ps.point_id",
                        out, err, errlen);
     if (rc == 0 && s->run_job)
         (*out)->rule = s->run_job->rule;
@@ -109,8 +115,9 @@ static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
     u->min = sqlite3_column_int(st, col + 1);
     u->max = sqlite3_column_int(st, col + 2);
     u->batch = sqlite3_column_int(st, col + 3);
-    u->target = sqlite3_column_type(st, col + 4) == SQLITE_NULL ? INFINITY /* none */
-                                                                : sqlite3_column_double(st, col + 4);
+    u->target = sqlite3_column_type(st, col + 4) == SQLITE_NULL
+                    ? INFINITY /* none */
+                    : sqlite3_column_double(st, col + 4);
     const char *of = (const char *)sqlite3_column_text(st, col + 5);
     for (int k = 0; of && job_of_names[k]; k++)
         if (!strcmp(of, job_of_names[k]))
@@ -123,7 +130,7 @@ int store_summary(store *s, const char *campaign, store_rows **out, char *err, s
     char sql[1400];
     snprintf(sql, sizeof sql,
              SUMMARY_COLS ", %s FROM point_summary ps %s WHERE ?1 IS NULL OR ps.campaign = ?1 "
-                          "ORDER BY ps.point_id",
+                          "ORDER BY ps.campaign_id, " PARAM_ORDER("ps.") ", ps.point_id",
              rules ? RULE_COLS : RULE_NONE,
              rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = ps.campaign_id" : "");
     int rc = rows_open(s, sql, out, err, errlen);
@@ -155,16 +162,18 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
     r->rho_m = sqlite3_column_double(st, 4);
     r->f0 = sqlite3_column_double(st, 5);
     text(st, 6, r->motor, sizeof r->motor);
-    r->n_sub = sqlite3_column_int(st, 7);
-    r->n = sqlite3_column_int(st, 8);
-    r->n_unstable = sqlite3_column_int(st, 9);
-    r->G = opt_real(st, 10, &r->has_G);
-    r->G_se = opt_real(st, 11, &r->has_G_se);
-    r->G_G0 = opt_real(st, 12, &r->has_G_G0);
-    r->G_G0_se = opt_real(st, 13, &r->has_G_G0_se);
+    text(st, 7, r->motor_span, sizeof r->motor_span);
+    r->n_sub = sqlite3_column_int(st, 8);
+    r->n = sqlite3_column_int(st, 9);
+    r->n_unstable = sqlite3_column_int(st, 10);
+    r->G = opt_real(st, 11, &r->has_G);
+    r->G_se = opt_real(st, 12, &r->has_G_se);
+    r->G_G0 = opt_real(st, 13, &r->has_G_G0);
+    r->G_G0_se = opt_real(st, 14, &r->has_G_G0_se);
+    r->point_id = sqlite3_column_int64(st, 15);
     if (q->per_row_rule) /* summary: each campaign's own rule */
-        read_rule(st, 15, &q->rule);
-    return eval(q, sqlite3_column_int64(st, 14), &q->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
+        read_rule(st, 16, &q->rule);
+    return eval(q, r->point_id, &q->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }
 
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
@@ -173,15 +182,15 @@ int store_status(store *s, const char *campaign, store_rows **out, char *err, si
     char sql[1400];
     snprintf(sql, sizeof sql,
              "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-             "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, p.n_sub, "
+             "p.motor, p.n_sub, "
              "count(*), total(r.status = 'done'), "
              "total(r.status = 'failed'), total(r.status = 'pending'), "
              "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1) FROM "
-             "campaigns c "
+             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1), "
+             "p.motor_span FROM campaigns c "
              "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
              "LEFT JOIN results s ON s.realization_id = r.id %s WHERE ?1 IS NULL OR c.name = "
-             "?1 GROUP BY p.id ORDER BY c.id, p.id",
+             "?1 GROUP BY p.id ORDER BY c.id, " PARAM_ORDER("p.") ", p.id",
              has_rules ? RULE_COLS : RULE_NONE,
              has_rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id" : "");
     int rc = rows_open(s, sql, out, err, errlen);
@@ -210,9 +219,11 @@ int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errl
         r->count[k] = sqlite3_column_int64(st, 10 + k);
     r->has_wall = sqlite3_column_type(st, 15) != SQLITE_NULL;
     r->wall = sqlite3_column_double(st, 15);
+    r->point_id = sqlite3_column_int64(st, 16);
     r->unstable = sqlite3_column_int64(st, 23);
+    text(st, 24, r->motor_span, sizeof r->motor_span);
     read_rule(st, 17, &r->rule);
-    return eval(q, sqlite3_column_int64(st, 16), &r->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
+    return eval(q, r->point_id, &r->rule, &r->ad, err, errlen) ? STORE_ERROR : 1;
 }
 
 int store_find_realization(store *s, long long rid, long long pid, int idx, store_realization *out,

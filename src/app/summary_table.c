@@ -7,12 +7,32 @@
 #include "canon.h"
 #include "summary_table.h"
 
-enum { N_COLS = 15, CELL = 136 };
+/* The columns, the parameters named as in the job file; point_id is what draw --point takes. */
+enum {
+    C_CAMPAIGN,
+    C_POINT,
+    C_W,
+    C_Q,
+    C_KAPPA,
+    C_RHO_M,
+    C_F0,
+    C_MOTOR,
+    C_SPAN,
+    C_N_SUB,
+    C_N,
+    C_UNSTABLE,
+    C_G,
+    C_G_SE,
+    C_G_G0,
+    C_G_G0_SE,
+    C_ADAPTIVE,
+    N_COLS
+};
+enum { CELL = 136 };
 
-static const char *const HEAD[N_COLS] = {"campaign", "W",     "Q",     "kappa",  "rho_M",
-                                         "f0",       "motor", "n_sub", "n",      "n_unstable",
-                                         "G",        "G_se",  "G_G0",  "G_G0_se",
-                                         "adaptive"};
+static const char *const HEAD[N_COLS] = {
+    "campaign", "point_id", "W",          "Q", "kappa", "rho_M", "f0",      "motor",   "motor_span",
+    "n_sub",    "n",        "n_unstable", "G", "G_se",  "G_G0",  "G_G0_se", "adaptive"};
 
 typedef struct {
     char c[N_COLS][CELL];
@@ -33,37 +53,41 @@ static void num(char *cell, int has, double x, int csv, int se)
 static void fill(table_row *t, const store_point_row *r, int csv)
 {
     /* the parameters exactly, as the job file gives them (0.00234035, not 0.00234) */
-    snprintf(t->c[0], CELL, "%s", r->campaign);
-    snprintf(t->c[1], CELL, "%d", r->W);
-    job_format_double(r->Q, t->c[2], CELL);
-    job_format_double(r->kappa, t->c[3], CELL);
-    job_format_double(r->rho_m, t->c[4], CELL);
-    job_format_double(r->f0, t->c[5], CELL);
-    snprintf(t->c[6], CELL, "%s", r->motor);
-    snprintf(t->c[7], CELL, "%d", r->n_sub);
-    snprintf(t->c[8], CELL, "%d", r->n);
-    snprintf(t->c[9], CELL, "%d", r->n_unstable);
-    num(t->c[10], r->has_G, r->G, csv, 0);
-    num(t->c[11], r->has_G_se, r->G_se, csv, 1);
-    num(t->c[12], r->has_G_G0, r->G_G0, csv, 0);
-    num(t->c[13], r->has_G_G0_se, r->G_G0_se, csv, 1);
+    snprintf(t->c[C_CAMPAIGN], CELL, "%s", r->campaign);
+    snprintf(t->c[C_POINT], CELL, "%lld", r->point_id);
+    snprintf(t->c[C_W], CELL, "%d", r->W);
+    job_format_double(r->Q, t->c[C_Q], CELL);
+    job_format_double(r->kappa, t->c[C_KAPPA], CELL);
+    job_format_double(r->rho_m, t->c[C_RHO_M], CELL);
+    job_format_double(r->f0, t->c[C_F0], CELL);
+    snprintf(t->c[C_MOTOR], CELL, "%s", r->motor);
+    snprintf(t->c[C_SPAN], CELL, "%s", r->motor_span);
+    snprintf(t->c[C_N_SUB], CELL, "%d", r->n_sub);
+    snprintf(t->c[C_N], CELL, "%d", r->n);
+    snprintf(t->c[C_UNSTABLE], CELL, "%d", r->n_unstable);
+    num(t->c[C_G], r->has_G, r->G, csv, 0);
+    num(t->c[C_G_SE], r->has_G_se, r->G_se, csv, 1);
+    num(t->c[C_G_G0], r->has_G_G0, r->G_G0, csv, 0);
+    num(t->c[C_G_G0_SE], r->has_G_G0_se, r->G_G0_se, csv, 1);
     /* where the point stands under an adaptive rule (the column is shown only then) */
+    char *ad = t->c[C_ADAPTIVE];
     if (r->ad.state && !csv && !isnan(r->ad.rse))
-        snprintf(t->c[14], CELL, "%s (%.3g)", store_state_name(r->ad.state), r->ad.rse);
+        snprintf(ad, CELL, "%s (%.3g)", store_state_name(r->ad.state), r->ad.rse);
     else if (r->ad.state)
-        snprintf(t->c[14], CELL, "%s", store_state_name(r->ad.state));
+        snprintf(ad, CELL, "%s", store_state_name(r->ad.state));
     else
-        snprintf(t->c[14], CELL, "%s", csv ? "" : "-");
+        snprintf(ad, CELL, "%s", csv ? "" : "-");
 }
 
-/* One line: text columns right-aligned (the motor and campaign names left-aligned), two
- * spaces apart; CSV fields comma-separated (names are [A-Za-z0-9_.-], never quoted). */
+/* One line: text columns right-aligned (the names of the campaign, motor, span and state
+ * left-aligned), two spaces apart; CSV fields comma-separated (names are [A-Za-z0-9_.-], never
+ * quoted). */
 static void line(FILE *f, const char *const *cells, const int *w, int first, int ncols, int csv)
 {
     for (int k = first; k < ncols; k++) {
         if (csv)
             fprintf(f, "%s%s", k > first ? "," : "", cells[k]);
-        else if (k == 0 || k == 6 || k == 14)
+        else if (k == C_CAMPAIGN || k == C_MOTOR || k == C_SPAN || k == C_ADAPTIVE)
             fprintf(f, "%s%-*s", k > first ? "  " : "", k == ncols - 1 ? 0 : w[k], cells[k]);
         else
             fprintf(f, "%s%*s", k > first ? "  " : "", w[k], cells[k]);
