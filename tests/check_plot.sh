@@ -5,7 +5,11 @@
 # with a log axis only where the values are > 0 and span more than a decade; and it refuses an
 # unknown campaign or column (listing the valid ones) and a curve that is not a function of x
 # (another parameter varies, or twin points of a rerun with other settings), with exit status
-# 2. Run from the repository root.
+# 2. Readable at any size (src/python/motornet/plot.py): on a grid of 40 series the axes take
+# most of the image, with a colorbar and no 40-entry legend; 3 series get a legend inside the
+# image and off the axes; parameters are named either way (--by rho_M = --by rho_m, the same
+# bytes); two motor spans without --by motor_span are refused naming motor_span. Run from the
+# repository root.
 set -u
 check_name=check_plot
 . tests/lib.sh
@@ -94,7 +98,7 @@ same 4 "$T/d4.rows" "$T/q4.rows" && [ "$(wc -l <"$T/d4.rows")" -eq 9 ] &&
 # G 0.0057..0.022 (less than a decade) linear
 plot --db "$T/p.db" scan --x kappa --y G --by f0 --out "$T/a.png" 2>"$T/a.err" &&
     [ "$(head -c 8 "$T/a.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] &&
-    grep -q '<svg' "$T/a.svg" && grep -q '3 curves, 9 points; x kappa log, y G linear' "$T/a.err" &&
+    grep -q '<svg' "$T/a.svg" && grep -q '3 curves, 9 points; legend of 3; x kappa log, y G linear' "$T/a.err" &&
     ok "a.png + a.svg: $(sed 's/.*: //' "$T/a.err")" || { bad "PNG/SVG of G vs kappa"; cat "$T/a.err"; }
 (cd "$T" && plot --db p.db scan --x f0 --y G_G0 --by kappa) 2>"$T/b.err" &&
     [ -s "$T/scan_G_G0_vs_f0.png" ] && [ -s "$T/scan_G_G0_vs_f0.svg" ] &&
@@ -102,7 +106,78 @@ plot --db "$T/p.db" scan --x kappa --y G --by f0 --out "$T/a.png" 2>"$T/a.err" &
     ok "default output scan_G_G0_vs_f0.png/.svg: $(sed 's/.*: //' "$T/b.err")" ||
     { bad "default output / axes"; cat "$T/b.err"; }
 
-# 5. refusals, exit status 2, naming what is valid
+# 5. readable at any size. geometry PNG DB CAMPAIGN X Y BY: the figure the tool draws for
+# these arguments (the module's, as plot_campaign.py calls it), where its parts landed, and
+# whether the PNG the tool wrote has its size (so it is that figure)
+cat >"$T/geometry.py" <<'PY'
+import struct, sys
+sys.path.insert(0, sys.argv[1])
+from motornet import plot
+png, db, camp, x, y, by = sys.argv[2:8]
+rows, _ = plot.campaign_rows(db, camp)
+fig = plot.quantity_figure(rows, x, y, by.split(","), title=camp)
+g = plot.figure_geometry(fig)
+with open(png, "rb") as f:
+    w, h = struct.unpack(">II", f.read(24)[16:24])
+same = abs(w - g["size_in"][0] * 150) < 1 and abs(h - g["size_in"][1] * 150) < 1
+print("axes %.2f colorbars %d legends %s over %d inside %d png %s" % (
+    g["axes_fraction"], g["colorbars"], ",".join(map(str, g["legends"])) or "none",
+    g["legends_over_axes"], g["inside"], "same" if same else "%dx%d" % (w, h)))
+PY
+geometry() { "$PY" "$T/geometry.py" "$R/src/python" "$@"; }
+cat >"$T/grid.yaml" <<'YAML'
+name: grid
+W: 8
+kappa: {logspace: [1e-4, 1e-1, 20]}
+rho_M: [0.1, 0.2]
+f0: [0, 0.02]
+realizations: 1
+YAML
+"$M" run "$T/grid.yaml" --db "$T/g.db" --quiet >"$T/run_g.log" 2>&1 || { bad "run grid"; cat "$T/run_g.log"; }
+plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_M --out "$T/g40.png" 2>"$T/g40.err" ||
+    { bad "plot of 40 series"; cat "$T/g40.err"; }
+g=$(geometry "$T/g40.png" "$T/g.db" grid f0 G_G0 kappa,rho_M 2>&1)
+echo "$g" | awk '{ exit !($2 > 0.5 && $4 == 1 && $6 == "2" && $8 == 0 && $10 == 1 && $12 == "same") }' &&
+    grep -q '40 curves, [0-9]* points; colour kappa (colorbar, log); line style rho_M;' "$T/g40.err" &&
+    ok "40 series (20 kappa x 2 rho_M): $g: a log colorbar for kappa, 2 line styles for rho_M" ||
+    { bad "40 series: $g"; cat "$T/g40.err"; }
+plot --db "$T/p.db" scan --x f0 --y G_G0 --by kappa --out "$T/s3.png" 2>"$T/s3.err" ||
+    { bad "plot of 3 series"; cat "$T/s3.err"; }
+g=$(geometry "$T/s3.png" "$T/p.db" scan f0 G_G0 kappa 2>&1)
+echo "$g" | awk '{ exit !($2 > 0.4 && $4 == 0 && $6 == "3" && $8 == 0 && $10 == 1 && $12 == "same") }' &&
+    ok "3 series: $g: a legend of 3 inside the image, off the axes" || { bad "3 series: $g"; cat "$T/s3.err"; }
+
+# 6. parameters as the job file names them: the same plot, to the byte, and the same data
+plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_M --out "$T/upper.png" 2>/dev/null &&
+    plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_m --out "$T/lower.png" 2>/dev/null &&
+    cmp -s "$T/upper.png" "$T/lower.png" && cmp -s "$T/upper.svg" "$T/lower.svg" &&
+    [ "$(plot --db "$T/g.db" grid --x sigma_M --y G --by kappa,rho_M --data 2>/dev/null | md5sum)" = \
+      "$(plot --db "$T/g.db" grid --x sigma_m --y G --by kappa,rho_m --data 2>/dev/null | md5sum)" ] &&
+    ok "--by rho_M and --by rho_m: the same PNG and SVG bytes; --x sigma_M = sigma_m" ||
+    bad "rho_M and rho_m give different plots"
+
+# 7. two motor spans: motor_span counts as a varying parameter, named; with it in --by, 4 curves
+cat >"$T/span.yaml" <<'YAML'
+name: span
+W: 8
+kappa: [1e-3, 1e-2]
+rho_M: 0.2
+f0: [0, 0.02]
+motor_span: [segment, strand]
+realizations: 1
+YAML
+"$M" run "$T/span.yaml" --db "$T/s.db" --quiet >"$T/run_s.log" 2>&1 || { bad "run span"; cat "$T/run_s.log"; }
+for by in kappa kappa,motor; do
+    plot --db "$T/s.db" span --x f0 --y G --by $by --out "$T/sp.png" 2>"$T/sp.err"
+    s=$?
+    [ $s -eq 2 ] && grep -q "kappa = 0.001.* has several points at one f0: motor_span varies too; add it to --by" "$T/sp.err" &&
+        ok "two spans, --by $by: $(cat "$T/sp.err")" || bad "two spans, --by $by: status $s, $(cat "$T/sp.err")"
+done
+plot --db "$T/s.db" span --x f0 --y G --by kappa,motor_span --out "$T/sp.png" 2>"$T/sp.err" &&
+    grep -q '4 curves, 8 points; legend of 4' "$T/sp.err" && ok "two spans, --by kappa,motor_span: 4 curves" ||
+    { bad "two spans by kappa,motor_span"; cat "$T/sp.err"; }
+
+# 8. refusals, exit status 2, naming what is valid
 refuse() { # LABEL PATTERN ARGS...
     l=$1; p=$2; shift 2
     plot "$@" >"$T/r.out" 2>"$T/r.err"
@@ -111,10 +186,10 @@ refuse() { # LABEL PATTERN ARGS...
         { bad "$l: status $s, $(cat "$T/r.err")"; }
 }
 refuse "unknown campaign" "campaign 'scna' is not in .*it holds: one, scan" --db "$T/p.db" scna --x f0 --y G
-refuse "unknown column" "no such column; it has: .*G_G0, G_G0_se" --db "$T/p.db" scan --x f0 --y G_mean
+refuse "unknown column" "no such column; it has: .*rho_M, f0, sigma_M, .*G_G0, G_G0_se, .*motor_span" --db "$T/p.db" scan --x f0 --y G_mean
 refuse "text column as x" "a text column" --db "$T/p.db" scan --x motor --y G
 refuse "kappa varies too" "several points at one f0: kappa varies too" --db "$T/p.db" scan --x f0 --y G
-refuse "rho_m varies too" "kappa = 0.001 has several points at one f0: rho_m varies too" \
+refuse "rho_M varies too" "kappa = 0.001 has several points at one f0: rho_M varies too" \
     --db "$T/p3.db" scan --x f0 --y G --by kappa
 refuse "twin points" "twin points of a job rerun with other settings" --db "$T/p2.db" scan --x f0 --y G --by kappa
 refuse "not measured" "no values of Gamma" --db "$T/p.db" scan --x f0 --y Gamma
