@@ -8,8 +8,8 @@
 # 2. Readable at any size (src/python/motornet/plot.py): on a grid of 40 series the axes take
 # most of the image, with a colorbar and no 40-entry legend; 3 series get a legend inside the
 # image and off the axes; parameters are named either way (--by rho_M = --by rho_m, the same
-# bytes); two motor spans without --by motor_span are refused naming motor_span. Run from the
-# repository root.
+# bytes); two motor spans without --by motor_span are refused naming motor_span, and the
+# module's series_params names it. Run from the repository root.
 set -u
 check_name=check_plot
 . tests/lib.sh
@@ -100,6 +100,9 @@ plot --db "$T/p.db" scan --x kappa --y G --by f0 --out "$T/a.png" 2>"$T/a.err" &
     [ "$(head -c 8 "$T/a.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] &&
     grep -q '<svg' "$T/a.svg" && grep -q '3 curves, 9 points; legend of 3; x kappa log, y G linear' "$T/a.err" &&
     ok "a.png + a.svg: $(sed 's/.*: //' "$T/a.err")" || { bad "PNG/SVG of G vs kappa"; cat "$T/a.err"; }
+plot --db "$T/p.db" one --x f0 --y G --out "$T/one.png" 2>"$T/one.err" &&
+    grep -q 'one.svg: 1 curve, 2 points; x f0 linear, y G linear$' "$T/one.err" &&
+    ok "one series, no --by: $(sed 's/.*: //' "$T/one.err")" || { bad "one series"; cat "$T/one.err"; }
 (cd "$T" && plot --db p.db scan --x f0 --y G_G0 --by kappa) 2>"$T/b.err" &&
     [ -s "$T/scan_G_G0_vs_f0.png" ] && [ -s "$T/scan_G_G0_vs_f0.svg" ] &&
     grep -q 'x f0 linear, y G_G0 log' "$T/b.err" &&
@@ -176,6 +179,15 @@ done
 plot --db "$T/s.db" span --x f0 --y G --by kappa,motor_span --out "$T/sp.png" 2>"$T/sp.err" &&
     grep -q '4 curves, 8 points; legend of 4' "$T/sp.err" && ok "two spans, --by kappa,motor_span: 4 curves" ||
     { bad "two spans by kappa,motor_span"; cat "$T/sp.err"; }
+
+# series_params (the report's --by): the parameters that vary, less the one sigma_M = rho_M f0
+# fixes
+sp=$("$PY" -c "import sys; sys.path.insert(0, '$R/src/python'); from motornet import plot
+for db, c, x in (('$T/s.db', 'span', 'f0'), ('$T/g.db', 'grid', 'f0'), ('$T/g.db', 'grid', 'sigma_m')):
+    print(','.join(plot.series_params(plot.campaign_rows(db, c)[0], x)), end=' ')")
+[ "$sp" = "kappa,motor_span kappa,rho_M kappa,rho_M " ] &&
+    ok "series_params: span by f0 -> kappa,motor_span; grid by f0 or sigma_M -> kappa,rho_M" ||
+    bad "series_params: '$sp'"
 
 # 8. refusals, exit status 2, naming what is valid
 refuse() { # LABEL PATTERN ARGS...

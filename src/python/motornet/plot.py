@@ -20,11 +20,16 @@ Series (no matplotlib needed):
         in `by`: otherwise PlotError names the parameters that vary (motor_span included), or
         says that the points are twins of a job rerun with other settings.
 
+    series_params(rows, x)
+        the parameters (job names) for `by` that make every series a function of x: those
+        that vary, less the one of sigma_M = rho_M f0 that the others fix.
+
 Figures (matplotlib, imported only here):
 
-    fig = quantity_figure(rows, x, y, by=(), title=None)
+    fig = quantity_figure(rows, x, y, by=(), title=None, xlog=None, ylog=None)
         a matplotlib Figure. rows is a list of dicts or a pandas DataFrame of
-        point_summary-like rows (columns x, y, optionally y + "_se", the parameters in by);
+        point_summary-like rows (columns x, y, optionally y + "_se", the parameters in by),
+        or the Curves of curves() (then x, y and by are taken from it);
         x, y and by name columns either way (rho_M or rho_m). fig.motornet_layout says what
         was chosen (a dict: n_series, colour, colour_key, colour_log, style, facets, xlog,
         ylog).
@@ -45,14 +50,16 @@ How the series are drawn (the thresholds are module constants):
   with at most LEGEND_MAX values and other parameters beside it, a colour legend instead.
   The remaining parameters, in the order given, become line styles while their combinations
   number at most STYLE_MAX (4); the rest become small multiples, one panel per combination,
-  at most FACET_COLUMNS (3) panels a row (2 for 4 panels), with shared axes. The line styles are listed in a row above
-  the axes beside a colorbar, or under the colours in the colour legend.
+  at most FACET_COLUMNS (3) panels a row (2 for 4 panels), with shared axes. The line
+  styles are listed under the colours of a colour legend; beside a colorbar, in rows above
+  the axes (with panels: right of the top-right one, the colorbar under the panels).
 * An axis is logarithmic when all its values are > 0 and span more than a decade (xlog and
   ylog override). Labels use the job file's names with units; the title lists the campaign
   and the parameters that are constant, wrapped to the figure's width. The layout engine
   (constrained layout) keeps every label, legend and colorbar inside the image.
 """
 import math
+import numbers
 import os
 import sqlite3
 import textwrap
@@ -104,7 +111,8 @@ def campaign_rows(path, campaign, where=None):
     finally:
         db.close()
     if not rows:
-        raise PlotError("campaign '%s' has no points%s" % (campaign, " with --where" if where else ""))
+        raise PlotError("campaign '%s' has no points%s"
+                        % (campaign, " with --where" if where else ""))
     return rows, cols
 
 
@@ -120,7 +128,7 @@ def _missing(v):
 
 
 def _numeric(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)  # numpy's too
 
 
 def _records(rows):
@@ -171,6 +179,17 @@ def varying(group, x, by):
     if "sigma_M" in vary and len(vary) > 1:
         vary.remove("sigma_M")
     return vary
+
+
+def series_params(rows, x):
+    """The parameters (job names) for `by` that make every series of the rows a function of
+    x: those that vary, less the one of sigma_M = rho_M f0 that the others fix (sigma_M, or
+    f0 when x is sigma_M). A `by` for a plot of everything the rows hold (the report's)."""
+    rows = _records(rows)
+    xc = params.column(x)
+    drop = {xc, "f0" if xc == "sigma_m" else "sigma_m"}
+    return [params.job_name(p) for p in params.COLUMNS
+            if p not in drop and rows and p in rows[0] and len({r.get(p) for r in rows}) > 1]
 
 
 def curves(rows, x, y, by=()):
@@ -262,12 +281,13 @@ def plan(c):
     return p
 
 
-def _colours(c, p, plt):
+def _colours(c, p):
     """A colour per value of the colour parameter, and the colorbar's mappable (or None)."""
+    import matplotlib
     import matplotlib.colors as mcolors
     vals = _values(c, p["colour"]) if p["colour"] is not None else [None]
     if p["colour_key"] != "colorbar":
-        cyc = plt.get_cmap("tab10")
+        cyc = matplotlib.colormaps["tab10"]
         return {v: cyc(i % 10) for i, v in enumerate(vals)}, None
     numeric = all(_numeric(v) for v in vals)
     pos = vals if numeric else list(range(len(vals)))
@@ -275,8 +295,8 @@ def _colours(c, p, plt):
     if hi == lo:
         hi = lo + 1
     norm = (mcolors.LogNorm(lo, hi) if p["colour_log"] else mcolors.Normalize(lo, hi))
-    cmap = plt.get_cmap("viridis")
-    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    cmap = matplotlib.colormaps["viridis"]
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
     sm.set_array([])
     sm.motornet_ticks = None if numeric else (pos, [fmt(v) for v in vals])
     return {v: cmap(norm(q)) for v, q in zip(vals, pos)}, sm
@@ -292,18 +312,23 @@ def _title(c, title, width_in):
     return "\n".join(textwrap.wrap(text, chars)) if text else None
 
 
-def _layout_axes(plt, c, p):
-    """The figure and its panels: {facet key: axes}."""
+def _layout_axes(c, p):
+    """The figure and its panels: {facet key: axes}. A Figure of its own (Agg), not
+    pyplot's: the caller's backend and pyplot's state are left alone."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
     if not p["facets"]:
-        fig, ax = plt.subplots(figsize=(6.4, 4.6), layout="constrained")
-        return fig, {(): ax}
+        fig = Figure(figsize=(6.4, 4.6), layout="constrained")
+        FigureCanvasAgg(fig)
+        return fig, {(): fig.subplots()}
     keys = sorted({_subset_key(k, p["facets"]) for k, _ in c.series},
                   key=lambda k: tuple((v is None, v) for v in k))
     n = len(keys)
     ncol = n if n <= FACET_COLUMNS else min(FACET_COLUMNS, math.ceil(math.sqrt(n)))
     nrow = (len(keys) + ncol - 1) // ncol
-    fig, axs = plt.subplots(nrow, ncol, figsize=(3.3 * ncol + 1.2, 3.0 * nrow + 1.0),
-                            sharex=True, sharey=True, squeeze=False, layout="constrained")
+    fig = Figure(figsize=(3.3 * ncol + 1.2, 3.0 * nrow + 1.0), layout="constrained")
+    FigureCanvasAgg(fig)
+    axs = fig.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False)
     flat = [a for row in axs for a in row]
     for a in flat[len(keys):]:
         a.set_visible(False)
@@ -317,6 +342,7 @@ def _layout_axes(plt, c, p):
 
 
 def _draw_series(c, p, panels, colours):
+    import matplotlib.colors
     many = p["n_series"] > LEGEND_MAX
     styles = {}
     for key, pts in c.series:
@@ -326,8 +352,10 @@ def _draw_series(c, p, panels, colours):
         col = colours[key[p["colour"]]] if p["colour"] is not None else "C0"
         err = [e if e is not None else 0.0 for _, _, e in pts] if c.has_se else None
         label = series_label(c.by, key) if p["series_legend"] else None
+        # many series: thin, faint bars, so that the lines stay legible
+        ecol = matplotlib.colors.to_rgba(col, 0.4 if many else 1.0)
         ax.errorbar([q[0] for q in pts], [q[1] for q in pts], yerr=err, color=col, ls=ls,
-                    marker=mk, ms=2.5 if many else 4, lw=1.0 if many else 1.2,
+                    marker=mk, ms=2.5 if many else 4, lw=1.0 if many else 1.2, ecolor=ecol,
                     capsize=0 if many else 3, elinewidth=0.7, label=label)
     return styles
 
@@ -346,6 +374,8 @@ def _keys(fig, c, p, panels, colours, styles, sm):
     line styles in a row above the axes. Returns the legend right of the axes, if any. One
     legend an axes: the layout engine makes room for that one only."""
     import matplotlib.lines as mlines
+    if p["colour"] is None:  # one series: no key
+        return None
     axes = list(panels.values())
     spec = [a.get_subplotspec() for a in axes]
     corner = max(zip(spec, axes), key=lambda t: (-t[0].rowspan.start, t[0].colspan.start))[1]
@@ -362,8 +392,9 @@ def _keys(fig, c, p, panels, colours, styles, sm):
     # with panels: the colorbar under them, the line styles right of the top-right panel;
     # one axes: the colorbar right of it, the line styles in rows above it (two keys on one
     # side leave a gap in the layout)
-    cb = fig.colorbar(sm, ax=axes, location="bottom" if p["facets"] else "right",
-                      shrink=0.6 if p["facets"] else 1.0, pad=0.02, aspect=40 if p["facets"] else 20)
+    wide = bool(p["facets"])
+    cb = fig.colorbar(sm, ax=axes, location="bottom" if wide else "right",
+                      shrink=0.6 if wide else 1.0, pad=0.02, aspect=40 if wide else 20)
     cb.set_label(params.label(c.by[p["colour"]]))
     cb.ax.tick_params(labelsize=8)
     if sm.motornet_ticks:
@@ -402,13 +433,10 @@ def quantity_figure(rows, x, y, by=(), title=None, xlog=None, ylog=None):
     """y against x, one series per value of the parameters in by (see the module's
     docstring), as a matplotlib Figure."""
     c = rows if isinstance(rows, Curves) else curves(rows, x, y, by)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     p = plan(c)
-    fig, panels = _layout_axes(plt, c, p)
+    fig, panels = _layout_axes(c, p)
     fig.motornet_colorbars = []
-    colours, sm = _colours(c, p, plt)
+    colours, sm = _colours(c, p)
     styles = _draw_series(c, p, panels, colours)
     xs = [q[0] for _, pts in c.series for q in pts]
     ys = [q[1] for _, pts in c.series for q in pts]
@@ -429,7 +457,6 @@ def quantity_figure(rows, x, y, by=(), title=None, xlog=None, ylog=None):
     t = _title(c, title, fig.get_figwidth())
     if t:
         fig.suptitle(t, fontsize=9)
-    plt.close(fig)  # the caller owns it; pyplot keeps no reference
     p["colour"] = c.by[p["colour"]] if p["colour"] is not None else None
     p["style"] = [c.by[i] for i in p["style"]]
     p["facets"] = [c.by[i] for i in p["facets"]]
