@@ -17,6 +17,11 @@ static inline const char *cli_plural(long long n)
 {
     return n == 1 ? "" : "s";
 }
+/* The exit status of a run stopped by SIGINT/SIGTERM after finishing the realizations in
+ * progress: resume with the same command. 75 is EX_TEMPFAIL of sysexits.h ("try again
+ * later"), apart from the 0-3 of an ended run, so a batch script can requeue on it
+ * (tools/slurm/motornet-array.sbatch; docs/RELIABILITY.md). */
+#define CLI_EXIT_INTERRUPTED 75
 
 int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */
