@@ -4,6 +4,8 @@
 
 .DEFAULT_GOAL := all
 CC      ?= cc
+# The Python of `motornet report` and the plot tools: Debian's, which has matplotlib.
+PYTHON  ?= /usr/bin/python3
 CFLAGS  ?= -O2 -g
 WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
@@ -36,6 +38,7 @@ $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
+$(1)/app/cli_report.o: WARN += -DMOTORNET_PYDIR='"$(CURDIR)/src/python"' -DMOTORNET_PYTHON='"$(PYTHON)"'
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app

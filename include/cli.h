@@ -15,5 +15,6 @@ int cmd_status(int argc, char **argv);   /* cli_status.c: progress of the store'
 int cmd_merge(int argc, char **argv);    /* cli_merge.c: shard databases into one store */
 int cmd_drop(int argc, char **argv);     /* cli_drop.c: delete a campaign from the store */
 int cmd_summary(int argc, char **argv);  /* cli_summary.c: the point table of a store */
+int cmd_report(int argc, char **argv);   /* cli_report.c: a store as static web pages */
 
 #endif

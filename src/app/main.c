@@ -19,6 +19,7 @@ static const struct {
     {"status", cmd_status, "progress of the campaigns in a store"},
     {"summary", cmd_summary, "the point table of a store: n, n_unstable, G, G/G0 (--csv)"},
     {"merge", cmd_merge, "merge shard databases (run --shard I/N) into one store"},
+    {"report", cmd_report, "a store as static web pages: tables, plots, pictures, failures"},
     {"drop", cmd_drop, "delete a campaign and all its results from a store"},
 };
 

@@ -1,0 +1,179 @@
+"""report.py - `motornet report --db FILE [CAMPAIGN ...] --out DIR`: a store as static pages.
+
+  python3 -m motornet.report --db FILE [CAMPAIGN ...] --out DIR [--draw-max-W N] [--quiet]
+
+(`motornet report` runs this with the package on the path and MOTORNET set to itself.)
+DIR/index.html lists every campaign (or those named) with its job file, version, counts and
+CPU time; DIR/CAMPAIGN.html has the axes, the point table, plots of each measured quantity
+against each varying axis (motornet.plot, the code of tools/plot_campaign.py), a picture of
+one stored realization a point (`motornet draw --db`, up to W = --draw-max-W), the failures
+with the command that reruns each, and the settings. The pages open from the file system: no
+script, no network. The same store gives the same bytes but for the one "generated" line.
+The pages are written into a new directory that replaces DIR only when all is written, so a
+failure leaves DIR as it was. Exit status 2 on bad input, 1 when drawing or plotting fails.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+from . import report_data as rd
+from . import report_html as rh
+
+DRAW_MAX_W = 32  # drawing a point relaxes a network: above this W it costs seconds a picture
+THUMB_PX = 320  # thumbnails: 2 x the 13em they are shown at, sharp on a high-density screen
+
+
+def _args(argv):
+    ap = argparse.ArgumentParser(prog="motornet report", description=__doc__.split("\n")[0])
+    ap.add_argument("--db", required=True, help="the store")
+    ap.add_argument("--out", required=True, help="the directory of the pages")
+    ap.add_argument("campaigns", nargs="*", help="campaigns to report (default: all)")
+    ap.add_argument("--draw-max-W", type=int, default=DRAW_MAX_W,
+                    help="draw points up to this W (default %d; 0: no pictures)" % DRAW_MAX_W)
+    ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    return ap.parse_args(argv)
+
+
+class Progress:
+    def __init__(self, quiet):
+        self.quiet, self.t0 = quiet, time.time()
+
+    def say(self, msg):
+        if not self.quiet:
+            print("motornet report: %5.1f s  %s" % (time.time() - self.t0, msg), file=sys.stderr)
+
+
+def _slug(name):
+    return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in name)
+
+
+def _plots(c, outdir, slug):
+    """One PNG (and its SVG) per measured quantity and numeric varying axis: [(file, alt)]."""
+    from . import plot
+    rows = [p for p in c["points"] if p["n"] > 0]
+    axes = [a for a in c["vary"] if a in rd.NUMERIC_AXES]
+    made = []
+    for q, _label in rd.QUANTITIES:
+        if not any(p.get(q) is not None for p in rows):
+            continue
+        for x in axes:
+            by = [a for a in c["vary"] if a != x]
+            fig = plot.quantity_figure(rows, x=x, y=q, by=by, title="%s: %s" % (c["name"], q))
+            stem = "%s/%s_vs_%s" % (slug, q, x)
+            fig.savefig(os.path.join(outdir, stem + ".png"), dpi=80, metadata={"Software": None})
+            fig.savefig(os.path.join(outdir, stem + ".svg"),
+                        metadata={"Date": None, "Creator": None})
+            plot.close(fig)
+            made.append((stem + ".png", "%s against %s" % (q, x)))
+    return made
+
+
+def _pictures(c, db, outdir, slug, motornet, max_w, progress):
+    """{point_id: (svg, png)}: the first done realization of each point up to W = max_w."""
+    pics = {}
+    todo = [p for p in c["points"] if p["W"] <= max_w and p["point_id"] in c["first_done"]]
+    field = "nonaffine" in c["measure"]
+    for i, p in enumerate(todo):
+        rid = c["first_done"][p["point_id"]]
+        svg = "%s/p%d.svg" % (slug, p["point_id"])
+        cmd = [motornet, "draw", "--db", db, "--realization", str(rid),
+               "--out", os.path.join(outdir, svg)] + (["--field"] if field else [])
+        out = subprocess.run(cmd, capture_output=True, text=True)
+        if out.returncode != 0:
+            raise RuntimeError("%s: %s" % (" ".join(cmd), out.stderr.strip()))
+        pics[p["point_id"]] = (svg, _thumbnail(outdir, svg))
+        if (i + 1) % 10 == 0:
+            progress.say("%s: %d of %d pictures" % (c["name"], i + 1, len(todo)))
+    return pics
+
+
+def _thumbnail(outdir, svg):
+    """A small PNG of svg (draw's own PNG is full size: replaced), or the SVG itself where
+    rsvg-convert is missing."""
+    png = svg[:-4] + ".png"
+    full = os.path.join(outdir, png)
+    if os.path.exists(full):
+        os.remove(full)
+    try:
+        subprocess.run(["rsvg-convert", "-b", "white", "-w", str(THUMB_PX), "-o", full,
+                        os.path.join(outdir, svg)], check=True, capture_output=True)
+    except (OSError, subprocess.CalledProcessError):
+        return svg
+    return png
+
+
+def write(db, names, outdir, motornet, max_w, progress):
+    """Writes the pages into outdir (an empty directory)."""
+    con = rd.open_store(db)
+    names = rd.campaign_names(con, names)
+    states = rd.adaptive_states(motornet, db)
+    live = con.execute("SELECT count(*) FROM realizations WHERE status = 'running'").fetchone()[0]
+    generated = "Generated %s by motornet report from %s." % (
+        time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), os.path.basename(db))
+    campaigns = []
+    for name in names:
+        c = rd.campaign(con, name, db, states)
+        slug = _slug(name)
+        c["page"] = slug + ".html"
+        os.makedirs(os.path.join(outdir, slug))
+        progress.say("%s: %d points" % (name, len(c["points"])))
+        plots = _plots(c, outdir, slug)
+        pics = _pictures(c, db, outdir, slug, motornet, max_w, progress)
+        with open(os.path.join(outdir, c["page"]), "w") as f:
+            f.write(rh.campaign_page(c, db, plots, pics, generated))
+        campaigns.append(c)
+    with open(os.path.join(outdir, "index.html"), "w") as f:
+        f.write(rh.index(db, os.path.basename(db), campaigns, generated, live))
+    con.close()
+
+
+def _replace(tmp, outdir):
+    """Puts the finished tmp in the place of outdir."""
+    if os.path.exists(outdir):
+        old = tmp + ".old"
+        os.rename(outdir, old)
+        os.rename(tmp, outdir)
+        shutil.rmtree(old)
+    else:
+        os.rename(tmp, outdir)
+
+
+def main(argv=None):
+    a = _args(argv)
+    motornet = os.environ.get("MOTORNET") or shutil.which("motornet")
+    progress = Progress(a.quiet)
+    parent = os.path.dirname(os.path.abspath(a.out)) or "."
+    if not motornet:
+        print("motornet report: run it as `motornet report` (or set MOTORNET to the "
+              "motornet program)", file=sys.stderr)
+        return 2
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        print("motornet report: --out %s: not a directory" % a.out, file=sys.stderr)
+        return 2
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        print("motornet report: --out %s: cannot write in %s" % (a.out, parent), file=sys.stderr)
+        return 2
+    tmp = tempfile.mkdtemp(prefix=".report-", dir=parent)
+    try:
+        write(a.db, a.campaigns, tmp, motornet, a.draw_max_W, progress)
+        os.chmod(tmp, 0o755)
+        _replace(tmp, a.out)
+    except rd.Bad as e:
+        print("motornet report: %s" % e, file=sys.stderr)
+        return 2
+    except (RuntimeError, OSError) as e:
+        print("motornet report: %s (nothing written)" % e, file=sys.stderr)
+        return 1
+    finally:
+        if os.path.exists(tmp):
+            shutil.rmtree(tmp)
+    progress.say("wrote %s" % os.path.join(a.out, "index.html"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
