@@ -53,6 +53,8 @@ def _slug(name):
 
 def _plots(c, outdir, slug):
     """One PNG (and its SVG) per measured quantity and numeric varying axis: [(file, alt)]."""
+    import matplotlib
+    matplotlib.rcParams["svg.hashsalt"] = "motornet"  # the SVGs' ids: the same bytes each time
     from . import plot
     rows = [p for p in c["points"] if p["n"] > 0]
     axes = [a for a in c["vary"] if a in rd.NUMERIC_AXES]
