@@ -52,7 +52,8 @@ shots, summary = sys.argv[1:]
 rows = list(csv.DictReader(open(summary)))
 bad = 0
 for camp in ("quick", "spans"):
-    table = json.load(open("%s/%s.tables.json" % (shots, camp)))[0]
+    tables = json.load(open("%s/%s.tables.json" % (shots, camp)))
+    table = next(t for t in tables if t and t[0][0] == "point")
     head, body = table[0], table[1:]
     mine = [r for r in rows if r["campaign"] == camp]
     assert len(body) == len(mine), (camp, len(body), len(mine))

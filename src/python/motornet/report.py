@@ -24,6 +24,7 @@ from . import report_data as rd
 from . import report_html as rh
 
 DRAW_MAX_W = 32  # drawing a point relaxes a network: above this W it costs seconds a picture
+MAX_PICTURES = 24  # a campaign's page stays near 1 MB: 24 thumbnails of ~45 kB
 THUMB_PX = 320  # thumbnails: 2 x the 13em they are shown at, sharp on a high-density screen
 
 
@@ -34,6 +35,8 @@ def _args(argv):
     ap.add_argument("campaigns", nargs="*", help="campaigns to report (default: all)")
     ap.add_argument("--draw-max-W", type=int, default=DRAW_MAX_W,
                     help="draw points up to this W (default %d; 0: no pictures)" % DRAW_MAX_W)
+    ap.add_argument("--max-pictures", type=int, default=MAX_PICTURES,
+                    help="pictures a campaign at most (default %d)" % MAX_PICTURES)
     ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
     return ap.parse_args(argv)
 
@@ -74,10 +77,13 @@ def _plots(c, outdir, slug):
     return made
 
 
-def _pictures(c, db, outdir, slug, motornet, max_w, progress):
-    """{point_id: (svg, png)}: the first done realization of each point up to W = max_w."""
+def _pictures(c, db, outdir, slug, motornet, max_w, max_pictures, progress):
+    """{point_id: (svg, png)}: the first done realization of each point up to W = max_w, of
+    at most max_pictures points."""
     pics = {}
     todo = [p for p in c["points"] if p["W"] <= max_w and p["point_id"] in c["first_done"]]
+    if len(todo) > max_pictures:  # evenly over the sorted points, the first and last among them
+        todo = [todo[round(k * (len(todo) - 1) / (max_pictures - 1))] for k in range(max_pictures)]
     field = "nonaffine" in c["measure"]
     for i, p in enumerate(todo):
         rid = c["first_done"][p["point_id"]]
@@ -108,7 +114,7 @@ def _thumbnail(outdir, svg):
     return png
 
 
-def write(db, names, outdir, motornet, max_w, progress):
+def write(db, names, outdir, motornet, max_w, max_pictures, progress):
     """Writes the pages into outdir (an empty directory)."""
     con = rd.open_store(db)
     names = rd.campaign_names(con, names)
@@ -124,7 +130,7 @@ def write(db, names, outdir, motornet, max_w, progress):
         os.makedirs(os.path.join(outdir, slug))
         progress.say("%s: %d points" % (name, len(c["points"])))
         plots = _plots(c, outdir, slug)
-        pics = _pictures(c, db, outdir, slug, motornet, max_w, progress)
+        pics = _pictures(c, db, outdir, slug, motornet, max_w, max_pictures, progress)
         with open(os.path.join(outdir, c["page"]), "w") as f:
             f.write(rh.campaign_page(c, db, plots, pics, generated))
         campaigns.append(c)
@@ -161,7 +167,7 @@ def main(argv=None):
         return 2
     tmp = tempfile.mkdtemp(prefix=".report-", dir=parent)
     try:
-        write(a.db, a.campaigns, tmp, motornet, a.draw_max_W, progress)
+        write(a.db, a.campaigns, tmp, motornet, a.draw_max_W, a.max_pictures, progress)
         os.chmod(tmp, 0o755)
         _replace(tmp, a.out)
     except rd.Bad as e:

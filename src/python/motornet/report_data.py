@@ -192,3 +192,29 @@ def _measured(settings):
 
 def _has_table(con, name):
     return con.execute("SELECT 1 FROM sqlite_master WHERE name = ?", (name,)).fetchone() is not None
+
+
+def stiffening(c):
+    """Where G/G0 rises, per series: for each value of the varying parameters other than the
+    motor axis (f0, else rho_M), the first motor value whose mean G/G0 is more than two
+    standard errors above 1, the largest mean with its error, and the relative standard errors.
+    Empty when the campaign has no motors or no G/G0."""
+    axis = next((a for a in ("f0", "rho_M") if a in c["vary"]), None)
+    pts = [p for p in c["points"] if p.get("G_G0") is not None]
+    if axis is None or not pts:
+        return axis, []
+    others = [a for a in c["vary"] if a not in (axis, "settings")]
+    series = {}
+    for p in pts:
+        series.setdefault(tuple(p[a] for a in others), []).append(p)
+    out = []
+    for key in sorted(series, key=str):
+        s = sorted(series[key], key=lambda p: p[axis])
+        rise = next((p for p in s if p["G_G0_se"] is not None and p[axis] > 0
+                     and p["G_G0"] - 1 > 2 * p["G_G0_se"]), None)
+        top = max(s, key=lambda p: p["G_G0"])
+        rse = sorted(p["G_G0_se"] / p["G_G0"] for p in s
+                     if p["G_G0_se"] is not None and p["G_G0"] > 0 and p[axis] > 0)
+        out.append({"series": ", ".join("%s = %s" % (a, v) for a, v in zip(others, key)),
+                    "rise": rise, "top": top, "rse": rse})
+    return axis, out

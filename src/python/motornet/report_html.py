@@ -137,6 +137,7 @@ def campaign_page(c, db, plots, pictures, generated):
                 ", until the relative s.e. of %s is <= %g" % (r["quantity"], r["target"])
                 if r["target"] is not None else ", until %d are done" % r["min"])
             if r["adaptive"] else "%d realizations a point" % r["min"]))
+    body.append(_stiffening(c))
     body.append("<h2>Points</h2><p class=\"note\">Means over the done realizations that are "
                 "stable to shear, with standard errors (_se); sorted by the parameters. "
                 "<code>motornet summary --db %s --csv</code> prints the same numbers.</p>"
@@ -154,6 +155,32 @@ def campaign_page(c, db, plots, pictures, generated):
     body.append(_failures(c))
     body.append(_provenance(c))
     return page("motornet report: " + c["name"], "\n".join(body), generated)
+
+
+def _stiffening(c):
+    axis, rows = rd.stiffening(c)
+    if not rows:
+        return ""
+    out = ["<h2>Where G/G0 rises</h2>", '<p class="note">Per series: the first %s whose mean '
+           "G/G0 is more than two standard errors above 1, the largest mean G/G0, and how "
+           "noisy the means are (relative standard error of G/G0 over the points with motors)."
+           "</p>" % esc(axis)]
+    body = []
+    for r in rows:
+        rise = r["rise"]
+        top = r["top"]
+        body.append([esc(r["series"] or "all points"),
+                     esc("%s = %s (G/G0 = %s +- %s)" % (axis, num(rise[axis]), num(rise["G_G0"]),
+                                                        num(rise["G_G0_se"], 2))
+                         if rise else "does not rise"),
+                     esc("%s +- %s at %s = %s" % (num(top["G_G0"]), num(top["G_G0_se"], 2),
+                                                  axis, num(top[axis]))),
+                     esc("%s .. %s (median %s)" % (num(r["rse"][0], 2), num(r["rse"][-1], 2),
+                                                   num(r["rse"][len(r["rse"]) // 2], 2))
+                         if r["rse"] else "-")])
+    out.append(table(["series", "rises at", "largest G/G0", "rel. s.e."], body,
+                     left=("series", "rises at", "largest G/G0", "rel. s.e.")))
+    return "\n".join(out)
 
 
 def _pictures(c, db, pictures):
@@ -174,8 +201,8 @@ def _pictures(c, db, pictures):
                            p["point_id"], esc(label), rid))
         else:
             why = ("no done realization" if rid is None else
-                   "not drawn (W = %d above the report's --draw-max-W): <code>motornet draw "
-                   "--db %s --realization %d --field --out r.svg</code>" % (p["W"], esc(db), rid))
+                   "not drawn (--draw-max-W, --max-pictures): <code>motornet draw --db %s "
+                   "--realization %d --field --out r.svg</code>" % (esc(db), rid))
             figs.append('<figure id="p%d"><figcaption>point %d: %s: %s</figcaption></figure>'
                         % (p["point_id"], p["point_id"], esc(label), why))
     out.append('<div class="pics">' + "\n".join(figs) + "</div>")
