@@ -60,13 +60,13 @@ $(eval $(call flavour,build/asan,$(ASAN)))
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures clean format FORCE
+.PHONY: all deps run check check-fast bench figures report clean format FORCE
 all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
-       librsvg2-bin
+       librsvg2-bin chromium
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -78,6 +78,10 @@ define install-missing
 endef
 deps:
 	$(call install-missing,$(DEPS))
+	@# the report pages' browser check drives Debian's chromium with playwright-core (npm)
+	@command -v npm >/dev/null 2>&1 || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq npm
+	@[ -d tests/browser/node_modules/playwright-core ] || \
+	  npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet
@@ -97,6 +101,10 @@ bench: deps build/motornet
 # `make figures SCALE=paper`: the W = 64 campaigns into docs/data/figures.db (tools/figures.sh).
 figures: deps build/motornet
 	sh tools/figures.sh
+
+# The report of the shipped W = 64 store (docs/report/, linked from the README).
+report: deps build/motornet
+	./build/motornet report --db docs/data/figures.db --out docs/report
 
 clean:
 	rm -rf build

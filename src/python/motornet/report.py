@@ -56,8 +56,6 @@ def _slug(name):
 
 def _plots(c, outdir, slug):
     """One PNG (and its SVG) per measured quantity and numeric varying axis: [(file, alt)]."""
-    import matplotlib
-    matplotlib.rcParams["svg.hashsalt"] = "motornet"  # the SVGs' ids: the same bytes each time
     from . import plot
     rows = [p for p in c["points"] if p["n"] > 0]
     axes = [a for a in c["vary"] if a in rd.NUMERIC_AXES]
@@ -67,12 +65,9 @@ def _plots(c, outdir, slug):
             continue
         for x in axes:
             by = [a for a in c["vary"] if a != x]
-            fig = plot.quantity_figure(rows, x=x, y=q, by=by, title="%s: %s" % (c["name"], q))
+            fig = plot.quantity_figure(rows, x=x, y=q, by=by, title=c["name"])
             stem = "%s/%s_vs_%s" % (slug, q, x)
-            fig.savefig(os.path.join(outdir, stem + ".png"), dpi=80, metadata={"Software": None})
-            fig.savefig(os.path.join(outdir, stem + ".svg"),
-                        metadata={"Date": None, "Creator": None})
-            plot.close(fig)
+            plot.figure_save(fig, os.path.join(outdir, stem))
             made.append((stem + ".png", "%s against %s" % (q, x)))
     return made
 

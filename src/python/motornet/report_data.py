@@ -56,7 +56,7 @@ def campaign_names(con, wanted):
 
 
 def adaptive_states(motornet, db):
-    """{point_id: (state, rel_se)} from `motornet summary --csv` (empty where not adaptive)."""
+    """{point_id: state} from `motornet summary --csv` (empty where not adaptive)."""
     out = subprocess.run([motornet, "summary", "--db", db, "--csv"], capture_output=True,
                          text=True)
     if out.returncode != 0:
@@ -70,7 +70,7 @@ def adaptive_states(motornet, db):
         return states
     for line in lines[1:]:
         row = dict(zip(head, line.split(",")))
-        states[int(row["point_id"])] = (row.get("adaptive", ""), row.get("rel_se", ""))
+        states[int(row["point_id"])] = row.get("adaptive", "")
     return states
 
 
@@ -162,8 +162,12 @@ def campaign(con, name, db, states):
         (cid,)).fetchone())
     c["counts"] = {k: int(v) if k != "cpu_s" else v for k, v in counts.items()}
     c["points"] = _points(con, cid)
+    q = c["rule"]["quantity"] if c["rule"] and c["rule"]["adaptive"] else None
     for p in c["points"]:
-        p["state"], p["rel_se"] = states.get(p["point_id"], ("", ""))
+        p["state"] = states.get(p["point_id"], "")
+        # the relative standard error the rule compares with its target
+        p["rel_se"] = (p[q + "_se"] / abs(p[q]) if q and p.get(q) and p.get(q + "_se") is not None
+                       else None)
     c["states"] = {}
     for p in c["points"]:
         if p["state"]:
