@@ -23,8 +23,8 @@ import time
 from . import report_data as rd
 from . import report_html as rh
 
-DRAW_MAX_W = 32  # drawing a point relaxes a network: above this W it costs seconds a picture
-MAX_PICTURES = 24  # a campaign's page stays near 1 MB: 24 thumbnails of ~45 kB
+DRAW_MAX_W = 24  # drawing relaxes a network, and a W = 32 picture is a 0.8 MB SVG: none above
+MAX_PICTURES = 12  # a campaign stays under ~2 MB: 12 thumbnails (45 kB) and their SVGs
 THUMB_PX = 320  # thumbnails: 2 x the 13em they are shown at, sharp on a high-density screen
 
 
@@ -57,14 +57,17 @@ def _slug(name):
 def _plots(c, outdir, slug):
     """One PNG (and its SVG) per measured quantity and numeric varying axis: [(file, alt)]."""
     from . import plot
-    rows = [p for p in c["points"] if p["n"] > 0]
+    from . import params
+    # the plot module reads point_summary's columns (rho_m), the tables show job names (rho_M)
+    rows = [{params.column(k): v for k, v in p.items() if k not in dict(rd.PARAMS).values()
+             or k == params.column(k)} for p in c["points"] if p["n"] > 0]
     axes = [a for a in c["vary"] if a in rd.NUMERIC_AXES]
     made = []
     for q, _label in rd.QUANTITIES:
         if not any(p.get(q) is not None for p in rows):
             continue
         for x in axes:
-            by = [a for a in c["vary"] if a != x]
+            by = plot.series_params(rows, x)
             fig = plot.quantity_figure(rows, x=x, y=q, by=by, title=c["name"])
             stem = "%s/%s_vs_%s" % (slug, q, x)
             plot.figure_save(fig, os.path.join(outdir, stem))

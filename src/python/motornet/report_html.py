@@ -21,12 +21,20 @@ td.t, th.t { text-align: left; }
 tr:nth-child(even) td { background: #fafafa; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; font-size: 12px; }
 .note { color: #555; } .warn { background: #fff3cd; padding: .4em .7em; }
-.plots img { width: 31em; max-width: 100%; margin: .3em; border: 1px solid #eee; }
+.plots img { width: 37em; max-width: 100%; margin: .3em; border: 1px solid #eee; }
 .pics figure { display: inline-block; margin: .3em; width: 13em; vertical-align: top;
        font-size: 12px; }
 .pics img { width: 13em; height: 13em; object-fit: contain; border: 1px solid #ddd; }
 code { font-size: 12px; }
 """
+
+
+def cpu(seconds):
+    """CPU time as a person reads it: seconds below a minute, then h:mm:ss."""
+    if seconds < 60:
+        return "%.1f CPU s" % seconds
+    s = int(round(seconds))
+    return "%d:%02d:%02d CPU (h:mm:ss)" % (s // 3600, s // 60 % 60, s % 60)
 
 
 def esc(x):
@@ -69,7 +77,7 @@ def index(db, store_title, campaigns, generated, live):
         rows.append(['<a href="%s">%s</a>' % (esc(c["page"]), esc(c["name"])),
                      str(len(c["points"])), str(k["total"]), str(k["done"]), str(k["failed"]),
                      str(k["unstable"]), str(k["pending"] + k["running"]), esc(states),
-                     "%.2f" % (k["cpu_s"] / 3600), esc(c["created"]), esc(c["code_version"])])
+                     esc(cpu(k["cpu_s"])), esc(c["created"]), esc(c["code_version"])])
     body = ["<h1>motornet report: %s</h1>" % esc(store_title)]
     if live:
         body.append('<p class="warn">A runner was writing this store when the report was made: '
@@ -80,8 +88,8 @@ def index(db, store_title, campaigns, generated, live):
                 "varies, pictures of stored realizations, the failures with the command that "
                 "reruns each, and the settings.</p>" % (len(campaigns), esc(db)))
     body.append(table(["campaign", "points", "realizations", "done", "failed", "unstable",
-                       "to run", "adaptive states", "CPU h", "created", "version"], rows,
-                      left=("campaign", "adaptive states", "created", "version")))
+                       "to run", "adaptive states", "CPU", "created", "version"], rows,
+                      left=("campaign", "adaptive states", "CPU", "created", "version")))
     for c in campaigns:
         body.append('<h2 id="%s">%s</h2>' % (esc(c["name"]), esc(c["name"])))
         body.append("<pre>%s</pre>" % esc(c["yaml"]))
@@ -122,9 +130,9 @@ def campaign_page(c, db, plots, pictures, generated):
     body = ['<p><a href="index.html">all campaigns</a></p>',
             "<h1>%s</h1>" % esc(c["name"]),
             "<p>%d points, %d realizations: %d done, %d failed, %d unstable to shear, %d to "
-            "run; %.2f CPU hours. Created %s by %s.</p>"
+            "run; %s. Created %s by %s.</p>"
             % (len(c["points"]), k["total"], k["done"], k["failed"], k["unstable"],
-               k["pending"] + k["running"], k["cpu_s"] / 3600, esc(c["created"]),
+               k["pending"] + k["running"], esc(cpu(k["cpu_s"])), esc(c["created"]),
                esc(c["code_version"]))]
     body.append("<p>Varying: %s. Fixed: %s.</p>" % (
         esc(", ".join(c["vary"]) or "nothing"),
