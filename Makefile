@@ -31,7 +31,9 @@ PKG_CFLAGS := $(shell $(PKG_ENV) $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(or $(shell $(PKG_ENV) $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null),-lgsl -lgslcblas -lsqlite3 -lyaml)
 INCS     = -Iinclude $(if $(PREFIX),-I$(PREFIX)/include) -I$(SUITESPARSE_INC) $(PKG_CFLAGS)
 OMP      = -fopenmp
-LIBS     = $(SUITESPARSE_LIB) -lcholmod $(PKG_LIBS) -lm
+# GSL's CBLAS before CHOLMOD: both it and CHOLMOD's libblas define cblas_*, and the first
+# loaded wins; GSL's minimizers must keep the rounding of GSL's own (same bytes as ever).
+LIBS     = $(SUITESPARSE_LIB) $(PKG_LIBS) -lcholmod -lm
 TESTLIBS = -lcmocka
 
 CORE_SRC = $(wildcard src/core/*.c)
