@@ -4,6 +4,8 @@
 
 .DEFAULT_GOAL := all
 CC      ?= cc
+# The Python of `motornet report` and the plot tools: Debian's, which has matplotlib.
+PYTHON  ?= /usr/bin/python3
 CFLAGS  ?= -O2 -g
 WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
@@ -29,7 +31,9 @@ PKG_CFLAGS := $(shell $(PKG_ENV) $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(or $(shell $(PKG_ENV) $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null),-lgsl -lgslcblas -lsqlite3 -lyaml)
 INCS     = -Iinclude $(if $(PREFIX),-I$(PREFIX)/include) -I$(SUITESPARSE_INC) $(PKG_CFLAGS)
 OMP      = -fopenmp
-LIBS     = $(SUITESPARSE_LIB) -lcholmod $(PKG_LIBS) -lm
+# GSL's CBLAS before CHOLMOD: both it and CHOLMOD's libblas define cblas_*, and the first
+# loaded wins; GSL's minimizers must keep the rounding of GSL's own (same bytes as ever).
+LIBS     = $(SUITESPARSE_LIB) $(PKG_LIBS) -lcholmod -lm
 TESTLIBS = -lcmocka
 
 CORE_SRC = $(wildcard src/core/*.c)
@@ -49,6 +53,7 @@ $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
+$(1)/app/cli_report.o: WARN += -DMOTORNET_PYDIR='"$(CURDIR)/src/python"' -DMOTORNET_PYTHON='"$(PYTHON)"'
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
@@ -70,13 +75,13 @@ $(eval $(call flavour,build/asan,$(ASAN)))
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures clean format FORCE
+.PHONY: all deps run check check-fast bench figures report clean format FORCE
 all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
-       librsvg2-bin
+       librsvg2-bin chromium
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -88,6 +93,10 @@ define install-missing
 endef
 deps:
 	$(call install-missing,$(DEPS))
+	@# the report pages' browser check drives Debian's chromium with playwright-core (npm)
+	@command -v npm >/dev/null 2>&1 || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq npm
+	@[ -d tests/browser/node_modules/playwright-core ] || \
+	  npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet
@@ -107,6 +116,10 @@ bench: deps build/motornet
 # `make figures SCALE=paper`: the W = 64 campaigns into docs/data/figures.db (tools/figures.sh).
 figures: deps build/motornet
 	sh tools/figures.sh
+
+# The report of the shipped W = 64 store (docs/report/, linked from the README).
+report: deps build/motornet
+	./build/motornet report --db docs/data/figures.db --out docs/report
 
 clean:
 	rm -rf build
