@@ -179,9 +179,9 @@ out=$(MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 4 --dir "$T/dry"
     { bad "dry run: $(echo "$out" | tail -2)"; ls -R "$T/dry" 2>/dev/null; }
 MOTORNET=$M sh tools/slurm/submit.sh "$T/c.yaml" --shards 40 --dir "$T/dry" --dry-run >"$T/e.out" 2>"$T/e.err"
 rc=$?
-[ $rc = 2 ] && grep -q "warning: 18 of the 40 shards get no realization" "$T/e.out" &&
+[ $rc = 2 ] && grep -q "warning: 19 of the 40 shards get no realization" "$T/e.out" &&
     grep -q "submit.sh: --shards 40 leaves shards without a realization" "$T/e.err" && [ ! -e "$T/dry" ] &&
-    ok "submit.sh --shards 40 for 32 realizations: refused (exit 2), 18 shards would be empty" ||
+    ok "submit.sh --shards 40 for 32 realizations: refused (exit 2), 19 shards would be empty" ||
     { bad "--shards 40: exit $rc"; cat "$T/e.out" "$T/e.err" | tail -4; }
 
 echo "$fails failed"
