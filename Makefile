@@ -9,7 +9,7 @@ WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
 VERSION := $(shell git describe --always --dirty 2>/dev/null)
 WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
-# A -D flag is no prerequisite: the two files that use it depend on this file, rewritten only
+# A -D flag is no prerequisite: the three files that use it depend on this file, rewritten only
 # when the version changes (else --version and campaigns' created_by go stale after a commit).
 build/gen/version.txt: FORCE
 	@mkdir -p $(@D); [ -f $@ ] && [ "$$(cat $@)" = '$(VERSION)' ] || echo '$(VERSION)' > $@
@@ -29,13 +29,14 @@ build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
 	@mkdir -p $(@D)
 	sh tools/schema_c.sh $(SCHEMA_SQL) > $@.tmp && mv $@.tmp $@
 
-# One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
+# One build tree per flavour: build/ (optimised), build/asan/ (sanitizers) and build/pic/ (the
+# objects of the shared library).
 define flavour
 $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
-$(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
+$(1)/app/main.o $(1)/app/cli_run.o $(1)/app/api.o: build/gen/version.txt
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
@@ -53,17 +54,29 @@ endef
 ASAN = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(eval $(call flavour,build,$(CFLAGS)))
 $(eval $(call flavour,build/asan,$(ASAN)))
+$(eval $(call flavour,build/pic,$(CFLAGS) -fPIC))
+
+# build/libmotornet.so, for bindings (src/python): the core and the app pieces of one realization
+# (its options, the JSON, job texts for stored realizations), exporting only motornet_api.h's
+# mn_* entry points.
+SO_APP  = api realize_cmd realize_opts cli_opts json_out mem_limit job job_axes yaml_check canon
+SO_LIBS = -lgsl -lgslcblas -lcholmod -lyaml -lm
+build/pic/api.map: | build/pic/app
+	echo '{ global: mn_*; local: *; };' > $@
+build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmotornet.a build/pic/api.map
+	$(CC) -shared $(CFLAGS) $(OMP) -Wl,--no-undefined -Wl,--version-script=build/pic/api.map \
+	  $(filter %.o %.a,$^) $(SO_LIBS) -o $@
 
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures clean format FORCE
-all: build/motornet build/libmotornet.a
+.PHONY: all deps run check check-fast bench figures clean format python FORCE
+all: build/motornet build/libmotornet.a build/libmotornet.so
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
-       librsvg2-bin
+       librsvg2-bin python3-numpy python3-pandas python3-cffi python3-pytest python3-venv
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -75,6 +88,13 @@ define install-missing
 endef
 deps:
 	$(call install-missing,$(DEPS))
+
+# `import motornet` (docs/PYTHON.md): build/venv, a virtual environment over Debian's packages
+# (numpy, pandas, matplotlib: --system-site-packages) with src/python installed editable, so an
+# edit of the package or a rebuilt build/libmotornet.so needs no reinstall.
+python: deps build/libmotornet.so
+	[ -x build/venv/bin/python ] || /usr/bin/python3 -m venv --system-site-packages build/venv
+	build/venv/bin/python -m pip install --quiet --no-build-isolation --no-deps -e src/python
 
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet

@@ -37,6 +37,10 @@ int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **arg
 /* opts_parse_args with no positional arguments (realize, draw). Returns 0 or 2. */
 int opts_parse(const char *cmd, const opt *tab, int n, int argc, char **argv);
 
+/* opts_parse for a library caller (api.c): 0, or 2 with the message (without "motornet CMD: ")
+ * in err and nothing printed. */
+int opts_parse_err(const opt *tab, int n, int argc, char **argv, char *err, size_t errlen);
+
 /* One line per row: name, help and default (from the target unless def is set). */
 void opts_help(FILE *f, const opt *tab, int n);
 

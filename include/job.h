@@ -81,6 +81,13 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
 
 void job_free(job *j);
 
+/* The parameters of a stored realization: those of the point with this hash in the first of
+ * the n_yaml job texts (a campaign's submissions, the latest first) whose expansion holds it,
+ * with its seed, into *p. 1 if found; 0 if none holds it (a text this build no longer reads
+ * holds none). `motornet draw --db` and the library (api.c) rebuild stored realizations so. */
+int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64_t seed,
+                   realize_params *p);
+
 /* Total realizations of the grid (at most, for an adaptive rule). */
 static inline long long job_total(const job *j)
 {

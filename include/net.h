@@ -152,6 +152,10 @@ static inline double net_area(const net *n)
  * amp * noise. */
 void net_initial_state(const net *n, double gamma, double amp, double *pos);
 
+/* 1 if motor m is folded at pos: its end-to-end distance |r_ij| < 0.3 m l0, m = motor_len[m]
+ * (the one definition of the folded fractions below and of the library's per-motor flags). */
+int net_motor_folded(const net *n, const double *pos, double gamma, int m);
+
 /* Fraction of motors whose end-to-end distance |r_ij| < 0.3 m l0 at pos, m = motor_len
  * (0 without motors). */
 double net_folded_fraction(const net *n, const double *pos, double gamma);

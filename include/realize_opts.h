@@ -25,8 +25,12 @@ void realize_opts_init(realize_opts *o);
 int realize_opts_table(realize_opts *o, opt *tab);
 
 /* Finishes o->p from the texts (motor, measure, ramp, method, fallback, relax) and checks every
- * value. default_measure is used when --measure was not given and the state is relaxed. Returns 0,
- * or 2 after printing "motornet CMD: ..." on stderr. */
+ * value (realize_params_check). default_measure is used when --measure was not given and the
+ * state is relaxed. Returns 0, or -1 with one line in err. */
+int realize_opts_resolve(realize_opts *o, const char *default_measure, char *err, size_t errlen);
+
+/* realize_opts_resolve for a subcommand: 0, or 2 after printing "motornet CMD: ..." on
+ * stderr. */
 int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure);
 
 #endif

@@ -15,6 +15,7 @@
 #include "json_out.h"
 #include "names.h"
 #include "realize.h"
+#include "realize_cmd.h"
 #include "realize_opts.h"
 #include "relax.h"
 #include "store.h"
@@ -393,19 +394,7 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
             fprintf(stderr, "motornet draw: %s: %s\n", db, err);
         return rc == 0 ? 2 : 1;
     }
-    int found = 0;
-    for (int k = 0; k < sr.n_yaml && !found; k++) {
-        job *j = NULL;
-        if (job_load_text(sr.yaml[k], strlen(sr.yaml[k]), "stored job", 1, &j, err, sizeof err))
-            continue; /* a job file this build no longer reads: try the older ones */
-        for (int i = 0; i < j->n_points && !found; i++)
-            if (!strcmp(j->points[i].hash, sr.hash)) {
-                *p = j->points[i].p;
-                p->net.seed = sr.seed;
-                found = 1;
-            }
-        job_free(j);
-    }
+    int found = job_point_find((const char *const *)sr.yaml, sr.n_yaml, sr.hash, sr.seed, p);
     if (!found)
         fprintf(stderr,
                 "motornet draw: %s: realization %lld: its point %s is in none of the job files "
@@ -432,9 +421,7 @@ static int from_store(const char *db, int rid, int pid, int idx, int field, real
     int rc = stored_params(db, rid, pid, idx, p);
     if (rc)
         return rc;
-    p->measure &= ~(unsigned)MEASURE_RAMP;
-    if (field)
-        p->measure |= MEASURE_LINEAR | MEASURE_NONAFFINE;
+    realize_cmd_stored(p, field);
     return 0;
 }
 

@@ -66,8 +66,9 @@ static const opt *find(const opt *tab, int n, const char *name, size_t len)
     return NULL;
 }
 
-/* "unknown option '--x' (did you mean '--y'?)" over the table's names and --help. */
-static void unknown_option(const char *cmd, const opt *tab, int n, const char *a, size_t len)
+/* "unknown option '--x' (did you mean '--y'?)" over the table's names and --help, into err. */
+static void unknown_option(const opt *tab, int n, const char *a, size_t len, char *err,
+                           size_t errlen)
 {
     char name[64];
     snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), a);
@@ -79,17 +80,19 @@ static void unknown_option(const char *cmd, const opt *tab, int n, const char *a
     names[k] = NULL;
     const char *dym = yc_did_you_mean(name, names);
     if (dym)
-        fprintf(stderr, "motornet %s: unknown option '%s' (did you mean '%s'?)\n", cmd, name, dym);
+        snprintf(err, errlen, "unknown option '%s' (did you mean '%s'?)", name, dym);
     else
-        fprintf(stderr, "motornet %s: unknown option '%s' (see --help)\n", cmd, name);
+        snprintf(err, errlen, "unknown option '%s' (see --help)", name);
 }
 
-/* One option at argv[*i] (advancing *i past its value). Returns 0 or 2. */
-static int parse_one(const char *cmd, const opt *o, const char *eq, int argc, char **argv, int *i)
+/* One option at argv[*i] (advancing *i past its value). Returns 0, or 2 with the message in
+ * err. */
+static int parse_one(const opt *o, const char *eq, int argc, char **argv, int *i, char *err,
+                     size_t errlen)
 {
     if (o->kind == OPT_FLAG) {
         if (eq) {
-            fprintf(stderr, "motornet %s: %s takes no value\n", cmd, o->name);
+            snprintf(err, errlen, "%s takes no value", o->name);
             return 2;
         }
         *(int *)o->target = 1;
@@ -97,20 +100,21 @@ static int parse_one(const char *cmd, const opt *o, const char *eq, int argc, ch
     }
     const char *val = eq ? eq + 1 : (*i + 1 < argc ? argv[++*i] : NULL);
     if (!val) {
-        fprintf(stderr, "motornet %s: %s needs a value\n", cmd, o->name);
+        snprintf(err, errlen, "%s needs a value", o->name);
         return 2;
     }
     if (parse_value(o, val) == 0)
         return 0;
     if (o->kind == OPT_COUNT)
-        fprintf(stderr, "motornet %s: %s needs a positive integer, got '%s'\n", cmd, o->name, val);
+        snprintf(err, errlen, "%s needs a positive integer, got '%s'", o->name, val);
     else
-        fprintf(stderr, "motornet %s: %s: not a valid value: '%s'\n", cmd, o->name, val);
+        snprintf(err, errlen, "%s: not a valid value: '%s'", o->name, val);
     return 2;
 }
 
-int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **argv, const char **pos,
-                    int max_pos, int *n_pos)
+/* opts_parse_args with the message in err instead of on stderr. */
+static int parse_args(const opt *tab, int n, int argc, char **argv, const char **pos, int max_pos,
+                      int *n_pos, char *err, size_t errlen)
 {
     if (n_pos)
         *n_pos = 0;
@@ -120,23 +124,38 @@ int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **arg
         size_t len = eq ? (size_t)(eq - a) : strlen(a);
         const opt *o = find(tab, n, a, len);
         if (o) {
-            if (parse_one(cmd, o, eq, argc, argv, &i))
+            if (parse_one(o, eq, argc, argv, &i, err, errlen))
                 return 2;
             continue;
         }
         if (pos && (!strcmp(a, "--help") || !strcmp(a, "-h")))
             return 1;
         if (!pos || (a[0] == '-' && a[1])) {
-            unknown_option(cmd, tab, n, a, len);
+            unknown_option(tab, n, a, len, err, errlen);
             return 2;
         }
         if (*n_pos >= max_pos) {
-            fprintf(stderr, "motornet %s: unexpected argument '%s' (see --help)\n", cmd, a);
+            snprintf(err, errlen, "unexpected argument '%s' (see --help)", a);
             return 2;
         }
         pos[(*n_pos)++] = a;
     }
     return 0;
+}
+
+int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **argv, const char **pos,
+                    int max_pos, int *n_pos)
+{
+    char err[256];
+    int rc = parse_args(tab, n, argc, argv, pos, max_pos, n_pos, err, sizeof err);
+    if (rc == 2)
+        fprintf(stderr, "motornet %s: %s\n", cmd, err);
+    return rc;
+}
+
+int opts_parse_err(const opt *tab, int n, int argc, char **argv, char *err, size_t errlen)
+{
+    return parse_args(tab, n, argc, argv, NULL, 0, NULL, err, errlen);
 }
 
 int opts_parse(const char *cmd, const opt *tab, int n, int argc, char **argv)

@@ -541,6 +541,26 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
     return rc;
 }
 
+int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64_t seed,
+                   realize_params *p)
+{
+    int found = 0;
+    for (int k = 0; k < n_yaml && !found; k++) {
+        job *j = NULL;
+        char err[1024];
+        if (job_load_text(yaml[k], strlen(yaml[k]), "stored job", 1, &j, err, sizeof err))
+            continue; /* a job file this build no longer reads: try the older ones */
+        for (int i = 0; i < j->n_points && !found; i++)
+            if (!strcmp(j->points[i].hash, hash)) {
+                *p = j->points[i].p;
+                p->net.seed = seed;
+                found = 1;
+            }
+        job_free(j);
+    }
+    return found;
+}
+
 void job_free(job *j)
 {
     if (!j)

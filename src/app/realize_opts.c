@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "names.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -12,9 +13,10 @@
 static int parse_measure(const char *text, unsigned *out)
 {
     unsigned m = 0;
-    char buf[128];
+    char buf[128], *save;
     snprintf(buf, sizeof buf, "%s", text);
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    /* strtok_r: the library runs realizations on several threads at once (api.c) */
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         int k = 0;
         while (k < MEASURE_N_SINGLE && strcmp(tok, measure_names[k]))
             k++;
@@ -30,10 +32,10 @@ static int parse_measure(const char *text, unsigned *out)
 /* GMIN:GMAX:STEPS[:log|lin], the syntax only (realize_params_check checks the values). */
 static int parse_ramp(const char *text, realize_params *p)
 {
-    char buf[128], *parts[4] = {0};
+    char buf[128], *parts[4] = {0}, *save;
     int k = 0;
     snprintf(buf, sizeof buf, "%s", text);
-    for (char *tok = strtok(buf, ":"); tok && k < 4; tok = strtok(NULL, ":"))
+    for (char *tok = strtok_r(buf, ":", &save); tok && k < 4; tok = strtok_r(NULL, ":", &save))
         parts[k++] = tok;
     double steps;
     if (k < 3 || opts_parse_double(parts[0], &p->ramp_min) ||
@@ -104,50 +106,41 @@ int realize_opts_table(realize_opts *o, opt *tab)
     return n;
 }
 
-int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure)
+int realize_opts_resolve(realize_opts *o, const char *default_measure, char *err, size_t errlen)
 {
     realize_params *p = &o->p;
-    if (motor_find(o->motor, &p->net.motor)) {
-        fprintf(stderr, "motornet %s: --motor must be dipole or restlength (got '%s')\n", cmd,
-                o->motor);
-        return 2;
-    }
-    if (span_find(o->motor_span, &p->net.span) != 0) {
-        fprintf(stderr, "motornet %s: --motor-span must be segment or strand (got '%s')\n", cmd,
-                o->motor_span);
-        return 2;
-    }
+    if (motor_find(o->motor, &p->net.motor))
+        return err_set(err, errlen, "--motor must be dipole or restlength (got '%s')", o->motor);
+    if (span_find(o->motor_span, &p->net.span) != 0)
+        return err_set(err, errlen, "--motor-span must be segment or strand (got '%s')",
+                       o->motor_span);
     /* Measurements of an unrelaxed state mean nothing, so --no-relax measures none unless
      * asked to. */
     const char *measure = o->measure ? o->measure : o->no_relax ? "none" : default_measure;
-    if (parse_measure(measure, &p->measure) != 0) {
-        fprintf(stderr, "motornet %s: --measure: unknown measurement in '%s'\n", cmd, measure);
-        return 2;
-    }
+    if (parse_measure(measure, &p->measure) != 0)
+        return err_set(err, errlen, "--measure: unknown measurement in '%s'", measure);
     if (o->ramp) {
-        if (parse_ramp(o->ramp, p) != 0) {
-            fprintf(stderr,
-                    "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
-                    "whole one), got '%s'\n",
-                    cmd, o->ramp);
-            return 2;
-        }
+        if (parse_ramp(o->ramp, p) != 0)
+            return err_set(err, errlen,
+                           "--ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a whole one), "
+                           "got '%s'",
+                           o->ramp);
         p->measure |= MEASURE_RAMP;
     }
-    if (strlen(o->method) >= sizeof p->method || !relax_method_find(o->method)) {
-        fprintf(stderr, "motornet %s: --method must be one of %s (got '%s')\n", cmd,
-                relax_method_names(), o->method);
-        return 2;
-    }
+    if (strlen(o->method) >= sizeof p->method || !relax_method_find(o->method))
+        return err_set(err, errlen, "--method must be one of %s (got '%s')", relax_method_names(),
+                       o->method);
     snprintf(p->method, sizeof p->method, "%s", o->method);
-    if (o->fallback && fallback_find(o->fallback, &p->fallback) != 0) {
-        fprintf(stderr, "motornet %s: --fallback must be newton or none (got '%s')\n", cmd,
-                o->fallback);
-        return 2;
-    }
+    if (o->fallback && fallback_find(o->fallback, &p->fallback) != 0)
+        return err_set(err, errlen, "--fallback must be newton or none (got '%s')", o->fallback);
     p->relax = !o->no_relax;
-    char err[256];
-    if (realize_params_check(p, err, sizeof err) != 0) {
+    return realize_params_check(p, err, errlen);
+}
+
+int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_measure)
+{
+    char err[512];
+    if (realize_opts_resolve(o, default_measure, err, sizeof err) != 0) {
         fprintf(stderr, "motornet %s: %s\n", cmd, err);
         return 2;
     }

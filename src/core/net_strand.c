@@ -120,8 +120,7 @@ void net_motor_place(net *n, int m, int k)
             n->bond_rest[n->strand_bonds[q]] = n->s - n->f0 / n->n_sub;
 }
 
-/* Is motor m folded at pos: |r_ij| < 0.3 m l0. */
-static int motor_folded(const net *n, const double *pos, double gamma, int m)
+int net_motor_folded(const net *n, const double *pos, double gamma, int m)
 {
     double rx, ry;
     net_image_vector(n, pos, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m],
@@ -136,7 +135,7 @@ double net_folded_fraction(const net *n, const double *pos, double gamma)
         return 0.0;
     int folded = 0;
     for (int m = 0; m < n->n_motors; m++)
-        folded += motor_folded(n, pos, gamma, m);
+        folded += net_motor_folded(n, pos, gamma, m);
     return (double)folded / n->n_motors;
 }
 
@@ -147,7 +146,7 @@ void net_folded_by_length(const net *n, const double *pos, double gamma, double 
     for (int m = 0; m < n->n_motors; m++) {
         int len = n->motor_len[m], g = len >= 4 ? 3 : (len >= 1 ? len - 1 : 0);
         c[g]++;
-        f[g] += motor_folded(n, pos, gamma, m);
+        f[g] += net_motor_folded(n, pos, gamma, m);
     }
     for (int g = 0; g < 4; g++) {
         frac[g] = c[g] > 0 ? (double)f[g] / c[g] : NAN;
