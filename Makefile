@@ -103,7 +103,7 @@ run: deps build/motornet
 check: deps
 	$(MAKE) --no-print-directory check-fast
 
-check-fast: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
+check-fast: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
 	@MOTORNET=build/motornet sh tests/run_all.sh build/tests $(TESTS)
 	@MOTORNET=build/asan/motornet MOTORNET_ASAN=1 sh tests/run_all.sh build/asan/tests $(ASAN_TESTS)
 
