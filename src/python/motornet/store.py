@@ -20,6 +20,9 @@ _JOB_NAMES = {"rho_m": "rho_M", "sigma_m": "sigma_M"}
 _TEXT = {"campaign", "created", "code_version", "motor", "motor_span", "hash", "quantity",
          "status", "error", "stop_reason", "measure", "method", "fallback", "preset"}
 _PARAMS = "p.W, p.Q, p.kappa, p.rho_m, p.f0, p.sigma_m, p.motor, p.motor_span, p.n_sub"
+# The order of the points, that of `motornet summary`: by campaign, then by the parameters.
+_ORDER = ("c.id, p.W, p.Q, p.kappa, p.rho_m, p.f0, p.motor, p.motor_span, p.n_sub, p.settings, "
+          "p.id")
 
 
 def _settings_columns(df):
@@ -101,7 +104,7 @@ class Store:
             LEFT JOIN points p ON p.campaign_id = c.id
             LEFT JOIN realizations r ON r.point_id = p.id
             LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id
-            GROUP BY c.id ORDER BY c.name""")
+            GROUP BY c.id ORDER BY c.id""")
 
     def _campaign_clause(self, campaign):
         if campaign is None:
@@ -113,7 +116,8 @@ class Store:
         return "WHERE c.name = ?", (campaign,)
 
     def points(self, campaign=None):
-        """One row per point (of one campaign, or all): its parameters (W, Q, kappa, rho_M,
+        """One row per point (of one campaign, or all; in the order of `motornet summary`: by
+        campaign, then by the parameters): its parameters (W, Q, kappa, rho_M,
         f0, sigma_M = rho_M f0, motor, motor_span, n_sub, then its settings: measure, method,
         ftol, ...), the counts n (done), n_unstable (done with G < 0, left out of the means),
         failed and pending, and point_summary's means over the stable realizations with their
@@ -131,7 +135,7 @@ class Store:
                    s.G0, s.Gamma0, p.hash
             FROM points p JOIN campaigns c ON c.id = p.campaign_id
             JOIN point_summary s ON s.point_id = p.id
-            %s ORDER BY c.name, p.id""" % (_PARAMS, where), args)
+            %s ORDER BY %s""" % (_PARAMS, where, _ORDER), args)
         return _settings_columns(df)
 
     def realizations(self, campaign=None):
@@ -153,7 +157,7 @@ class Store:
             FROM realizations r JOIN points p ON p.id = r.point_id
             JOIN campaigns c ON c.id = p.campaign_id
             LEFT JOIN results s ON s.realization_id = r.id
-            %s ORDER BY c.name, r.point_id, r.idx""" % (_PARAMS, where), args)
+            %s ORDER BY %s, r.idx""" % (_PARAMS, where, _ORDER), args)
         df["seed"] = _unsigned(df["seed"])
         return _settings_columns(df)
 

@@ -35,12 +35,12 @@ def test_points_are_summary_csv(quick_store, store):
     rows = list(csv.DictReader(io.StringIO(quick_store[1])))
     pts = store.points("quick")
     assert len(rows) == len(pts) == 7
-    for row, (_, p) in zip(rows, pts.sort_values("point_id").iterrows()):
+    for row, (_, p) in zip(rows, pts.iterrows()):  # the same rows in the same order
         for key in ("W", "Q", "kappa", "rho_M", "f0", "n_sub", "n", "n_unstable", "G", "G_se",
-                    "G_G0", "G_G0_se"):
+                    "G_G0", "G_G0_se") + (("point_id",) if "point_id" in row else ()):
             assert same(float(p[key]), number(row[key])), (key, p[key], row[key])
-        assert (p["campaign"], p["motor"], p["motor_span"]) == (row["campaign"], "dipole",
-                                                                "segment")
+        assert (p["campaign"], p["motor"], p["motor_span"]) == (
+            row["campaign"], row["motor"].split("/")[0], row.get("motor_span", "segment"))
     assert (pts["n"] == 3).all() and (pts["failed"] == 0).all() and (pts["pending"] == 0).all()
     assert (pts["method"] == "newton").all() and (pts["measure"] == "linear").all()
     assert (pts["sigma_M"] == pts["rho_M"] * pts["f0"]).all()
