@@ -27,7 +27,7 @@ typedef struct {
     const char *json; /* the JSON object `motornet realize` prints, newline-terminated */
     double Lx, Ly, gamma;
     int n_nodes;
-    const double *pos;                /* 2 n_nodes: x, y of the final state at gamma */
+    const double *pos;                 /* 2 n_nodes: x, y of the final state at gamma */
     const unsigned char *is_crosslink; /* n_nodes: 1 for crosslinks */
     const int *node_fil;               /* n_nodes: filament piece of each node */
     int n_bonds;
@@ -35,8 +35,8 @@ typedef struct {
     const int *bond_fil;                            /* n_bonds: filament piece of each bond */
     int n_motors;
     const int *motor_i, *motor_j, *motor_nx, *motor_ny; /* n_motors each */
-    const int *motor_len;               /* n_motors: span m in lattice segments (l0) */
-    const unsigned char *motor_folded;  /* n_motors: 1 if |r_ij| < 0.3 m l0 at the final state */
+    const int *motor_len;              /* n_motors: span m in lattice segments (l0) */
+    const unsigned char *motor_folded; /* n_motors: 1 if |r_ij| < 0.3 m l0 at the final state */
     int n_na;
     const double *na_field; /* 4 n_na: x, y, dx/dgamma, dy/dgamma per crosslink (nonaffine) */
     int n_curve;
