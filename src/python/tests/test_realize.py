@@ -161,3 +161,34 @@ def test_options_are_the_commands():
                             ramp=(1e-3, 1, 20, "log"), relax=False, field=True) == [
         "--W=16", "--rho-m=0.061", "--subdiv=4", "--measure=linear,ramp",
         "--ramp=0.001:1:20:log", "--no-relax", "--field"]
+
+
+def test_the_call_releases_the_gil():
+    """While a worker thread is inside one realization, the main thread runs: it counts far
+    more than while the same entry point is called through ctypes.PyDLL, which holds the GIL
+    (measured: 1.4e7 against 5.4e4 at W = 24; either is counted over the same call)."""
+    import ctypes
+    import threading
+
+    from motornet import _lib
+
+    def count_during(call):
+        done, n = threading.Event(), 0
+        t = threading.Thread(target=lambda: (call(), done.set()))
+        t.start()
+        while not done.is_set():
+            n += 1
+        t.join()
+        return n
+
+    args = [a.encode() for a in motornet.options(W=16, seed=1, rho_m=0.061, f0=0.02)]
+    lib = ctypes.PyDLL(_lib.paths()[0])
+
+    def held():
+        argv = (ctypes.c_char_p * len(args))(*args)
+        out, err = ctypes.c_void_p(), ctypes.create_string_buffer(512)
+        assert lib.mn_realize(len(args), argv, ctypes.byref(out), err, 512) == 0
+        lib.mn_result_free(out)
+
+    released = count_during(lambda: motornet.realize(W=16, seed=1, rho_m=0.061, f0=0.02))
+    assert released > 10 * count_during(held)
