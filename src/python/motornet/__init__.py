@@ -6,10 +6,24 @@
     s = motornet.Store("results.db")                    # a campaign store, read-only
     s.points("quick")                                   # a pandas DataFrame
 
-The C library (build/libmotornet.so) is loaded on the first realization, not on import, so
-motornet.plot and motornet.Store's tables work without it.
+Importing motornet loads nothing beyond the standard library: numpy and pandas come with the
+first use of realize or Store, the C library (build/libmotornet.so) with the first
+realization, so that motornet.plot, motornet.params and Store's tables work without it.
 """
-from .core import Result, options, realize, version
-from .store import Store
+import importlib
 
-__all__ = ["Result", "Store", "options", "realize", "version"]
+# The package's names and the modules that define them, imported on first use.
+_EXPORTS = {"Result": "core", "options": "core", "realize": "core", "version": "core",
+            "Store": "store"}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module("." + _EXPORTS[name], __name__), name)
+    raise AttributeError("module 'motornet' has no attribute '%s'" % name)
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)

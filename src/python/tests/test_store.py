@@ -112,9 +112,10 @@ def test_read_only(quick_store):
 
 
 def test_import_needs_no_library(quick_store):
-    """Without build/libmotornet.so: import, and the store's tables, work; realize says what
-    to build."""
-    code = ("import motornet, motornet.store\n"
+    """Without build/libmotornet.so: `import motornet` loads nothing beyond the standard
+    library, the store's tables work, and realize says what to build."""
+    code = ("import sys, motornet\n"
+            "print(sorted({'numpy', 'pandas', 'cffi'} & set(sys.modules)))\n"
             "print(len(motornet.Store(%r).points()))\n"
             "try:\n    motornet.realize(W=8)\n"
             "except ImportError as e:\n    print('ImportError', e)\n" % quick_store[0])
@@ -123,5 +124,5 @@ def test_import_needs_no_library(quick_store):
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
-    assert lines[0] == "7"
-    assert lines[1].startswith("ImportError /nonexistent/libmotornet.so is not built: run `make")
+    assert lines[:2] == ["[]", "7"]
+    assert lines[2].startswith("ImportError /nonexistent/libmotornet.so is not built: run `make")
