@@ -26,15 +26,16 @@ _ORDER = ("c.id, p.W, p.Q, p.kappa, p.rho_m, p.f0, p.motor, p.motor_span, p.n_su
 
 
 def _settings_columns(df):
-    """The settings JSON of each point as columns (measure, perturb, method, ftol, ...: a
-    nested key by its own name unless a top-level key has it), in place of `settings`."""
+    """The settings JSON of each point as columns, in place of `settings`: measure, perturb,
+    motor_eps ...; the relaxer's as method, ftol, max_iter, max_seconds; the ramp's as
+    ramp_min, ramp_max, ramp_steps, ramp_spacing, ramp_sigma_c_factor."""
     rows = []
     for text in df.pop("settings"):
         flat = {}
         for key, value in json.loads(text).items():
             if isinstance(value, dict):
                 for k, v in value.items():
-                    flat[k if k not in flat else key + "." + k] = v
+                    flat[k if key == "relax" else key + "_" + k] = v
             else:
                 flat[key] = value
         rows.append(flat)
@@ -160,6 +161,22 @@ class Store:
             %s ORDER BY %s, r.idx""" % (_PARAMS, where, _ORDER), args)
         df["seed"] = _unsigned(df["seed"])
         return _settings_columns(df)
+
+    def curves(self, campaign=None):
+        """The strain ramps: one row per done realization (of one campaign, or all) and ramp
+        step, with the realization's id, point, parameters, idx and seed, and the step's
+        gamma, sigma, K, energy and bend_fraction (the `curves` table)."""
+        where, args = self._campaign_clause(campaign)
+        df = self._frame("""
+            SELECT c.name AS campaign, r.id AS realization_id, r.point_id, %s, r.idx, r.seed,
+                   cu.step, cu.gamma, cu.sigma, cu.K, cu.energy, cu.bend_fraction
+            FROM curves cu JOIN realizations r ON r.id = cu.realization_id
+            JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id
+            %s ORDER BY %s, r.idx, cu.step""" % (
+            _PARAMS, (where + " AND" if where else "WHERE") + " r.status = 'done'", _ORDER),
+            args)
+        df["seed"] = _unsigned(df["seed"])
+        return df
 
     def network(self, realization_id, field=False):
         """The stored realization run again in process as `motornet draw --db` does: its

@@ -126,3 +126,23 @@ def test_import_needs_no_library(quick_store):
     lines = p.stdout.splitlines()
     assert lines[:2] == ["[]", "7"]
     assert lines[2].startswith("ImportError /nonexistent/libmotornet.so is not built: run `make")
+
+
+def test_curves_are_the_ramps(tmp_path):
+    """A small ramp campaign: Store.curves holds, per realization, the curve that
+    motornet.realize computes with the realization's seed (to the last bit)."""
+    job = tmp_path / "ramp.yaml"
+    job.write_text("name: ramp\nW: 8\nrho_M: 0.1\nf0: [0, 0.02]\nrealizations: 2\n"
+                   "measure: [linear, ramp]\nramp: {min: 1e-3, max: 1, steps: 4}\n")
+    db = str(tmp_path / "ramp.db")
+    cli("run", str(job), "--db", db, "--quiet")
+    s = motornet.Store(db)
+    cu = s.curves("ramp")
+    assert len(cu) == 4 * 4 and list(cu["step"][:4]) == [0, 1, 2, 3]
+    pts = s.points("ramp")
+    assert list(pts["ramp_steps"]) == [4, 4] and list(pts["ramp_spacing"]) == ["log", "log"]
+    for rid, c in cu.groupby("realization_id"):
+        r = motornet.realize(W=8, rho_m=0.1, f0=c["f0"].iloc[0], seed=int(c["seed"].iloc[0]),
+                             ramp=(1e-3, 1, 4, "log"))
+        for k in ("gamma", "sigma", "K", "energy", "bend_fraction"):
+            assert list(r.ramp[k]) == list(c[k]), (rid, k)
