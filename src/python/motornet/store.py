@@ -9,12 +9,10 @@ import urllib.request
 import numpy as np
 import pandas as pd
 
-from . import core
+from . import core, params
 
 # The store's schema version this package reads (schema/*.sql; PRAGMA user_version).
 SCHEMA_VERSION = 6
-# Store columns under the names a job file gives them.
-_JOB_NAMES = {"rho_m": "rho_M", "sigma_m": "sigma_M"}
 # A point's parameters, in job-file order (its settings follow, from the settings JSON).
 # The text columns; every other column is a number (NULL: nan), whatever SQLite returned.
 _TEXT = {"campaign", "created", "code_version", "motor", "motor_span", "hash", "quantity",
@@ -87,7 +85,7 @@ class Store:
         for col in df.columns:
             if df[col].dtype == object and col not in _TEXT and col != "settings":
                 df[col] = pd.to_numeric(df[col])
-        return df.rename(columns=_JOB_NAMES)
+        return df.rename(columns=params.job_name)  # rho_m -> rho_M: the job file's names
 
     def campaigns(self):
         """One row per campaign: its name, seed, creation time and code version, its points
@@ -161,6 +159,16 @@ class Store:
             %s ORDER BY %s, r.idx""" % (_PARAMS, where, _ORDER), args)
         df["seed"] = _unsigned(df["seed"])
         return _settings_columns(df)
+
+    def plot(self, campaign, x, y="G_G0", by=(), title=None, points=None):
+        """y against x for a campaign's points, one series per value of the parameters in by
+        (a name or a list, e.g. by="motor_span"), with standard-error bars: a matplotlib
+        Figure drawn by motornet.plot.quantity_figure, the code of tools/plot_campaign.py (its
+        colours, legends, log axes and refusals: a parameter that varies at one x and is not
+        in by is a PlotError). points: a subset of self.points(campaign) to draw instead."""
+        from . import plot
+        rows = self.points(campaign) if points is None else points
+        return plot.quantity_figure(rows.rename(columns=params.column), x, y, by, title)
 
     def curves(self, campaign=None):
         """The strain ramps: one row per done realization (of one campaign, or all) and ramp

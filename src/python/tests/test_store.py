@@ -146,3 +146,20 @@ def test_curves_are_the_ramps(tmp_path):
                              ramp=(1e-3, 1, 4, "log"))
         for k in ("gamma", "sigma", "K", "energy", "bend_fraction"):
             assert list(r.ramp[k]) == list(c[k]), (rid, k)
+
+
+def test_plot_is_the_plot_tools(quick_store, store):
+    """Store.plot draws, through motornet.plot, the series that tools/plot_campaign.py draws
+    from the same store: the same points, values and error bars."""
+    from motornet import plot
+
+    fig = store.plot("quick", x="f0", y="G_G0")
+    rows, _ = plot.campaign_rows(quick_store[0], "quick")
+    tool = plot.curves(rows, "f0", "G_G0")
+    (key, pts), = tool.series
+    line = fig.axes[0].lines[0]
+    assert list(line.get_xdata()) == [p[0] for p in pts]
+    assert list(line.get_ydata()) == [p[1] for p in pts]
+    assert fig.motornet_layout["n_series"] == 1
+    with pytest.raises(plot.PlotError, match="f0 varies too"):
+        store.plot("quick", x="rho_M")
