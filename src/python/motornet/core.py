@@ -6,7 +6,7 @@ import numbers
 
 import numpy as np
 
-from . import _lib
+from . import _lib, params
 
 # Keywords whose option is not the keyword with "_" as "-".
 _OPTION = {"n_sub": "subdiv"}
@@ -30,9 +30,11 @@ def options(**kw):
     """The arguments of `motornet realize` that the keywords stand for: `rho_m=0.061` is
     `--rho-m=0.061`, `n_sub=4` `--subdiv=4`, `measure=("linear", "nonaffine")`
     `--measure=linear,nonaffine`, `ramp=(1e-3, 1, 20, "log")` `--ramp=0.001:1:20:log`,
-    `relax=False` `--no-relax`, `field=True` `--field`."""
+    `relax=False` `--no-relax`, `field=True` `--field`. A parameter may be named as the job
+    file names it (rho_M for rho_m: motornet.params)."""
     args = []
     for key, value in kw.items():
+        key = params.column(key)
         if key in _FLAGS:
             flag, on = _FLAGS[key]
             if bool(value) == on:

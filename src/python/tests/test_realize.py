@@ -161,6 +161,7 @@ def test_options_are_the_commands():
                             ramp=(1e-3, 1, 20, "log"), relax=False, field=True) == [
         "--W=16", "--rho-m=0.061", "--subdiv=4", "--measure=linear,ramp",
         "--ramp=0.001:1:20:log", "--no-relax", "--field"]
+    assert motornet.options(rho_M=0.1) == motornet.options(rho_m=0.1) == ["--rho-m=0.1"]
 
 
 def test_the_call_releases_the_gil():
