@@ -350,8 +350,6 @@ def _keys(fig, c, p, panels, colours, styles, sm):
     spec = [a.get_subplotspec() for a in axes]
     corner = max(zip(spec, axes), key=lambda t: (-t[0].rowspan.start, t[0].colspan.start))[1]
     right = dict(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
-    if p["colour_key"] is None:  # one series, no by: nothing to key
-        return None
     if p["series_legend"]:
         return corner.legend(**right)
     if p["colour_key"] == "legend":
