@@ -58,14 +58,16 @@ $(eval $(call flavour,build/pic,$(CFLAGS) -fPIC))
 
 # build/libmotornet.so, for bindings (src/python): the core and the app pieces of one realization
 # (its options, the JSON, job texts for stored realizations), exporting only motornet_api.h's
-# mn_* entry points.
+# mn_* entry points. It links $(LIBS) as build/motornet does, in the same order: the order
+# decides whether GSL's cblas_* calls bind to libgslcblas or to the libblas that CHOLMOD
+# brings (LD_DEBUG=bindings), and so the last bits of G and of the ramps (a sigma_c 1.5e-11
+# apart at W = 8); tests/check_python.sh compares them with the program's.
 SO_APP  = api realize_cmd realize_opts cli_opts json_out mem_limit job job_axes yaml_check canon
-SO_LIBS = -lgsl -lgslcblas -lcholmod -lyaml -lm
 build/pic/api.map: | build/pic/app
 	echo '{ global: mn_*; local: *; };' > $@
 build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmotornet.a build/pic/api.map
 	$(CC) -shared $(CFLAGS) $(OMP) -Wl,--no-undefined -Wl,--version-script=build/pic/api.map \
-	  $(filter %.o %.a,$^) $(SO_LIBS) -o $@
+	  $(filter %.o %.a,$^) $(LIBS) -o $@
 
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
