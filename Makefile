@@ -11,7 +11,7 @@ WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
 VERSION := $(shell git describe --always --dirty 2>/dev/null)
 WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
-# A -D flag is no prerequisite: the two files that use it depend on this file, rewritten only
+# A -D flag is no prerequisite: the three files that use it depend on this file, rewritten only
 # when the version changes (else --version and campaigns' created_by go stale after a commit).
 build/gen/version.txt: FORCE
 	@mkdir -p $(@D); [ -f $@ ] && [ "$$(cat $@)" = '$(VERSION)' ] || echo '$(VERSION)' > $@
@@ -46,13 +46,14 @@ build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
 	@mkdir -p $(@D)
 	sh tools/schema_c.sh $(SCHEMA_SQL) > $@.tmp && mv $@.tmp $@
 
-# One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
+# One build tree per flavour: build/ (optimised), build/asan/ (sanitizers) and build/pic/ (the
+# objects of the shared library).
 define flavour
 $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
-$(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
+$(1)/app/main.o $(1)/app/cli_run.o $(1)/app/api.o: build/gen/version.txt
 $(1)/app/cli_report.o: WARN += -DMOTORNET_PYDIR='"$(CURDIR)/src/python"' -DMOTORNET_PYTHON='"$(PYTHON)"'
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
@@ -71,17 +72,31 @@ endef
 ASAN = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(eval $(call flavour,build,$(CFLAGS)))
 $(eval $(call flavour,build/asan,$(ASAN)))
+$(eval $(call flavour,build/pic,$(CFLAGS) -fPIC))
+
+# build/libmotornet.so, for bindings (src/python): the core and the app pieces of one realization
+# (its options, the JSON, job texts for stored realizations), exporting only motornet_api.h's
+# mn_* entry points. It links $(LIBS) as build/motornet does, in the same order: the order
+# decides whether GSL's cblas_* calls bind to libgslcblas or to the libblas that CHOLMOD
+# brings (LD_DEBUG=bindings), and so the last bits of G and of the ramps (a sigma_c 1.5e-11
+# apart at W = 8); tests/check_python.sh compares them with the program's.
+SO_APP  = api realize_cmd realize_opts cli_opts json_out mem_limit job job_axes yaml_check canon
+build/pic/api.map: | build/pic/app
+	echo '{ global: mn_*; local: *; };' > $@
+build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmotornet.a build/pic/api.map
+	$(CC) -shared $(CFLAGS) $(OMP) -Wl,--no-undefined -Wl,--version-script=build/pic/api.map \
+	  $(filter %.o %.a,$^) $(LIBS) -o $@
 
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures report clean format FORCE
-all: build/motornet build/libmotornet.a
+.PHONY: all deps run check check-fast bench figures report clean format python FORCE
+all: build/motornet build/libmotornet.a build/libmotornet.so
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
-       librsvg2-bin chromium
+       librsvg2-bin chromium python3-numpy python3-pandas python3-cffi python3-pytest python3-venv
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -98,6 +113,13 @@ deps:
 	@[ -d tests/browser/node_modules/playwright-core ] || \
 	  npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 
+# `import motornet` (docs/PYTHON.md): build/venv, a virtual environment over Debian's packages
+# (numpy, pandas, matplotlib: --system-site-packages) with src/python installed editable, so an
+# edit of the package or a rebuilt build/libmotornet.so needs no reinstall.
+python: deps build/libmotornet.so
+	[ -x build/venv/bin/python ] || /usr/bin/python3 -m venv --system-site-packages build/venv
+	build/venv/bin/python -m pip install --quiet --no-build-isolation --no-deps -e src/python
+
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet
 	./build/motornet run jobs/quick.yaml --db results.db
@@ -105,7 +127,7 @@ run: deps build/motornet
 check: deps
 	$(MAKE) --no-print-directory check-fast
 
-check-fast: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
+check-fast: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
 	@MOTORNET=build/motornet sh tests/run_all.sh build/tests $(TESTS)
 	@MOTORNET=build/asan/motornet MOTORNET_ASAN=1 sh tests/run_all.sh build/asan/tests $(ASAN_TESTS)
 
