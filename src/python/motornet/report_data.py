@@ -115,9 +115,10 @@ def _failures(con, cid, db):
            FROM realizations r JOIN points p ON p.id = r.point_id
            WHERE p.campaign_id = ? AND r.status = 'failed' ORDER BY r.point_id, r.idx""",
         (cid,)).fetchall()
-    return [dict(r, rerun="motornet realize --db %s --realization %d" % (db, r["id"]),
-                 draw="motornet draw --db %s --realization %d --out r%d.svg"
-                      % (db, r["id"], r["id"])) for r in rows]
+    # draw --db reruns a stored realization with its own parameters, relaxer and seed, and
+    # says how it ended (motornet.Store(db).network(id) does the same in Python)
+    return [dict(r, rerun="motornet draw --db %s --realization %d --out r%d.svg"
+                 % (db, r["id"], r["id"])) for r in rows]
 
 
 def _varying(points):
