@@ -465,12 +465,15 @@ def quantity_figure(rows, x, y, by=(), title=None, xlog=None, ylog=None):
     return fig
 
 
-def figure_save(fig, stem):
-    """stem.png and stem.svg; the same rows give the same bytes (no date, fixed ids)."""
+def figure_save(fig, stem, formats=("png", "svg")):
+    """stem.png and stem.svg (those of formats); the same rows give the same bytes (no date,
+    fixed ids)."""
     import matplotlib
     with matplotlib.rc_context({"svg.hashsalt": "motornet"}):
-        fig.savefig(stem + ".png", dpi=150, metadata={"Software": None})
-        fig.savefig(stem + ".svg", metadata={"Date": None})
+        if "png" in formats:
+            fig.savefig(stem + ".png", dpi=150, metadata={"Software": None})
+        if "svg" in formats:
+            fig.savefig(stem + ".svg", metadata={"Date": None})
 
 
 def figure_geometry(fig):

@@ -55,7 +55,8 @@ def _slug(name):
 
 
 def _plots(c, outdir, slug):
-    """One PNG (and its SVG) per measured quantity and numeric varying axis: [(file, alt)]."""
+    """One SVG per measured quantity and numeric varying axis: [(file, alt)]. SVG only: it
+    scales with the page, and half the bytes of a PNG beside it."""
     from . import plot
     from . import params
     # the plot module reads point_summary's columns (rho_m), the tables show job names (rho_M)
@@ -70,8 +71,8 @@ def _plots(c, outdir, slug):
             by = plot.series_params(rows, x)
             fig = plot.quantity_figure(rows, x=x, y=q, by=by, title=c["name"])
             stem = "%s/%s_vs_%s" % (slug, q, x)
-            plot.figure_save(fig, os.path.join(outdir, stem))
-            made.append((stem + ".png", "%s against %s" % (q, x)))
+            plot.figure_save(fig, os.path.join(outdir, stem), formats=("svg",))
+            made.append((stem + ".svg", "%s against %s" % (q, x)))
     return made
 
 

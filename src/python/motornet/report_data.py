@@ -189,7 +189,7 @@ def _measured(settings):
     m = set()
     for s in settings:
         try:
-            m |= set(str(json.loads(s).get("measure", "")).split(","))
+            m |= set(str(json.loads(s).get("measure", "")).replace("+", ",").split(","))
         except ValueError:
             pass
     return sorted(x for x in m if x)

@@ -197,7 +197,7 @@ def _pictures(c, db, pictures):
            "(black), motors (red)%s. A thumbnail links to its SVG.</p>"
            % (", and the non-affine displacement of a small shear (arrows)"
               if "nonaffine" in c["measure"] else "")]
-    figs = []
+    figs, undrawn = [], []
     for p in c["points"]:
         label = ", ".join("%s=%s" % (n, num(p[n], 4)) for n in c["vary"] if n != "settings")
         pic = pictures.get(p["point_id"])
@@ -208,12 +208,13 @@ def _pictures(c, db, pictures):
                         % (p["point_id"], esc(pic[0]), esc(pic[1]), p["point_id"],
                            p["point_id"], esc(label), rid))
         else:
-            why = ("no done realization" if rid is None else
-                   "not drawn (--draw-max-W, --max-pictures): <code>motornet draw --db %s "
-                   "--realization %d --field --out r.svg</code>" % (esc(db), rid))
-            figs.append('<figure id="p%d"><figcaption>point %d: %s: %s</figcaption></figure>'
-                        % (p["point_id"], p["point_id"], esc(label), why))
-    out.append('<div class="pics">' + "\n".join(figs) + "</div>")
+            undrawn.append('<span id="p%d">%d</span>' % (p["point_id"], p["point_id"]))
+    if undrawn:
+        out.append("<p>Not drawn (no done realization, W above --draw-max-W, or beyond "
+                   "--max-pictures): points %s. <code>motornet draw --db %s --point ID --idx 0 "
+                   "--field --out p.svg</code> draws one.</p>" % (", ".join(undrawn), esc(db)))
+    if figs:
+        out.append('<div class="pics">' + "\n".join(figs) + "</div>")
     return "\n".join(out)
 
 
