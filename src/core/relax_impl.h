@@ -8,6 +8,72 @@
 
 #include "clock.h"
 #include "relax.h"
+#include "vec.h"
+
+/* The damping of the two Newton-type methods (newton, trust), in units of the floor under
+ * lambda, RELAX_LAMBDA_FLOOR times the largest |diagonal entry| of the first Hessian (H has
+ * the translations as zero modes, so lambda = 0 is never factored). */
+#define RELAX_LAMBDA_FLOOR 1e-12 /* of max |H_ii| */
+#define RELAX_LAMBDA_KICK 1e4    /* the least lambda after a failure: 1e-8 max |H_ii| */
+#define RELAX_LAMBDA_GIVE_UP 1e16 /* lambda beyond this dwarfs H: no step lowers anything */
+/* Energy differences below this fraction of |f| are rounding (a few hundred ulps of a sum of
+ * many terms): there the energy is no evidence, and a step is judged by its gradients. */
+#define RELAX_ENERGY_ROUNDING 1e-12
+#define RELAX_SUFFICIENT_DECREASE 1e-4 /* Armijo's c1; trust's least gain ratio of a step */
+
+/* The floor under lambda for the Hessian H (RELAX_LAMBDA_FLOOR of its largest |diagonal|). */
+static inline double relax_lambda_floor(const relax_sparse *H)
+{
+    double dmax = csr_max_diagonal(H->n, H->row_ptr, H->col, H->val);
+    return RELAX_LAMBDA_FLOOR * (dmax > 0 ? dmax : 1);
+}
+
+/* The decrease f(x) - f(xt) by the trapezoid rule on the gradients, -(g + gt) . (xt - x) / 2:
+ * exact for a quadratic, off by O(|xt - x|^3) otherwise, and free of the energy's rounding
+ * (its terms are products of forces and displacements, not differences of large sums). It
+ * judges steps where energy differences are rounding and the max force does not fall: a test
+ * on the max force alone refuses every step down a weak negative curvature (the force grows
+ * there), so a state beside a near-saddle stalls at a force just above ftol. */
+static inline double relax_trapezoid_decrease(int n, const double *x, const double *xt,
+                                              const double *g, const double *gt)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++)
+        s += (g[i] + gt[i]) * (xt[i] - x[i]);
+    return -0.5 * s;
+}
+
+/* How much a step judged in the energy's rounding may raise the max force and still count
+ * as a descent when the trapezoid rule says the energy fell: a walk down a weak negative
+ * curvature raises the force slowly, a step across a folded dipole's cusp 10-100x. */
+#define RELAX_ROUNDING_FORCE_GROWTH 2.0
+/* Iterations judged in the energy's rounding before the trapezoid rule joins the max-force
+ * test: a relaxation that converges sooner keeps the trajectory of the force test alone
+ * (which is the faster one there: 160 against 909 iterations on tests/test_relax_trust.c's
+ * W = 16 dipole), one that drains at the tolerance for longer is let walk downhill (W = 32
+ * dipole seed 3: trust's 5000-iteration cap at 1.6e-9 becomes convergence). */
+#define RELAX_ROUNDING_PATIENCE 200
+
+/* How a trial step xt - x is judged where energy differences are rounding: 2 if it lowers
+ * the max force (progress toward the stop rule); else, once walk is set (the method has spent
+ * RELAX_ROUNDING_PATIENCE iterations in the rounding), 1 if the trapezoid rule finds a
+ * decrease of at least need with the max force grown by at most RELAX_ROUNDING_FORCE_GROWTH
+ * (a walk downhill); else 0. */
+static inline int relax_rounding_verdict(int n, const double *x, const double *xt,
+                                         const double *g, const double *gt, double need, int walk)
+{
+    double mf = relax_max_force(n, g), mt = relax_max_force(n, gt);
+    if (mt < mf)
+        return 2;
+    return walk && mt <= RELAX_ROUNDING_FORCE_GROWTH * mf &&
+           relax_trapezoid_decrease(n, x, xt, g, gt) >= need;
+}
+
+/* 1 if a predicted decrease pred of the energy f is within its rounding. */
+static inline int relax_in_rounding(double pred, double f)
+{
+    return pred < RELAX_ENERGY_ROUNDING * fmax(fabs(f), 1e-300);
+}
 
 relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, double *x,
                           relax_report *r);

@@ -20,17 +20,20 @@
  * Newton on p->hess.
  *
  * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
- * terms); below that the predicted decrease is no evidence, and a step is taken only if it
- * lowers the max force, as in newton. */
+ * terms); below that a step is taken if it lowers the max force or, after a while there, if
+ * the trapezoid rule on the gradients finds that it lowers the energy (relax_impl.h), as in
+ * newton. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "chol.h"
 #include "relax_impl.h"
-#include "vec.h"
 
-#define BACKTRACK 3 /* halvings of a rejected step before the region shrinks */
+#define BACKTRACK 3         /* halvings of a rejected step before the region shrinks */
+#define NONFINITE_MAX 30    /* consecutive non-finite trial points before giving up */
+#define LAMBDA_DOWN_MAX 10  /* Nielsen's largest fall of lambda after a good step */
+#define GAIN_NOT_FINITE -2  /* trust_gain of a trial point with NaN or inf */
 
 typedef struct {
     const relax_problem *p;
@@ -42,14 +45,8 @@ typedef struct {
     chol *c;
     double lambda, nu, lambda_floor; /* the region's multiplier, its growth, its floor */
     double t0;
+    int in_rounding; /* trial points judged in the energy's rounding */
 } trust;
-
-/* The largest |diagonal entry| of H: the scale of the floor under lambda (H has zero modes). */
-static double diag_max(const relax_sparse *H)
-{
-    double dmax = csr_max_diagonal(H->n, H->row_ptr, H->col, H->val);
-    return dmax > 0 ? dmax : 1;
-}
 
 /* y = H x for the full-pattern CSR H. */
 static void sparse_mul(const relax_sparse *H, const double *x, double *y)
@@ -71,7 +68,7 @@ static int trust_factor(trust *t, const relax_sparse *H)
         fs = chol_factor(t->c, H->val, fmax(t->lambda, t->lambda_floor));
         if (fs != 1)
             return fs;
-        t->lambda = fmax(t->nu * t->lambda, 1e4 * t->lambda_floor);
+        t->lambda = fmax(t->nu * t->lambda, RELAX_LAMBDA_KICK * t->lambda_floor);
         t->nu *= 2;
     }
 }
@@ -95,30 +92,36 @@ static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *
     return 0;
 }
 
-/* The gain ratio of the trial xt (energy ft, gradient gt) against the model's prediction;
- * -1 if not finite. In the rounding of the energy the forces decide: 1 if the max force
- * fell, else -1. */
-static double trust_gain(const trust *t, double f, double mf, double pred, double ft)
+/* The gain ratio of the trial xt (energy ft, gradient gt) against the model's prediction
+ * pred for the step from x; GAIN_NOT_FINITE if the trial is not finite. In the rounding of the
+ * energy (relax_rounding_verdict): 1 if the max force fell, the trapezoid estimate of the
+ * decrease over pred if the step goes downhill without it, else -1. */
+static double trust_gain(trust *t, const double *x, double f, double pred, double ft)
 {
     if (!relax_all_finite(t->n, ft, t->gt))
-        return -2;
-    if (pred < 1e-12 * fmax(fabs(f), 1e-300))
-        return relax_max_force(t->n, t->gt) < mf ? 1 : -1;
+        return GAIN_NOT_FINITE;
+    if (relax_in_rounding(pred, f)) {
+        int walk = ++t->in_rounding > RELAX_ROUNDING_PATIENCE;
+        int v = relax_rounding_verdict(t->n, x, t->xt, t->g, t->gt,
+                                       RELAX_SUFFICIENT_DECREASE * pred, walk);
+        return v == 2 ? 1 : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / pred
+                                   : -1;
+    }
     return (f - ft) / pred;
 }
 
 /* Nielsen's update of lambda from the gain ratio rho; 1 if the step is taken. */
 static int trust_update(trust *t, double rho)
 {
-    if (rho > 1e-4) {
+    if (rho > RELAX_SUFFICIENT_DECREASE) {
         double a = 2 * rho - 1;
-        t->lambda *= fmax(0.1, 1 - a * a * a);
+        t->lambda *= fmax(1.0 / LAMBDA_DOWN_MAX, 1 - a * a * a);
         t->nu = 2;
         if (t->lambda < t->lambda_floor)
             t->lambda = 0;
         return 1;
     }
-    t->lambda = fmax(t->nu * t->lambda, 1e4 * t->lambda_floor);
+    t->lambda = fmax(t->nu * t->lambda, RELAX_LAMBDA_KICK * t->lambda_floor);
     t->nu *= 2;
     return 0;
 }
@@ -128,12 +131,11 @@ static int trust_update(trust *t, double rho)
  * decrease -(t g.p + t^2 p.Hp / 2). A rejected full step is halved up to BACKTRACK times on
  * the same factor before the region shrinks (evaluations are ~100x cheaper than a
  * factorization: Nocedal & Yuan's backtracking trust region). Returns 1 if a step was taken
- * (xt, gt, *ft), 0 if not, -1 on a solver failure, -2 if not finite. */
+ * (xt, gt, *ft), 0 if not, -1 on a solver failure, GAIN_NOT_FINITE if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
     const int n = t->n;
-    const double mf = relax_max_force(n, t->g);
-    double gp, php, rho = -2;
+    double gp, php, rho = GAIN_NOT_FINITE;
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
     double a = 1;
@@ -143,14 +145,15 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
         if (t->p->retract)
             t->p->retract(t->p->ctx, x, t->xt);
         *ft = relax_eval(t->p, t->xt, t->gt, t->r);
-        rho = trust_gain(t, f, mf, -(a * gp + 0.5 * a * a * php), *ft);
-        if (rho > 1e-4)
+        rho = trust_gain(t, x, f, -(a * gp + 0.5 * a * a * php), *ft);
+        if (rho > RELAX_SUFFICIENT_DECREASE)
             break;
     }
+    const int not_finite = rho == GAIN_NOT_FINITE;
     if (a == 1)
-        return trust_update(t, rho) ? 1 : rho > -2 ? 0 : -2;
+        return trust_update(t, rho) ? 1 : not_finite ? GAIN_NOT_FINITE : 0;
     trust_update(t, -1); /* the full step failed: a smaller region next time */
-    return rho > 1e-4 ? 1 : rho > -2 ? 0 : -2;
+    return rho > RELAX_SUFFICIENT_DECREASE ? 1 : not_finite ? GAIN_NOT_FINITE : 0;
 }
 
 /* The iterations from (x, f, t->g) until a stop; returns the status and leaves the state. */
@@ -173,7 +176,7 @@ static relax_status trust_loop(trust *t, double *x, double *f)
         if (!t->c && !(t->c = chol_alloc(n, H.row_ptr, H.col, NULL, 0)))
             return RELAX_NO_MEMORY;
         if (t->lambda_floor == 0)
-            t->lambda_floor = 1e-12 * diag_max(&H);
+            t->lambda_floor = relax_lambda_floor(&H);
         double ft;
         t->r->iterations++;
         int taken = trust_iterate(t, &H, x, *f, &ft);
@@ -184,9 +187,9 @@ static relax_status trust_loop(trust *t, double *x, double *f)
             memcpy(t->g, t->gt, sizeof(double) * n);
             *f = ft;
             bad = 0;
-        } else if (taken == -2 && ++bad > 30) {
+        } else if (taken == GAIN_NOT_FINITE && ++bad > NONFINITE_MAX) {
             return RELAX_NOT_FINITE;
-        } else if (t->lambda > 1e16 * t->lambda_floor) {
+        } else if (t->lambda > RELAX_LAMBDA_GIVE_UP * t->lambda_floor) {
             return RELAX_NO_PROGRESS;
         }
     }
