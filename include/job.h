@@ -66,6 +66,7 @@ typedef struct {
     char *yaml; /* the file's text, NUL-terminated */
     size_t yaml_len;
     char yaml_hash[17]; /* FNV-1a 64 of the text */
+    int method_defaulted; /* 1 if the file names no relax.method (REALIZE_DEFAULT_METHOD) */
 } job;
 
 /* Reads, checks and expands the job file at path. force lifts the JOB_MAX_REALIZATIONS limit.

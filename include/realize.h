@@ -44,6 +44,13 @@ void realize_params_default(realize_params *p);
  * floor and its state is a result (converged = 0); beyond it the state is no equilibrium
  * (a W = 32 network with f0 = 1 stalled at max force 9.3e3: docs/RELIABILITY.md). */
 #define REALIZE_STALL_FACTOR 1e3
+/* The relaxer of realize_params_default and the presets: the method with the lowest total
+ * CPU over docs/PERFORMANCE.md's benchmark ensemble with no more failures and the same
+ * physics. Points of stores made under the former default ("newton") keep that name in their
+ * canonical text, so a job that names no method no longer matches them (validate and run say
+ * so: store_former_default_points). */
+#define REALIZE_DEFAULT_METHOD "trust"
+#define REALIZE_FORMER_DEFAULT_METHOD "newton"
 
 /* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
  * fallback 0 or 1, ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB,

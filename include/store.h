@@ -84,6 +84,16 @@ int store_add_campaign(store *s, const job *j, const char *code_version, store_a
  * for validate --db. */
 int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen);
 
+/* How many of j's points are in the store only under REALIZE_FORMER_DEFAULT_METHOD: the
+ * points a job that names no relax.method made before the default relaxer changed, which
+ * its points (REALIZE_DEFAULT_METHOD in their canonical text) no longer match. 0 when j names
+ * a method. Into *n; 0, or a store error. */
+int store_former_default_points(store *s, const job *j, int *n, char *err, size_t errlen);
+
+/* Prints (stderr, "motornet CMD: note: ...") what store_former_default_points found, and how
+ * to continue those points, when it found any. */
+void store_note_former_default(store *s, const job *j, const char *cmd);
+
 typedef struct {
     long long found; /* 1 if the campaign existed */
     long long points, realizations, results, curves;

@@ -13,3 +13,6 @@ seed: 1
 measure: [linear, ramp]
 ramp: {min: 0.001, max: 1.0, steps: 16, spacing: log, sigma_c_factor: 2}
 preset: fast
+# newton, the relaxer these passive points of docs/data/figures.db were made with (the same
+# cost as trust on passive networks); without it they would be new points
+relax: {method: newton}

@@ -6,6 +6,8 @@
 # The minimum-norm linear response (branch nullmodes: zero modes projected out of H^+ E_ug)
 # rewrote them: G, G0, sigma_c and the curve's K moved by 3e-11 to 2.4e-7 relative (set 5's
 # G by 5.4e-5), Gamma and the field of set 1 by 25 %; every other key is still 667e59e's.
+# The arguments name newton, the relaxer these files were written with (trust is the
+# default since; a default does not rewrite what a named method prints).
 check_name=span
 . tests/lib.sh
 G=tests/golden/span_segment
@@ -57,12 +59,14 @@ done <"$G/args.txt"
 # A campaign over both spans: the segment point keeps the hash such a point had before the
 # span existed (8eecc8f5cae4c9bf, from a store written by 667e59e), the strand point gets its
 # own; the store records the span and the strand results; a rerun adds and runs nothing.
+# (That store's points were relaxed by newton, the default then: the job names it.)
 cat >"$T/span.yaml" <<'EOF2'
 W: 16
 kappa: 1e-3
 rho_M: 0.061
 f0: 0.01
 motor_span: [segment, strand]
+relax: {method: newton}
 EOF2
 if "$M" run "$T/span.yaml" --db "$T/span.db" --quiet >"$T/run.out" 2>&1; then
     got=$(q "$T/span.db" "SELECT group_concat(motor_span || '=' || hash, ' ') FROM (SELECT * FROM points ORDER BY id)")
@@ -76,6 +80,14 @@ if "$M" run "$T/span.yaml" --db "$T/span.db" --quiet >"$T/run.out" 2>&1; then
     "$M" run "$T/span.yaml" --db "$T/span.db" >"$T/rerun.out" 2>&1
     grep -q "0 new points, 0 new realizations" "$T/rerun.out" && ok "a rerun adds nothing" ||
         bad "rerun: $(cat "$T/rerun.out")"
+    # Without relax.method the job gets the default relaxer (trust): new points, and
+    # validate and run say why instead of making them silently.
+    mkdir -p "$T/n" && grep -v '^relax:' "$T/span.yaml" >"$T/n/span.yaml"
+    "$M" validate "$T/n/span.yaml" --db "$T/span.db" >"$T/val.out" 2>&1
+    grep -q "note: 2 of the 2 points of campaign 'span' are in the store relaxed by newton, the default relaxer before trust" "$T/val.out" &&
+        grep -q "2 of the 2 points and 2 of the 2 realizations would be new" "$T/val.out" &&
+        ok "validate names the former default's points: $(grep note "$T/val.out")" ||
+        bad "validate without relax.method: $(cat "$T/val.out")"
 else
     bad "run: $(cat "$T/run.out")"
 fi

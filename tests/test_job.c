@@ -238,9 +238,11 @@ static void test_canonical_hash_stable(void **state)
 static void test_motor_span_axis(void **state)
 {
     (void)state;
-    job *a = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n");
+    /* relax.method newton: the relaxer of that store (the default then) */
+    job *a = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
+                  "relax: {method: newton}\n");
     job *b = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
-                  "motor_span: [segment, strand]\n");
+                  "motor_span: [segment, strand]\nrelax: {method: newton}\n");
     assert_int_equal(a->n_points, 2);
     assert_int_equal(b->n_points, 4);
     assert_string_equal(a->points[0].hash, "8eecc8f5cae4c9bf");

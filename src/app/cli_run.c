@@ -273,6 +273,7 @@ int cmd_run(int argc, char **argv)
         job_free(j);
         return rc == STORE_REFUSED ? 2 : 1;
     }
+    store_note_former_default(s, j, "run");
     int status = 1;
     run_start rs = {0, 0};
     store_added add;

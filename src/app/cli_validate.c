@@ -116,6 +116,7 @@ static int print_new(const job *j, const char *db)
         store_close(s);
         return 1;
     }
+    store_note_former_default(s, j, "validate");
     store_close(s);
     printf("in %s: %d of the %d points and %d of the %lld realizations would be new\n", db,
            a.new_points, j->n_points, a.new_realizations, job_total(j));

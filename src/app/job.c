@@ -336,6 +336,7 @@ static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, j
         bad = -1;
     if ((v = yc_lookup(c, root, "relax", NULL)) && parse_relax(c, v, base))
         bad = -1;
+    j->method_defaulted = !(v && v->type == YAML_MAPPING_NODE && yc_lookup(c, v, "method", NULL));
     if ((v = yc_lookup(c, root, "max_memory", NULL))) { /* not part of any point's canonical text */
         if (yc_get_double(c, v, "max_memory", &j->max_memory_gb))
             bad = -1;

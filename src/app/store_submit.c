@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "canon.h"
 #include "names.h"
 #include "store_impl.h"
 
@@ -340,4 +341,56 @@ int store_preview(store *s, const job *j, store_added *a, char *err, size_t errl
     sqlite3_finalize(sel);
     sqlite3_finalize(cnt);
     return rc ? store_sql_fail(s, rc, "preview", err, errlen) : 0;
+}
+
+/* 1 if the job's point with canonical hash h is in the campaign (sel: the statement of
+ * store_preview's first query), 0 if not, -1 on an error (*rc). */
+static int point_known(sqlite3_stmt *sel, const job *j, const char *h, int *rc)
+{
+    sqlite3_reset(sel);
+    store_bind_text(sel, 1, j->name);
+    store_bind_text(sel, 2, h);
+    int src = sqlite3_step(sel);
+    if (src == SQLITE_ROW || src == SQLITE_DONE)
+        return src == SQLITE_ROW;
+    *rc = src;
+    return -1;
+}
+
+int store_former_default_points(store *s, const job *j, int *n, char *err, size_t errlen)
+{
+    *n = 0;
+    if (!j->method_defaulted)
+        return 0;
+    sqlite3_stmt *sel = NULL;
+    int rc = prepare(s, &sel,
+                     "SELECT p.id FROM points p JOIN campaigns c ON c.id = p.campaign_id WHERE "
+                     "c.name = ?1 AND p.hash = ?2");
+    for (int i = 0; i < j->n_points && !rc; i++) {
+        realize_params p = j->points[i].p;
+        snprintf(p.method, sizeof p.method, "%s", REALIZE_FORMER_DEFAULT_METHOD);
+        char canon[sizeof j->points[i].canon], h[17];
+        job_point_canonical(&p, canon, sizeof canon, h);
+        int now = point_known(sel, j, j->points[i].hash, &rc);
+        int before = now < 0 ? -1 : point_known(sel, j, h, &rc);
+        if (now == 0 && before == 1)
+            ++*n;
+    }
+    sqlite3_finalize(sel);
+    return rc ? store_sql_fail(s, rc, "former default", err, errlen) : 0;
+}
+
+void store_note_former_default(store *s, const job *j, const char *cmd)
+{
+    char err[512];
+    int n = 0;
+    if (store_former_default_points(s, j, &n, err, sizeof err) || n == 0)
+        return;
+    fprintf(stderr,
+            "motornet %s: note: %d of the %d points of campaign '%s' are in the store relaxed "
+            "by %s, the default relaxer before %s; this job names no relax.method, so it "
+            "makes new points with %s. To continue those, add 'relax: {method: %s}' to the "
+            "job.\n",
+            cmd, n, j->n_points, j->name, REALIZE_FORMER_DEFAULT_METHOD, REALIZE_DEFAULT_METHOD,
+            REALIZE_DEFAULT_METHOD, REALIZE_FORMER_DEFAULT_METHOD);
 }

@@ -21,7 +21,7 @@ void realize_params_default(realize_params *p)
     net_params_default(&p->net);
     p->perturb = 1e-3;
     p->relax = 1;
-    snprintf(p->method, sizeof p->method, "%s", "newton");
+    snprintf(p->method, sizeof p->method, "%s", REALIZE_DEFAULT_METHOD);
     p->fallback = 1;
     p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
     p->max_iter = 0; /* the method's own default */
@@ -39,7 +39,9 @@ int realize_params_preset(realize_params *p, const char *name)
     int fast = !strcmp(name, "fast");
     if (!fast && strcmp(name, "accurate"))
         return -1;
-    snprintf(p->method, sizeof p->method, "%s", "newton");
+    /* accurate: newton, which reaches ftol 1e-10 where trust can stall at its floor (a Q = 0
+     * ramp stops no_progress at 1e-9, fallback included: docs/PERFORMANCE.md) */
+    snprintf(p->method, sizeof p->method, "%s", fast ? REALIZE_DEFAULT_METHOD : "newton");
     p->ftol = fast ? 1e-8 : 1e-10;
     p->max_iter = 0; /* the method's own cap: folded dipoles at W = 32 take ~900 iterations */
     p->fd_dgamma = fast ? 0 : 1e-4;
