@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../src/core/relax_impl.h" /* the rounding rule of newton and trust */
 #include "linesearch.h"
 #include "relax.h"
 
@@ -547,6 +548,32 @@ static void test_linesearch_not_finite(void **state)
     assert_true(res.alpha == 0);
 }
 
+/* The rule for steps in the energy's rounding, on E = E0 + x0^2 (-1e-6) / 2 + (x1^2 + x2^2 +
+ * x3^2) / 2 at x = (1e-3, 0, 0, 0): a step along the weak negative curvature raises the max force
+ * 1.1x and lowers E by 1.05e-13, which the trapezoid rule gives exactly (E is quadratic); it is
+ * taken only once the method has waited (walk), a step that lowers the force always, one that
+ * raises it 100x never. */
+static void test_rounding_rule(void **state)
+{
+    (void)state;
+    const double x[4] = {1e-3, 0, 0, 0}, g[4] = {-1e-9, 0, 0, 0};
+    const double down[4] = {1.1e-3, 0, 0, 0}, g_down[4] = {-1.1e-9, 0, 0, 0};
+    double trap = relax_trapezoid_decrease(4, x, down, g, g_down);
+    assert_rel(trap, 0.5e-6 * (1.1e-3 * 1.1e-3 - 1e-6), 1e-12);
+    assert_true(relax_in_rounding(trap, 0.5)); /* 1e-13 of E0 = 0.5 */
+    const double need = RELAX_SUFFICIENT_DECREASE * trap;
+    assert_int_equal(relax_rounding_verdict(4, x, down, g, g_down, need, 0), 0);
+    assert_int_equal(relax_rounding_verdict(4, x, down, g, g_down, need, 1), 1);
+    /* the same displacement with the force 100x up (a step across a folded dipole's cusp) */
+    const double g_cusp[4] = {-1e-7, 0, 0, 0};
+    assert_true(relax_trapezoid_decrease(4, x, down, g, g_cusp) > need);
+    assert_int_equal(relax_rounding_verdict(4, x, down, g, g_cusp, need, 1), 0);
+    /* back toward the saddle: the force falls, taken whatever the energy says */
+    const double up[4] = {0.9e-3, 0, 0, 0}, g_up[4] = {-0.9e-9, 0, 0, 0};
+    assert_true(relax_trapezoid_decrease(4, x, up, g, g_up) < 0);
+    assert_int_equal(relax_rounding_verdict(4, x, up, g, g_up, need, 0), 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -564,6 +591,7 @@ int main(void)
         cmocka_unit_test(test_max_iter),
         cmocka_unit_test(test_timeout),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_rounding_rule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,4 +1,4 @@
-/* test_relax_trust.c - the trust method on networks (issue 11): the hard cases (folding dipoles
+/* test_relax_trust.c - the trust method (the default relaxer) on networks: the hard cases (folding dipoles
  * at W = 16 and 24 for the segment and the strand span, restlength at f0 = 0.3, kappa = 1e-7 and
  * 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue beyond the tolerance,
  * measure_is_minimum) whose energy is newton's within 1e-8 relative, or lower; the objective's
