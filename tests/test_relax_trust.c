@@ -1,8 +1,9 @@
-/* test_relax_trust.c - the trust method (the default relaxer) on networks: the hard cases (folding dipoles
- * at W = 16 and 24 for the segment and the strand span, restlength at f0 = 0.3, kappa = 1e-7 and
- * 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue beyond the tolerance,
- * measure_is_minimum) whose energy is newton's within 1e-8 relative, or lower; the objective's
- * retraction changes a trial point only to second order; same bytes with 1 and 2 threads. */
+/* test_relax_trust.c - the trust method (the default relaxer) on networks: the hard cases
+ * (folding dipoles at W = 16 and 24 for the segment and the strand span, restlength at f0 = 0.3,
+ * kappa = 1e-7 and 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue
+ * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
+ * lower; the objective's retraction changes a trial point only to second order; same bytes
+ * with 1 and 2 threads. */
 #include "testutil.h"
 
 #include <omp.h>
