@@ -14,6 +14,9 @@ check_name=check_adaptive
 . tests/lib.sh
 
 cp jobs/adaptive.yaml "$T/a.yaml" # {min: 2, max: 12, target: 0.2, of: G_G0}, f0 = 0, 0.004, 0.02
+# newton: the counts below (which realizations fail under a cap, which point is noisy) are
+# those of its trajectories
+echo 'relax: {method: newton}' >>"$T/a.yaml"
 
 # Everything but wall times, attempts, dates and who ran it, floats with all their digits.
 dump() {
@@ -174,8 +177,8 @@ dump "$T/m.db" | cmp -s - "$T/ref.txt" && ok "merged shards: the same rows and r
 # would grow to max on failures), one with a minority of failures grows as before. The
 # iteration cap (fallback none, so newton does not continue them) makes failures that repeat:
 # at 20 every active realization fails, at 250 those over 250 iterations do (4 of 12).
-sed -e 's/^name: adaptive/name: afail/' -e 's/^f0: .*/f0: [0, 0.02]/' "$T/a.yaml" >"$T/af.yaml"
-echo 'relax: {max_iter: 20, fallback: none}' >>"$T/af.yaml"
+sed -e 's/^name: adaptive/name: afail/' -e 's/^f0: .*/f0: [0, 0.02]/' \
+    -e 's/^relax: .*/relax: {method: newton, max_iter: 20, fallback: none}/' "$T/a.yaml" >"$T/af.yaml"
 "$M" run "$T/af.yaml" --db "$T/af.db" --threads 2 --quiet 2>/dev/null
 "$M" status --db "$T/af.db" >"$T/saf.out"
 c=$(counts "$T/af.db")
