@@ -47,8 +47,8 @@ static inline double relax_trapezoid_decrease(int n, const double *x, const doub
  * as a descent when the trapezoid rule says the energy fell: a walk down a weak negative
  * curvature raises the force slowly, a step across a folded dipole's cusp 10-100x. */
 #define RELAX_ROUNDING_FORCE_GROWTH 2.0
-/* Iterations judged in the energy's rounding before the trapezoid rule joins the max-force
- * test: a relaxation that converges sooner keeps the trajectory of the force test alone
+/* Steps judged in the energy's rounding (newton: iterations; trust: trial points) before the
+ * trapezoid rule joins the max-force test: a relaxation that converges sooner keeps the trajectory of the force test alone
  * (which is the faster one there: 160 against 909 iterations on tests/test_relax_trust.c's
  * W = 16 dipole), one that drains at the tolerance for longer is let walk downhill (W = 32
  * dipole seed 3: trust's 5000-iteration cap at 1.6e-9 becomes convergence). */
