@@ -2,8 +2,9 @@
  * relaxation by another method stopped on its budget goes on with newton from the state it
  * reached. The failing case is cheap: W = 16 folding dipoles, whose trust relaxation takes 160
  * iterations, capped at 100. The fallback converges to a verified minimum with newton's own
- * energy (1e-8 relative); its totals are those of the two runs one after the other; without
- * the fallback, or without a budget stop, the result is what it was. */
+ * energy (1e-8 relative); its totals are those of the two runs one after the other; a saddle
+ * is left by newton where trust returns to it; without the fallback, or without a budget
+ * stop, the result is what it was. */
 #include "testutil.h"
 
 #include <omp.h>
@@ -209,6 +210,45 @@ static void test_fallback_no_progress(void **state)
     net_free(n);
 }
 
+/* A saddle's escapes are newton's: on this strand network trust (the default) returns to the
+ * same saddle after each of the 4 seeded perturbations (fallback none: stop 'saddle');
+ * with the fallback newton leaves it for a verified minimum, below newton's own from the
+ * start (measured: 1.87339663807 against 1.87557924758). */
+static void test_fallback_saddle(void **state)
+{
+    (void)state;
+    realize_params p = params("trust", 0);
+    p.net.W = 24;
+    p.net.kappa = 1e-2;
+    p.net.f0 = 0.2;
+    p.net.span = MOTOR_SPAN_STRAND;
+    p.net.seed = 12;
+    realize_result r;
+    p.fallback = 0;
+    run(&p, &r);
+    assert_false(r.converged);
+    assert_string_equal(r.stop_reason, "saddle");
+    realize_result_free(&r);
+    p.fallback = 1;
+    run(&p, &r);
+    realize_params pn = p;
+    snprintf(pn.method, sizeof pn.method, "%s", "newton");
+    realize_result rn;
+    run(&pn, &rn);
+    printf("  trust + newton escapes: %s, %d escapes, E %.12g; newton alone: E %.12g\n",
+           r.stop_reason, r.saddle_escapes, r.e.total, rn.e.total);
+    assert_true(r.converged);
+    assert_true(r.saddle_escapes >= 1);
+    char err[256];
+    net *n = net_build(&p.net, err, sizeof err);
+    assert_non_null(n);
+    assert_int_equal(measure_is_minimum(n, r.pos, 0, fmax(p.ftol, 1e-12 * n->mu / n->s)), 1);
+    assert_true(r.e.total <= rn.e.total + 1e-8 * fabs(rn.e.total));
+    net_free(n);
+    realize_result_free(&r);
+    realize_result_free(&rn);
+}
+
 /* Same bytes with 1 and 2 threads. */
 static void test_threads(void **state)
 {
@@ -234,6 +274,7 @@ int main(void)
         cmocka_unit_test(test_no_fallback),
         cmocka_unit_test(test_fallback_every_relaxation),
         cmocka_unit_test(test_fallback_no_progress),
+        cmocka_unit_test(test_fallback_saddle),
         cmocka_unit_test(test_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

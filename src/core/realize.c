@@ -57,6 +57,7 @@ typedef struct {
     int recorded_severe; /* the stop recorded leaves no result (stop_is_severe) */
     int out_of_time;     /* the time budget is used up: measure nothing more */
     int stalled;         /* a relaxation stalled above the rounding floor: the same */
+    int escaping;        /* relaxing away from a saddle (relax_at): with newton if fallback */
 } run_state;
 
 /* A max force that a stall (no_progress) leaves above REALIZE_STALL_FACTOR ftol: no
@@ -123,14 +124,19 @@ static int falls_back(const realize_params *p, relax_status st)
 }
 
 /* One relaxation of pos at gamma (with newton's fallback), folded into the realization's
- * totals: iterations and evaluations of both runs, the max force where it ended. */
+ * totals: iterations and evaluations of both runs, the max force where it ended. With the
+ * fallback on, a relaxation away from a saddle is newton's: trust's model Hessian (a
+ * majorizer for closing motors) can hide the negative curvature, and the seeded perturbation
+ * is the same at every escape, so trust went back to the same saddle four times (W = 24,
+ * kappa = 1e-2, f0 = 0.2, strand, seed 12) where newton leaves it for a minimum. */
 static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
 {
     realize_result *r = rs->r;
     if (rs->stalled)
         return RELAX_NO_PROGRESS; /* nothing more is relaxed after a stall */
     relax_report rep;
-    relax_status st = relax_method_at(rs, n, pos, gamma, rs->p->method, &rep);
+    const char *method = rs->escaping && rs->p->fallback ? "newton" : rs->p->method;
+    relax_status st = relax_method_at(rs, n, pos, gamma, method, &rep);
     if (falls_back(rs->p, st)) {
         r->iterations += rep.iterations;
         r->evaluations += rep.evaluations;
@@ -222,7 +228,9 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
         rs->r->saddle_escapes++;
         for (int i = 0; i < 2 * n->n_nodes; i++)
             pos[i] += p->perturb * n->noise[i];
+        rs->escaping = 1;
         st = relax_once(rs, n, pos, gamma);
+        rs->escaping = 0;
     }
     record_failure(rs, st);
 }
