@@ -101,11 +101,14 @@ static double trust_gain(trust *t, const double *x, double f, double pred, doubl
     if (!relax_all_finite(t->n, ft, t->gt))
         return GAIN_NOT_FINITE;
     if (relax_in_rounding(pred, f)) {
+        /* |pred|: an indefinite model can predict a rise, and a walk must go downhill */
+        const double scale = fabs(pred);
         int walk = ++t->in_rounding > RELAX_ROUNDING_PATIENCE;
         int v = relax_rounding_verdict(t->n, x, t->xt, t->g, t->gt,
-                                       RELAX_SUFFICIENT_DECREASE * pred, walk);
-        return v == 2 ? 1 : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / pred
-                                   : -1;
+                                       RELAX_SUFFICIENT_DECREASE * scale, walk);
+        return v == 2   ? 1
+               : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / scale
+                        : -1;
     }
     return (f - ft) / pred;
 }
