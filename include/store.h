@@ -98,6 +98,7 @@ void store_added_warn(FILE *f, const store_added *a, const char *campaign);
  * writing: for validate --db. */
 int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen);
 
+
 typedef struct {
     long long found; /* 1 if the campaign existed */
     long long points, realizations, results, curves;
