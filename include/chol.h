@@ -19,6 +19,12 @@ void chol_free(chol *c);
  * for a fraction of the cost: docs/PERFORMANCE.md, "Failed factorizations"). */
 int chol_factor(chol *c, const double *val, double shift);
 
+/* How many eigenvalues of A (on the free degrees of freedom) lie below t: the negative
+ * pivots of an LDL' factorization of A - t I (Sylvester's law of inertia; one factorization).
+ * The factor must be factored again (chol_factor) before the next chol_solve. Returns the
+ * count, or -1 on failure (also when a pivot is exactly zero: t is an eigenvalue). */
+int chol_count_below(chol *c, const double *val, double t);
+
 /* How many of chol_factor's "not positive definite" answers came from the probe. */
 long chol_probe_hits(const chol *c);
 

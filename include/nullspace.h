@@ -1,6 +1,7 @@
-/* nullspace.h - the numerical null space of a symmetric positive semi-definite matrix A,
- * found by block inverse iteration with a Cholesky factor of A (+ shift I) and Rayleigh-Ritz,
- * so that a linear solve can return the minimum-norm solution (MODEL.md: zero modes). No I/O. */
+/* nullspace.h - the null directions of a symmetric positive semi-definite matrix A that a
+ * right-hand side b reaches, found by shift-invert Krylov and Rayleigh-Ritz with a Cholesky
+ * factor of A + shift I, so that a linear solve can return the minimum-norm solution
+ * (docs/MODEL.md: zero modes). No I/O. */
 #ifndef MOTORNET_NULLSPACE_H
 #define MOTORNET_NULLSPACE_H
 
@@ -10,23 +11,21 @@
 typedef void (*nullspace_mul)(void *ctx, double *x, double *y);
 
 enum {
-    NULLSPACE_BLOCK = 16, /* vectors per block */
-    NULLSPACE_ITERS = 3   /* inverse iterations per block */
+    NULLSPACE_MAX_KRYLOV = 24, /* Krylov vectors at most */
+    NULLSPACE_PATIENCE = 3     /* Krylov vectors without a new null Ritz vector before stopping */
 };
 
 /* Finds an orthonormal basis (m vectors of n entries, *z, malloc'd, NULL when m = 0) of the
- * eigenvectors of A whose Rayleigh quotient is below tol in magnitude, orthogonal to the
- * n_known orthonormal vectors `known` (null directions the caller already knows). Blocks of
- * NULLSPACE_BLOCK vectors (the first `start`, the others a fixed pseudo-random sequence), kept
- * orthogonal to `known` and to the modes found so far, get NULLSPACE_ITERS solves with M
- * each, then Rayleigh-Ritz with A: the Ritz vectors with |quotient| < tol are kept, and a new
- * block follows while every Ritz value of a block was null and m < max_modes. M is a factor
- * for which chol_solve(M, x) = A^+ x plus a combination of `known` whenever x is orthogonal
- * to them: e.g. A (+ shift I, shift << the smallest eigenvalue kept) with degrees of freedom
- * pinned to remove exactly the `known` directions (the eigenvectors are then A's own, not
- * those of the pinned A, which differ by O(quotient / gap) for a mode that is only nearly
- * null). Deterministic. Returns 0, or -1 on allocation failure (then *z is NULL, *m 0). */
-int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *start,
-                   const double *known, int n_known, double tol, int max_modes, double **z, int *m);
+ * null directions of A (|Rayleigh quotient| below tol) that b reaches: those of the Krylov
+ * space span{M^-1 b, M^-2 b, ...}, orthogonal to the n_known orthonormal vectors `known`
+ * (null directions the caller already knows). A null mode orthogonal to b (and to every M^-k b) is not found: it changes no solution of
+ * A x = b that starts from b's Krylov space. M is a factor for which chol_solve(M, x) is
+ * (A + shift)^-1 x plus a combination of `known` whenever x is orthogonal to them (shift at
+ * the null threshold, well below the smallest eigenvalue kept): e.g. A + shift I with degrees
+ * of freedom pinned to remove exactly the `known` directions. *solves counts the solves with M
+ * (added to). Deterministic. Returns 0, or -1 on failure (then *z is NULL, *m 0). */
+int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *b,
+                   const double *known, int n_known, double tol, double **z, int *m,
+                   long *solves);
 
 #endif

@@ -2,7 +2,8 @@
  * has zero modes beyond the two translations: against a dense pseudo-inverse (GSL's SVD of
  * the full H, singular values below 1e-11 of the largest diagonal cut) on small networks with
  * mechanisms, where the pinned Cholesky solution that measure_linear used to return is far
- * off; no mode found on a rigid network; and the W = 64 realization where the bug was found. */
+ * off; no mode found on a rigid network; the W = 64 realization where the bug was found; G /
+ * kappa constant over kappa where the command resolves it; kappa = 0; hundreds of mechanisms. */
 #include "testutil.h"
 
 #include <gsl/gsl_linalg.h>
@@ -11,6 +12,7 @@
 #include "chol.h"
 #include "energy.h"
 #include "measure.h"
+#include "nullspace.h"
 #include "net.h"
 #include "realize.h"
 
@@ -164,10 +166,10 @@ static void check_against_dense(uint64_t seed, int modes)
            G_ref = measure_nonaffinity(n, pos, ref, NULL);
     double G_old = measure_nonaffinity(n, pos, old, NULL);
     print_message("W=8 seed %llu: %d null modes; |du - du_ref|/|du_ref| %.1e, K %.12e (ref "
-                  "%.12e), Gamma %.10g (ref %.10g, pinned solution %.6g); shift %.1e, %d CG "
-                  "iterations, residual %.1e\n",
+                  "%.12e), Gamma %.10g (ref %.10g, pinned solution %.6g); shift %.1e, %d refinement steps, "
+                  "residual %.1e\n",
                   (unsigned long long)seed, li.null_modes, rel_dist(m, du, ref), li.K, K_ref, G,
-                  G_ref, G_old, li.shift, li.cg_iterations, li.residual);
+                  G_ref, G_old, li.shift, li.refinements, li.residual);
     assert_true(gap > 1e3); /* the cut sits in a gap of the spectrum: the reference is sharp */
     assert_int_equal(dropped, 2 + modes);
     assert_int_equal(li.null_modes, modes);
@@ -239,6 +241,120 @@ static void test_paper_size_seed(void **state)
     realize_result_free(&r);
 }
 
+/* G of the passive W = 16 network `seed` at kappa by the default command, at the ftol that a
+ * refusal names ("needs ftol <= X"). Returns 0 with *G, or 1 when the command refuses kappa
+ * (below the resolvable range: the message must say which kappa it resolves). */
+static int kappa_G(uint64_t seed, double kappa, double *G, double *G_aff, int *stop)
+{
+    realize_params p;
+    realize_params_default(&p);
+    p.net.W = 16;
+    p.net.Q = 0.25;
+    p.net.kappa = kappa;
+    p.net.seed = seed;
+    p.fd_dgamma = 0;
+    char err[256];
+    if (realize_params_check(&p, err, sizeof err) != 0) {
+        const char *f = strstr(err, "needs ftol <= ");
+        if (!f) {
+            print_message("refused: %s\n", err);
+            assert_non_null(strstr(err, "kappa >= "));
+            return 1;
+        }
+        p.ftol = strtod(f + strlen("needs ftol <= "), NULL);
+        assert_int_equal(realize_params_check(&p, err, sizeof err), 0);
+    }
+    realize_result r;
+    assert_int_equal(realize_run(&p, &r, err, sizeof err), 0);
+    *G = r.G;
+    *G_aff = r.G_aff;
+    *stop = r.stop;
+    print_message("seed %llu kappa %g ftol %g: %s, G %.6e, G / G_aff %.1e\n",
+                  (unsigned long long)seed, kappa, p.ftol, r.stop_reason, r.G, r.G / r.G_aff);
+    realize_result_free(&r);
+    return 0;
+}
+
+/* In the bending regime G ~ kappa exactly, so G / kappa of one network is a constant: within
+ * 1 % of its kappa = 1e-5 value over kappa = 1e-12 ... 1e-4, two seeds, or the command refuses
+ * and names the kappa it resolves (every kappa >= 1e-8 is resolved at W = 16). A threshold
+ * fixed in units of H's diagonal projects the soft bending modes out below kappa ~ 1e-8 and
+ * makes G 5-25x too large. (At kappa = 1e-3 G / kappa is 0.9 % and 1.2 % below: the
+ * stretching share, the start of the crossover, measured.) */
+static void test_kappa_sweep(void **state)
+{
+    (void)state;
+    const double kappas[] = {1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4};
+    for (uint64_t seed = 1; seed <= 2; seed++) {
+        double ref, G, G_aff;
+        int stop;
+        assert_int_equal(kappa_G(seed, 1e-5, &ref, &G_aff, &stop), 0);
+        ref /= 1e-5;
+        for (size_t k = 0; k < sizeof kappas / sizeof kappas[0]; k++) {
+            const double kappa = kappas[k];
+            if (kappa_G(seed, kappa, &G, &G_aff, &stop) != 0) {
+                assert_true(kappa < MEASURE_KAPPA_MIN);
+                continue;
+            }
+            assert_int_equal(stop, RELAX_CONVERGED);
+            assert_rel(G / kappa, ref, 1e-2);
+        }
+    }
+}
+
+/* kappa = 0: a central-force network below the isostatic point is floppy, G = 0. The default
+ * ftol is refused with the setting that resolves it; there G is within 1e-9 of G_aff of
+ * zero, and the unstressed floppy minimum is no saddle. */
+static void test_kappa_zero(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 1; seed <= 2; seed++) {
+        double G, G_aff;
+        int stop;
+        assert_int_equal(kappa_G(seed, 0, &G, &G_aff, &stop), 0);
+        assert_true(fabs(G) <= 1e-9 * G_aff);
+        assert_int_equal(stop, RELAX_CONVERGED);
+    }
+}
+
+/* Hundreds of independent mechanisms (kappa = 0 at W = 12 and 24: every floppy mode of the
+ * central-force network is one, 352 and 1474 of them): the work beyond the factorizations is
+ * a bounded number of solves, the same bound at both sizes however many modes (the block
+ * search it replaces needed about one solve per mode, and a Gram-Schmidt over all of them),
+ * and the response is still the dense pseudo-inverse's at W = 12. */
+static void test_many_mechanisms(void **state)
+{
+    (void)state;
+    const long bound = 2 * NULLSPACE_MAX_KRYLOV + MEASURE_REFINE_MAX + 1;
+    for (int W = 12; W <= 24; W += 12) {
+        realize_params p = params(W, 0.25, 1);
+        p.net.kappa = 0;
+        p.ftol = MEASURE_FTOL_FLOPPY;
+        double *pos;
+        net *n = relaxed(&p, &pos);
+        const int m = 2 * n->n_nodes;
+        double *du = malloc(sizeof(double) * m);
+        measure_linear_info li;
+        char err[256];
+        assert_int_equal(measure_linear(n, pos, 0, &li, du, err, sizeof err), 0);
+        print_message("W=%d kappa 0: %d null modes, %d reached by the shear, %ld solves, K %.3e\n",
+                      W, li.null_modes, li.coupled_modes, li.solves, li.K);
+        assert_true(li.null_modes > 250 * (W / 12));
+        assert_true(li.solves <= bound);
+        if (W == 12) {
+            double *ref = malloc(sizeof(double) * m), K_ref, gap;
+            int dropped = dense_min_norm(n, pos, MEASURE_NULL_TOL0, ref, &K_ref, &gap);
+            assert_int_equal(dropped, 2 + li.null_modes);
+            assert_true(rel_dist(m, du, ref) < 1e-8);
+            assert_true(fabs(li.K) < 1e-9 && fabs(K_ref) < 1e-9);
+            free(ref);
+        }
+        free(du);
+        free(pos);
+        net_free(n);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -246,6 +362,9 @@ int main(void)
         cmocka_unit_test(test_five_mechanisms),
         cmocka_unit_test(test_rigid_none),
         cmocka_unit_test(test_paper_size_seed),
+        cmocka_unit_test(test_kappa_sweep),
+        cmocka_unit_test(test_kappa_zero),
+        cmocka_unit_test(test_many_mechanisms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -301,6 +301,34 @@ int chol_factor(chol *c, const double *val, double shift)
     return c->cc.status < 0 ? -1 : 0;
 }
 
+/* Sylvester's law of inertia: the negative pivots of an LDL' factorization of A - t I count
+ * A's eigenvalues below t. The factor is made an LDL' one for this (CHOLMOD's simplicial LDL'
+ * does not stop at negative pivots) and left symbolic LL' after, as chol_alloc leaves it. */
+int chol_count_below(chol *c, const double *val, double t)
+{
+    double *Ax = c->A->x;
+    size_t nz = (size_t)((int *)c->A->p)[c->m];
+    for (size_t k = 0; k < nz; k++)
+        Ax[k] = val[c->src[k]];
+    double beta[2] = {-t, 0};
+    int count = -1;
+    c->cc.final_ll = 0;
+    c->cc.status = CHOLMOD_OK;
+    if (cholmod_change_factor(CHOLMOD_PATTERN, 0, 0, 1, 1, c->L, &c->cc) &&
+        cholmod_factorize_p(c->A, beta, NULL, 0, c->L, &c->cc) && c->cc.status == CHOLMOD_OK &&
+        c->L->minor == (size_t)c->m) {
+        const int *Lp = c->L->p;
+        const double *Lx = c->L->x;
+        count = 0;
+        for (int j = 0; j < c->m; j++)
+            count += Lx[Lp[j]] < 0;
+    }
+    c->cc.final_ll = 1;
+    if (!cholmod_change_factor(CHOLMOD_PATTERN, 1, 0, 1, 1, c->L, &c->cc))
+        count = -1;
+    return count;
+}
+
 long chol_probe_hits(const chol *c)
 {
     return c->probe_hits;

@@ -16,16 +16,9 @@
 #include <string.h>
 
 #include "chol.h"
+#include "err.h"
 #include "nullspace.h"
 #include "vec.h"
-
-/* y = H x with the pinned rows and columns removed (x and y zero there). */
-static void reduced_mul(const energy_hessian *h, const int *pin, double *x, double *y)
-{
-    x[pin[0]] = x[pin[1]] = 0;
-    energy_hessian_mul(h, x, y);
-    y[pin[0]] = y[pin[1]] = 0;
-}
 
 static void full_mul(void *ctx, double *x, double *y)
 {
@@ -59,35 +52,6 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     return rc;
 }
 
-/* The numerical null space of H beyond the translations: Ritz vectors with |Rayleigh quotient|
- * below MEASURE_NULL_TOL * (max diagonal of H, 6.0 at n_sub = 2). The number comes from the low end
- * of the spectrum (64 Ritz values, block inverse iteration) at W = 64, Q = 1/4, trust,
- * ftol 1e-8, relative to that diagonal: the zero modes (free hinges, mechanisms, some a
- * little stiffened by the residual forces) lie below 2e-13 to 3e-11 (below 2e-16 for most
- * of them at ftol 1e-12), the softest physical modes above 1.4e-8 at kappa = 1e-3 and
- * 1.4e-10 at kappa = 1e-5 (they soften as kappa, and with W). Two modes of seed
- * 8491439254375995328 at 3e-13, which stay there at ftol 1e-12 and couple to the shear
- * (z . E_ug ~ 1e-7), are such mechanisms: along them v was 2e4 to 7e4 per unit strain. */
-#define MEASURE_NULL_TOL 1e-11
-
-/* The zero modes beyond the translations (nullspace.h with the pinned factor c: for a
- * vector orthogonal to the translations its solve is H^+ of it plus a translation, so the
- * modes are those of the full H, as the pseudo-inverse needs). z (m of them, malloc'd): they
- * are orthonormal and orthogonal to the translations. Returns 0, or -1 out of memory. */
-static int null_modes_find(const energy_hessian *h, chol *c, const double *v, double tol,
-                           double **z, int *m)
-{
-    const int n2 = h->n;
-    double *t = calloc(2 * (size_t)n2, sizeof(double));
-    if (!t)
-        return -1;
-    for (int i = 0; i < n2 / 2; i++)
-        t[2 * i] = t[n2 + 2 * i + 1] = 1 / sqrt(n2 / 2.0);
-    int rc = nullspace_find(n2, full_mul, (void *)h, c, v, t, 2, tol, n2 / 4, z, m);
-    free(t);
-    return rc;
-}
-
 /* x <- P x, P the projector orthogonal to the translations (the mean over all nodes) and
  * to the modes z (m of them, orthonormal, orthogonal to the translations). */
 static void project(int N, const double *z, int m, double *x)
@@ -110,83 +74,187 @@ static void project(int N, const double *z, int m, double *x)
     }
 }
 
-/* The space a CG of the linear response works in: the pinned one (pin: the two fixed dofs,
- * zero there) or, with pin NULL, the range of P (orthogonal to the translations and the m
- * null modes z). M is the pinned, perhaps shifted, factor. */
+/* The space the refinement works in: the range of P (orthogonal to the translations and the
+ * m null modes z). M is the pinned factor of H + shift I. */
 typedef struct {
     const energy_hessian *h;
     chol *M;
-    const int *pin;
     const double *z;
     int m;
-} cg_space;
+    long *solves;
+} refine_space;
 
-static void cg_restrict(const cg_space *s, double *x)
+/* r = P (b - H u). */
+static void residual(const refine_space *s, const double *b, const double *u, double *r)
 {
-    if (s->pin)
-        x[s->pin[0]] = x[s->pin[1]] = 0;
-    else
-        project(s->h->n / 2, s->z, s->m, x);
+    energy_hessian_mul(s->h, u, r);
+    for (int i = 0; i < s->h->n; i++)
+        r[i] = b[i] - r[i];
+    project(s->h->n / 2, s->z, s->m, r);
 }
 
-static void cg_mul(const cg_space *s, double *x, double *y)
-{
-    if (s->pin)
-        reduced_mul(s->h, s->pin, x, y);
-    else
-        energy_hessian_mul(s->h, x, y);
-}
-
-static void cg_precondition(const cg_space *s, const double *r, double *w)
-{
-    chol_solve(s->M, r, w);
-    cg_restrict(s, w);
-}
-
-/* Preconditioned CG on H u = b in the space s (b in it), from u (in it). Pinned, with M the
- * unshifted factor and u = M^-1 b, u is already the solution and CG only confirms it; with
- * a shifted factor M preconditions the unshifted system. On the range of P, H is positive
- * definite and M^-1 is H^+ up to the shift, so the deflated CG converges in a few iterations
- * even where the pinned one had to stop (p . H p <= 0 along a null direction of a shifted
- * factor). Returns the iterations, or -1 out of memory. */
-static int cg_solve(const cg_space *s, const double *b, double *u, double tol, int max_it,
-                    double *rel_res)
+/* Iterative refinement of H u = b in the range of P (b in it), from u (in it): u += P M^-1 r,
+ * r = P (b - H u), until the step is below tol |u|, the residual stops falling (by half a
+ * step: what is left is rounding and the share of b along zero modes no search found) or
+ * max_it steps. A mode of eigenvalue lambda converges as (shift / (lambda + shift))^k: for
+ * the physical ones, far above the shift, a factor 1e2-1e4 a step. Unlike a CG on H, a zero
+ * mode that no search found grows only by its share of b over the shift a step, never by
+ * 1/eigenvalue. Returns the steps, or -1 on failure. */
+static int refine_solve(const refine_space *s, const double *b, double *u, double tol,
+                        int max_it, double *rel_res)
 {
     const int n2 = s->h->n;
-    double *r = malloc(sizeof(double) * 4 * (size_t)n2);
+    double *r = malloc(sizeof(double) * 2 * (size_t)n2);
     if (!r)
         return -1;
-    double *w = r + n2, *p = r + 2 * n2, *q = r + 3 * n2;
-    cg_mul(s, u, q);
-    for (int i = 0; i < n2; i++)
-        r[i] = b[i] - q[i];
-    cg_restrict(s, r);
-    cg_precondition(s, r, w);
-    memcpy(p, w, sizeof(double) * n2);
-    double bn = sqrt(vec_dot(n2, b, b)), rw = vec_dot(n2, r, w), rn = sqrt(vec_dot(n2, r, r));
+    double *w = r + n2;
     int it = 0;
-    while (rn > tol * bn && it < max_it) {
-        cg_mul(s, p, q);
-        cg_restrict(s, q);
-        double pq = vec_dot(n2, p, q);
-        if (!(pq > 0))
-            break; /* not positive on p: the state is not a minimum; keep what we have */
-        double a = rw / pq;
-        for (int i = 0; i < n2; i++) {
-            u[i] += a * p[i];
-            r[i] -= a * q[i];
+    residual(s, b, u, r);
+    double rr = vec_dot(n2, r, r);
+    while (it < max_it) {
+        ++*s->solves;
+        if (chol_solve(s->M, r, w) != 0) {
+            it = -1;
+            break;
         }
-        cg_precondition(s, r, w);
-        double rw1 = vec_dot(n2, r, w);
+        project(n2 / 2, s->z, s->m, w);
         for (int i = 0; i < n2; i++)
-            p[i] = w[i] + (rw1 / rw) * p[i];
-        rw = rw1;
-        rn = sqrt(vec_dot(n2, r, r));
+            u[i] += w[i];
+        residual(s, b, u, r);
         it++;
+        double rr1 = vec_dot(n2, r, r);
+        int stalled = !(rr1 < 0.25 * rr);
+        rr = rr1;
+        if (stalled || !(vec_dot(n2, w, w) > tol * tol * vec_dot(n2, u, u)))
+            break;
     }
-    *rel_res = bn > 0 ? rn / bn : 0;
+    double bb = vec_dot(n2, b, b);
+    *rel_res = bb > 0 ? sqrt(rr / bb) : 0;
     free(r);
     return it;
+}
+
+double measure_null_threshold(const net *n, double dmax)
+{
+    double r = n->kappa > 0 ? MEASURE_NULL_TAU * (n->kappa / n->mu) : MEASURE_NULL_TOL0;
+    return fmax(r, MEASURE_NULL_FLOOR) * dmax;
+}
+
+int measure_linear_check(double kappa, int W, double ftol, char *err, size_t errlen)
+{
+    const double kmin = MEASURE_KAPPA_MIN * fmax(1, (W / 64.0) * (W / 64.0));
+    if (kappa == 0 && ftol > MEASURE_FTOL_FLOPPY)
+        return err_set(err, errlen,
+                       "kappa 0 needs ftol <= %g for the linear response (got ftol %g: the "
+                       "residual forces of a floppy network then set G)",
+                       MEASURE_FTOL_FLOPPY, ftol);
+    if (kappa > 0 && kappa < kmin)
+        return err_set(err, errlen,
+                       "kappa %g is below the smallest the linear response resolves at W = %d "
+                       "(kappa >= %g: below it the softest bending modes reach the rounding "
+                       "floor of the Hessian); G / kappa is constant there, so measure at "
+                       "kappa >= %g",
+                       kappa, W, kmin, kmin);
+    if (kappa > 0 && ftol > MEASURE_FTOL_PER_KAPPA * kappa * (1 + 1e-9))
+        return err_set(err, errlen,
+                       "kappa %g needs ftol <= %g for the linear response (got ftol %g: the "
+                       "residual forces then compete with the bending forces)",
+                       kappa, MEASURE_FTOL_PER_KAPPA * kappa, ftol);
+    return 0;
+}
+
+/* Factors H + shift I (pinned) with the shift at the null threshold t, or larger where H has
+ * negative curvature beyond it (a state that is no minimum). Returns chol_factor's status. */
+static int factor_shifted(chol *c, const energy_hessian *h, double t, double dmax, double *shift)
+{
+    int st = 1;
+    for (*shift = t; st == 1 && *shift < dmax; *shift *= 10)
+        if ((st = chol_factor(c, h->val, *shift)) != 1)
+            break;
+    return st;
+}
+
+/* The null directions known so far: the two translations, then m zero modes (n2 entries
+ * each, orthonormal), in one array that grows. */
+typedef struct {
+    double *q;
+    int m;
+} null_basis;
+
+static int null_basis_init(null_basis *nb, int n2)
+{
+    nb->m = 0;
+    nb->q = calloc(2 * (size_t)n2, sizeof(double));
+    if (!nb->q)
+        return -1;
+    for (int i = 0; i < n2 / 2; i++)
+        nb->q[2 * i] = nb->q[n2 + 2 * i + 1] = 1 / sqrt(n2 / 2.0);
+    return 0;
+}
+
+/* Adds the zero modes that x reaches beyond those known (nullspace.h with the pinned factor
+ * c of H + shift I: for a vector orthogonal to the translations its solve is (H + shift)^-1
+ * of it plus a translation, so the modes are those of the full H, as the pseudo-inverse
+ * needs). Returns how many it added, or -1 on failure. */
+static int null_basis_grow(null_basis *nb, const energy_hessian *h, chol *c, const double *x,
+                           double t, long *solves)
+{
+    const int n2 = h->n;
+    double *z = NULL;
+    int m = 0;
+    if (nullspace_find(n2, full_mul, (void *)h, c, x, nb->q, 2 + nb->m, t, &z, &m, solves) != 0)
+        return -1;
+    if (m == 0)
+        return 0;
+    double *q = realloc(nb->q, sizeof(double) * (size_t)(2 + nb->m + m) * n2);
+    if (!q) {
+        free(z);
+        return -1;
+    }
+    memcpy(q + (size_t)(2 + nb->m) * n2, z, sizeof(double) * (size_t)m * n2);
+    free(z);
+    nb->q = q;
+    nb->m += m;
+    return m;
+}
+
+/* The minimum-norm response u = -H^+ E_ug (orthogonal to the translations and the zero
+ * modes) with c factored at the null threshold t, and K from it. A zero mode matters where
+ * it is in E_ug (K, u) or in u: the modes are searched from E_ug, which is then projected,
+ * solved and refined, and from that u, which is then projected. u: 2 n_nodes entries. */
+static int linear_solve(const net *n, const energy_hessian *h, chol *c, double t, double *u,
+                        measure_linear_info *info)
+{
+    const int N = n->n_nodes, n2 = h->n;
+    null_basis nb;
+    double *b = malloc(sizeof(double) * n2);
+    if (!b || null_basis_init(&nb, n2) != 0) {
+        free(b);
+        return -1;
+    }
+    for (int i = 0; i < n2; i++)
+        b[i] = -h->e_ug[i];
+    project(N, NULL, 0, b);
+    int rc = null_basis_grow(&nb, h, c, b, t, &info->solves) < 0 ? -1 : 0;
+    if (rc == 0) {
+        project(N, nb.q + 2 * (size_t)n2, nb.m, b);
+        rc = chol_solve(c, b, u);
+        info->solves++;
+    }
+    if (rc == 0) {
+        project(N, nb.q + 2 * (size_t)n2, nb.m, u);
+        const refine_space s = {h, c, nb.q + 2 * (size_t)n2, nb.m, &info->solves};
+        info->refinements = refine_solve(&s, b, u, MEASURE_REFINE_TOL, MEASURE_REFINE_MAX,
+                                         &info->residual);
+        rc = info->refinements < 0 ? -1 : 0;
+    }
+    if (rc == 0 && (rc = null_basis_grow(&nb, h, c, u, t, &info->solves) < 0 ? -1 : 0) == 0)
+        project(N, nb.q + 2 * (size_t)n2, nb.m, u);
+    info->coupled_modes = nb.m;
+    info->K = (h->e_gg + vec_dot(n2, h->e_ug, u)) / net_area(n);
+    free(nb.q);
+    free(b);
+    return rc;
 }
 
 int measure_linear(const net *n, const double *pos, double gamma, measure_linear_info *info,
@@ -197,77 +265,39 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
     const int p0 = pinned_node(n);
     int pin[2] = {2 * p0, 2 * p0 + 1};
     energy_hessian *h = energy_hessian_alloc(n);
-    double *b = malloc(sizeof(double) * 2 * (size_t)n2);
+    double *u = malloc(sizeof(double) * (size_t)n2);
     chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
-    if (!h || !b || !c) {
-        snprintf(err, errlen, "linear response: out of memory (%d nodes)", N);
-        goto fail;
+    int rc = -1;
+    if (!h || !u || !c) {
+        err_set(err, errlen, "linear response: out of memory (%d nodes)", N);
+        goto done;
     }
-    double *v = b + n2;
     energy_hessian_eval(n, pos, gamma, h);
     const double dmax = csr_max_diagonal(h->n, h->row_ptr, h->col, h->val);
-    int st = chol_factor(c, h->val, 0.0);
-    for (double shift = 1e-13 * dmax; st == 1 && shift < dmax; shift *= 10) {
-        st = chol_factor(c, h->val, shift);
-        info->shift = shift;
+    const double t = measure_null_threshold(n, dmax);
+    info->threshold = t;
+    info->null_modes = chol_count_below(c, h->val, t);
+    if (info->null_modes < 0) {
+        err_set(err, errlen, "linear response: counting the zero modes failed");
+        goto done;
     }
+    int st = factor_shifted(c, h, t, dmax, &info->shift);
     if (st != 0) {
-        snprintf(err, errlen, "linear response: factorization failed (status %d)", st);
-        goto fail;
+        err_set(err, errlen, "linear response: factorization failed (status %d)", st);
+        goto done;
     }
-    for (int i = 0; i < n2; i++)
-        b[i] = -h->e_ug[i];
-    b[pin[0]] = b[pin[1]] = 0;
-    chol_solve(c, b, v);
-    const cg_space pinned = {h, c, pin, NULL, 0};
-    int it = cg_solve(&pinned, b, v, 1e-12, 2000, &info->residual);
-    if (it < 0) {
-        snprintf(err, errlen, "linear response: out of memory");
-        goto fail;
+    if (linear_solve(n, h, c, t, u, info) != 0) {
+        err_set(err, errlen, "linear response: out of memory");
+        goto done;
     }
-    info->cg_iterations = it;
-    double *z = NULL;
-    if (null_modes_find(h, c, v, MEASURE_NULL_TOL * dmax, &z, &info->null_modes) != 0) {
-        snprintf(err, errlen, "linear response: out of memory for the null space");
-        goto fail;
-    }
-    if (info->null_modes > 0) {
-        /* v's null components cost no energy but are no response: the minimum-norm solution
-         * is P v, refined on the range of P; K from it. (b holds 2 n2 entries, v the second
-         * half; the first is free now.) */
-        double *u = b, *rhs = v; /* u = P v; v is not needed after, so it holds P b */
-        memcpy(u, v, sizeof(double) * n2);
-        project(N, z, info->null_modes, u);
-        for (int i = 0; i < n2; i++)
-            rhs[i] = -h->e_ug[i];
-        project(N, z, info->null_modes, rhs);
-        const cg_space deflated = {h, c, NULL, z, info->null_modes};
-        it = cg_solve(&deflated, rhs, u, 1e-12, 2000, &info->residual);
-        free(z);
-        if (it < 0) {
-            snprintf(err, errlen, "linear response: out of memory");
-            goto fail;
-        }
-        info->cg_iterations += it;
-        info->K = (h->e_gg + vec_dot(n2, h->e_ug, b)) / net_area(n);
-        if (du_dgamma)
-            memcpy(du_dgamma, b, sizeof(double) * n2);
-    } else {
-        info->K = (h->e_gg + vec_dot(n2, h->e_ug, v)) / net_area(n);
-    }
-    if (du_dgamma && info->null_modes == 0) {
-        memcpy(du_dgamma, v, sizeof(double) * n2);
-        project(N, NULL, 0, du_dgamma); /* the translation of the pinned solution */
-    }
+    if (du_dgamma)
+        memcpy(du_dgamma, u, sizeof(double) * n2);
+    rc = 0;
+done:
     chol_free(c);
     energy_hessian_free(h);
-    free(b);
-    return 0;
-fail:
-    chol_free(c);
-    energy_hessian_free(h);
-    free(b);
-    return -1;
+    free(u);
+    return rc;
 }
 
 double measure_nonaffinity(const net *n, const double *pos, const double *v, double *field)

@@ -1,31 +1,20 @@
-/* nullspace.c - block inverse iteration + Rayleigh-Ritz for the numerical null space of a
- * symmetric positive semi-definite matrix (nullspace.h). The factor M of A + shift I
- * amplifies a null direction by 1/(shift + roundoff) against 1/(lambda + shift) for an
- * eigenvalue lambda, so a few solves turn any block into (nearly) a subspace of the null
- * space when that has at least as many dimensions as the block, and into the null space plus
- * the softest other modes when it has fewer: Rayleigh-Ritz with A then tells them apart. */
+/* nullspace.c - the part of the numerical null space of a symmetric positive semi-definite
+ * matrix A that a right-hand side b reaches (nullspace.h), by shift-invert Krylov + Rayleigh-
+ * Ritz. The factor M of A + shift I (shift at the null threshold) multiplies a null direction
+ * by about 1/shift and a mode of eigenvalue lambda by 1/(lambda + shift): the null modes form
+ * one tight cluster of M^-1, so the Krylov vectors M^-k b gather b's whole null component in
+ * a few directions whatever the number of null modes (a cluster of equal eigenvalues acts on
+ * b as one vector), and the physical modes fade from them at (shift / lambda)^k. The work is a
+ * few dozen solves and O(n k^2) vector operations for k <= NULLSPACE_MAX_KRYLOV, independent
+ * of how many mechanisms the network has. */
 #include "nullspace.h"
 
 #include <gsl/gsl_eigen.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "vec.h"
-
-/* The fixed pseudo-random start vectors (splitmix64): the same on every run and thread. */
-static void fill_random(int n, uint64_t seed, double *x)
-{
-    uint64_t s = seed * 0x9E3779B97F4A7C15u;
-    for (int i = 0; i < n; i++) {
-        uint64_t z = (s += 0x9E3779B97F4A7C15u);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-        z ^= z >> 31;
-        x[i] = (double)(z >> 11) * 0x1.0p-53 - 0.5;
-    }
-}
 
 static void remove_along(int n, double *x, const double *q, int k)
 {
@@ -37,133 +26,136 @@ static void remove_along(int n, double *x, const double *q, int k)
     }
 }
 
-/* Orthonormalizes the k columns of X against the m columns of Z and each other (modified
- * Gram-Schmidt, twice: "twice is enough"). A column that was (nearly) inside the span of
- * the others is replaced by a fresh pseudo-random vector passed once through M, so the block
- * keeps its rank. *seed advances with every such vector. */
-static void orthonormalize(int n, double *X, int k, const double *Z, int m, chol *M, uint64_t *seed)
+/* Orthogonalizes x against the k orthonormal columns of Q and the m of Z (twice: "twice is
+ * enough") and normalizes it. Returns its norm after, relative to before (0: x was inside
+ * their span to rounding). */
+static double orthonormalize(int n, double *x, const double *Q, int k, const double *Z, int m)
 {
-    for (int j = 0; j < k; j++) {
-        double *x = X + (size_t)j * n;
-        for (int attempt = 0;; attempt++) {
-            double before = sqrt(vec_dot(n, x, x));
-            for (int pass = 0; pass < 2; pass++) {
-                remove_along(n, x, Z, m);
-                remove_along(n, x, X, j);
-            }
-            double after = sqrt(vec_dot(n, x, x));
-            if (after > 1e-10 * before || attempt == 3) {
-                double s = after > 0 ? 1 / after : 0;
-                for (int i = 0; i < n; i++)
-                    x[i] *= s;
-                break;
-            }
-            fill_random(n, (*seed)++, x);
-            remove_along(n, x, Z, m);
-            chol_solve(M, x, x);
-        }
+    double before = sqrt(vec_dot(n, x, x));
+    for (int pass = 0; pass < 2; pass++) {
+        remove_along(n, x, Z, m);
+        remove_along(n, x, Q, k);
     }
+    double after = sqrt(vec_dot(n, x, x));
+    if (!(after > 1e-12 * before))
+        return 0;
+    for (int i = 0; i < n; i++)
+        x[i] /= after;
+    return after / before;
 }
 
-/* Rayleigh-Ritz of A on the orthonormal block X (k columns; AX scratch): appends the Ritz
- * vectors with |Rayleigh quotient| below tol to Z (at most max_modes in all). Returns how many
- * it appended, or -1 on allocation failure. */
-static int ritz_null(int n, nullspace_mul mul, void *ctx, double *X, double *AX, int k, double tol,
-                     double *Z, int m, int max_modes)
+/* Rayleigh-Ritz with T = X^T A X (k x k, row-major, X orthonormal with k columns of n): the
+ * number of Ritz values below tol in magnitude and, if Z is not NULL, their Ritz vectors in
+ * Z (orthonormal). Returns the count, or -1 on allocation failure. */
+static int ritz_null(int n, const double *X, const double *T, int k, double tol, double *Z)
 {
-    for (int j = 0; j < k; j++)
-        mul(ctx, X + (size_t)j * n, AX + (size_t)j * n);
-    gsl_matrix *T = gsl_matrix_alloc(k, k), *Y = gsl_matrix_alloc(k, k);
+    gsl_matrix *S = gsl_matrix_alloc(k, k), *Y = gsl_matrix_alloc(k, k);
     gsl_vector *theta = gsl_vector_alloc(k);
     gsl_eigen_symmv_workspace *w = gsl_eigen_symmv_alloc(k);
     int found = -1;
-    if (T && Y && theta && w) {
+    if (S && Y && theta && w) {
         for (int a = 0; a < k; a++)
-            for (int b = 0; b <= a; b++) {
-                double t = 0.5 * (vec_dot(n, X + (size_t)a * n, AX + (size_t)b * n) +
-                                  vec_dot(n, X + (size_t)b * n, AX + (size_t)a * n));
-                gsl_matrix_set(T, a, b, t);
-                gsl_matrix_set(T, b, a, t);
-            }
-        gsl_eigen_symmv(T, theta, Y, w);
+            for (int b = 0; b < k; b++)
+                gsl_matrix_set(S, a, b, T[a * k + b]);
+        gsl_eigen_symmv(S, theta, Y, w);
         gsl_eigen_symmv_sort(theta, Y, GSL_EIGEN_SORT_VAL_ASC);
         found = 0;
-        for (int r = 0; r < k && m + found < max_modes; r++) {
+        for (int r = 0; r < k; r++) {
             if (!(fabs(gsl_vector_get(theta, r)) < tol))
                 continue; /* a negative curvature (not a minimum) is no null direction */
-            double *z = Z + (size_t)(m + found) * n;
-            memset(z, 0, sizeof(double) * n);
-            for (int j = 0; j < k; j++) {
-                double y = gsl_matrix_get(Y, j, r);
-                const double *x = X + (size_t)j * n;
+            if (Z) {
+                double *z = Z + (size_t)found * n;
+                memset(z, 0, sizeof(double) * n);
+                for (int j = 0; j < k; j++) {
+                    double y = gsl_matrix_get(Y, j, r);
+                    const double *x = X + (size_t)j * n;
+                    for (int i = 0; i < n; i++)
+                        z[i] += y * x[i];
+                }
+                double s = 1 / sqrt(vec_dot(n, z, z));
                 for (int i = 0; i < n; i++)
-                    z[i] += y * x[i];
+                    z[i] *= s;
             }
-            double s = 1 / sqrt(vec_dot(n, z, z));
-            for (int i = 0; i < n; i++)
-                z[i] *= s;
             found++;
         }
     }
     gsl_eigen_symmv_free(w);
     gsl_vector_free(theta);
     gsl_matrix_free(Y);
-    gsl_matrix_free(T);
+    gsl_matrix_free(S);
     return found;
 }
 
-int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *start,
-                   const double *known, int n_known, double tol, int max_modes, double **z, int *m)
+/* Adds column k of X (A x in AX) to the projected matrix T (row-major, k + 1 columns: T is
+ * rewritten at the new size from the old k x k one). */
+static void project_grow(int n, const double *X, const double *AX, int k, double *T)
 {
-    const int k = NULLSPACE_BLOCK;
+    for (int a = k - 1; a >= 0; a--) /* old entries to their places in a (k+1)-wide array */
+        for (int b = k - 1; b >= 0; b--)
+            T[a * (k + 1) + b] = T[a * k + b];
+    const double *ax = AX + (size_t)k * n;
+    for (int a = 0; a <= k; a++) {
+        double t = 0.5 * (vec_dot(n, X + (size_t)a * n, ax) +
+                          vec_dot(n, X + (size_t)k * n, AX + (size_t)a * n));
+        T[a * (k + 1) + k] = T[k * (k + 1) + a] = t;
+    }
+}
+
+/* The Krylov basis X of span{M^-1 b, M^-2 b, ...} (orthonormal, orthogonal to known; AX = A X
+ * and T = X^T A X alongside), grown until its number of null Ritz values has not grown for
+ * NULLSPACE_PATIENCE vectors, the space is exhausted, or NULLSPACE_MAX_KRYLOV. Returns its
+ * size, or -1 on failure. */
+static int krylov_grow(int n, nullspace_mul mul, void *ctx, chol *M, const double *b,
+                       const double *known, int n_known, double tol, double *X, double *AX,
+                       double *T, long *solves)
+{
+    int found = 0, since = 0, k = 0;
+    const double *prev = b;
+    while (k < NULLSPACE_MAX_KRYLOV && since < NULLSPACE_PATIENCE) {
+        double *x = X + (size_t)k * n;
+        if (chol_solve(M, prev, x) != 0)
+            return -1;
+        ++*solves;
+        if (orthonormalize(n, x, X, k, known, n_known) == 0)
+            break; /* the Krylov space is exhausted: b reaches no further mode */
+        mul(ctx, x, AX + (size_t)k * n);
+        project_grow(n, X, AX, k, T);
+        int f = ritz_null(n, X, T, ++k, tol, NULL);
+        if (f < 0)
+            return -1;
+        since = f > found ? 0 : since + 1;
+        found = f;
+        prev = x;
+    }
+    return k;
+}
+
+int nullspace_find(int n, nullspace_mul mul, void *ctx, chol *M, const double *b,
+                   const double *known, int n_known, double tol, double **z, int *m,
+                   long *solves)
+{
+    const int kmax = NULLSPACE_MAX_KRYLOV;
     *z = NULL;
     *m = 0;
-    /* Z holds the known directions first, then the modes found (moved to its front at the
-     * end), so that every block is kept orthogonal to both. */
-    double *X = malloc(sizeof(double) * 2 * (size_t)k * n);
-    double *Z = malloc(sizeof(double) * (size_t)(n_known + k) * n);
-    if (!X || !Z) {
+    double *X = malloc(sizeof(double) * 2 * (size_t)kmax * n);
+    double *T = malloc(sizeof(double) * (size_t)kmax * kmax);
+    if (!X || !T) {
         free(X);
-        free(Z);
+        free(T);
         return -1;
     }
-    memcpy(Z, known, sizeof(double) * (size_t)n_known * n);
-    double *AX = X + (size_t)k * n;
-    uint64_t seed = 1;
-    int nm = 0, rc = 0;
-    for (int block = 0; nm < max_modes; block++) {
-        double *Z1 = realloc(Z, sizeof(double) * (size_t)(n_known + nm + k) * n);
-        if (!Z1) {
-            rc = -1;
-            break;
-        }
-        Z = Z1;
-        memcpy(X, start, sizeof(double) * n);
-        for (int j = 1; j < k; j++)
-            fill_random(n, seed++, X + (size_t)j * n);
-        orthonormalize(n, X, k, Z, n_known + nm, M, &seed);
-        for (int it = 0; it < NULLSPACE_ITERS && rc == 0; it++) {
-            for (int j = 0; j < k; j++)
-                if (chol_solve(M, X + (size_t)j * n, X + (size_t)j * n) != 0)
-                    rc = -1;
-            orthonormalize(n, X, k, Z, n_known + nm, M, &seed);
-        }
-        int found =
-            rc ? -1 : ritz_null(n, mul, ctx, X, AX, k, tol, Z + (size_t)n_known * n, nm, max_modes);
-        if (found < 0) {
-            rc = -1;
-            break;
-        }
-        nm += found;
-        if (found < k)
-            break; /* the block reached past the null space: it is all found */
-    }
+    double *AX = X + (size_t)kmax * n;
+    int k = krylov_grow(n, mul, ctx, M, b, known, n_known, tol, X, AX, T, solves);
+    int nm = k > 0 ? ritz_null(n, X, T, k, tol, NULL) : k;
+    double *Z = nm > 0 ? malloc(sizeof(double) * (size_t)nm * n) : NULL;
+    if (nm > 0 && (!Z || ritz_null(n, X, T, k, tol, Z) != nm))
+        nm = -1;
     free(X);
-    if (rc != 0 || nm == 0) {
+    free(T);
+    if (nm <= 0) {
         free(Z);
-        return rc;
+        return nm < 0 ? -1 : 0;
     }
-    memmove(Z, Z + (size_t)n_known * n, sizeof(double) * (size_t)nm * n);
     *z = Z;
     *m = nm;
     return 0;

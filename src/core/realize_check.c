@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "err.h"
+#include "measure.h"
 #include "realize.h"
 #include "relax.h"
 
@@ -51,6 +52,9 @@ int realize_params_check(const realize_params *p, char *err, size_t errlen)
                 p->max_seconds);
     else if (!(p->fd_dgamma >= 0) || !isfinite(p->fd_dgamma))
         err_set(err, errlen, "fd_dgamma: %g is out of range (>= 0; 0 skips G_fd)", p->fd_dgamma);
+    else if ((p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)) &&
+             measure_linear_check(p->net.kappa, p->net.W, p->ftol, err, errlen) != 0)
+        return -1;
     else
         return (p->measure & MEASURE_RAMP) ? ramp_check(p, err, errlen) : 0;
     return -1;
