@@ -44,6 +44,17 @@ printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0
     grep -q "^$T/multi.yaml:8:10: perturb: -1 is out of range" "$T/m.err" &&
     ok "validate: 6 mistakes of one file reported in one pass" || { bad "multi: exit $rc"; cat "$T/m.err"; }
 
+# a kappa axis below the range the linear response resolves: refused with the setting that
+# resolves it (measure_linear_check, the rule realize applies too), exit 2
+printf 'name: low\nW: 16\nkappa: [1e-9, 1e-3]\nrealizations: 1\n' >"$T/low.yaml"
+printf 'name: flop\nW: 16\nkappa: 0\nrealizations: 1\n' >"$T/flop.yaml"
+"$M" validate "$T/low.yaml" 2>"$T/l.err" >/dev/null; rc=$?
+"$M" validate "$T/flop.yaml" 2>"$T/f.err" >/dev/null; rc2=$?
+[ $rc = 2 ] && grep -q "kappa 1e-09: the linear response resolves kappa >= 1e-08 at W = 16" "$T/l.err" &&
+    [ $rc2 = 2 ] && grep -q "kappa 0 needs ftol <= 1e-11" "$T/f.err" &&
+    ok "validate: kappa 1e-9 and kappa 0 at ftol 1e-9 refused, naming kappa >= 1e-8 and ftol <= 1e-11" ||
+    { bad "low kappa: exit $rc, $rc2"; cat "$T/l.err" "$T/f.err"; }
+
 "$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >"$T/r.out" 2>"$T/r.err"; rc=$?
 st=$(q "$T/r.db" "SELECT group_concat(p.rho_m || ':' || r.status || ':' || r.attempts, ' ') FROM realizations r
                   JOIN points p ON p.id = r.point_id ORDER BY r.id")

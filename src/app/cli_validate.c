@@ -122,6 +122,22 @@ static int print_new(const job *j, const char *db)
     return 0;
 }
 
+/* The linear response of one realization of p: CPU seconds and memory beside the relaxation's
+ * (a fit to tools/bench_linear_cost.sh, docs/PERFORMANCE.md "The linear response": 0.49 CPU s
+ * and 12 MB at W = 64 growing like nodes^1.25 and nodes; n: the nodes before pruning, as in
+ * net_memory_estimate). Each G is one; an active point adds G0's, a ramp one per step. */
+static void linear_estimate(const realize_params *p, double *cpu, double *mem)
+{
+    *cpu = *mem = 0;
+    if (!(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+        return;
+    double w2 = (double)p->net.W * p->net.W, q = p->net.Q > 0 ? p->net.Q : 0;
+    double n = w2 * (1 + 3 * (1 - q) * (p->net.n_sub > 1 ? p->net.n_sub - 1 : 0));
+    double solves = (p->net.rho_m > 0 ? 2 : 1) + ((p->measure & MEASURE_RAMP) ? p->ramp_steps : 0);
+    *cpu = solves * 0.49 * pow(n / 13312.0, 1.25);
+    *mem = 1.1 * 1024 * n;
+}
+
 /* The report of a valid job: size, axes, cost and memory estimates, shards, --db. */
 static int report(const job *j, const char *path, int threads, int nshards, const char *db)
 {
@@ -161,6 +177,17 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
         mem = fmax(mem, net_memory_estimate(&j->points[i].p.net));
     printf("estimated memory: %.3g MB per realization at most, %.3g MB on %d threads\n", mem / 1e6,
            mem * threads / 1e6, threads);
+    double lin_cpu = 0, lin_mem = 0;
+    for (int i = 0; i < j->n_points; i++) {
+        double c, m;
+        linear_estimate(&j->points[i].p, &c, &m);
+        lin_cpu = fmax(lin_cpu, c);
+        lin_mem = fmax(lin_mem, m);
+    }
+    if (lin_cpu > 0)
+        printf("the linear response (G, G0, a ramp's K) adds about %.2g CPU s and %.3g MB to a "
+               "realization at most\n",
+               lin_cpu, lin_mem / 1e6);
     if (nshards > 0 && print_shards(j, nshards, threads))
         return 1;
     return db ? print_new(j, db) : 0;

@@ -150,11 +150,10 @@ int measure_linear_check(double kappa, int W, double ftol, char *err, size_t err
                        MEASURE_FTOL_FLOPPY, ftol);
     if (kappa > 0 && kappa < kmin)
         return err_set(err, errlen,
-                       "kappa %g is below the smallest the linear response resolves at W = %d "
-                       "(kappa >= %g: below it the softest bending modes reach the rounding "
-                       "floor of the Hessian); G / kappa is constant there, so measure at "
-                       "kappa >= %g",
-                       kappa, W, kmin, kmin);
+                       "kappa %g: the linear response resolves kappa >= %g at W = %d (below it "
+                       "the softest bending modes reach the rounding floor of H; G / kappa is "
+                       "constant there)",
+                       kappa, kmin, W);
     if (kappa > 0 && ftol > MEASURE_FTOL_PER_KAPPA * kappa * (1 + 1e-9))
         return err_set(err, errlen,
                        "kappa %g needs ftol <= %g for the linear response (got ftol %g: the "
