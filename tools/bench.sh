@@ -1,6 +1,6 @@
 #!/bin/sh
 # make bench: the benchmarks of issues 2 and 3, side by side in one run, results in
-# build/bench/ (energy.txt, relax.tsv, lammps_*.log, linear.tsv) and tables on stdout.
+# build/bench/ (energy.txt, relax.tsv, lammps_*.log, linear.tsv, linear_cost.tsv) and tables on stdout.
 # Benchmarks compare (ratios), they are not timed tests. Times are CPU seconds of one core
 # (the machine is shared; wall seconds are printed too). Environment knobs:
 #   BENCH_W=64        lattice side of the relaxation benchmark
@@ -119,6 +119,9 @@ fi
 if ! skip linear; then
     echo "== G by linear response vs G_fd (two Newton relaxations at +-dgamma) =="
     $OUT/bench_linear 64 | tee $OUT/linear.tsv
+    echo
+    echo "== the linear response's cost beside the relaxation (docs/PERFORMANCE.md) =="
+    sh tools/bench_linear_cost.sh 64 128
     echo
 fi
 

@@ -1,13 +1,14 @@
 /* measure.c - exact linear response, non-affinity, affine reference and sigma_c.
  *
- * Linear response solves H v = -E_ug. H is singular (the two translations, and possibly
- * floppy modes): one crosslink node is held fixed, which removes the translations, and the
- * reduced system is factored by CHOLMOD. If that matrix is not positive definite (floppy
- * modes, or a state that is not a minimum) a small diagonal shift makes it so, and the shifted
- * factor then only preconditions a CG on the unshifted system. The pinned solution differs
- * from the minimum-norm one by a translation, and by whatever the solve put along the other
- * zero modes (mechanisms: a factor of a singular matrix has a tiny pivot, and v a huge
- * component along the mode); both are projected out at the end (null_modes_remove). */
+ * Linear response solves H v = -E_ug for the minimum-norm v. H is singular: the two
+ * translations, removed by holding one crosslink fixed, and the zero modes (mechanisms: free
+ * hinges, floppy pieces), the eigenvalues below the null threshold (measure.h). The reduced
+ * system is factored by CHOLMOD shifted by that threshold, and the factor serves three ends:
+ * the zero modes the shear reaches (nullspace.h: Krylov spaces of the factor from E_ug and
+ * from the solution), the solve, and its refinement on the unshifted H orthogonal to those
+ * modes. An inertia count (chol_count_below) gives how many zero modes there are. The work
+ * beyond the two factorizations is a bounded number of solves (docs/PERFORMANCE.md, "The
+ * linear response"); the range of kappa and ftol this resolves is measure_linear_check's. */
 #include "measure.h"
 
 #include <math.h>
