@@ -20,14 +20,15 @@ run() { # W measure-args... -> "cpu_s max_rss_kB", the JSON in $T
 }
 T=$(mktemp)
 trap 'rm -f "$T" "$T.time"' EXIT
-for W in ${*:-64 128}; do
+[ $# -gt 0 ] || set -- 64 128
+for W in "$@"; do
     if awk -v w="$W" 'NR > 1 && $1 == w {f = 1} END {exit !f}' "$OUT"; then
         continue
     fi
-    set -- $(run "$W" --measure none)
-    r_cpu=$1 r_kb=$2
-    set -- $(run "$W" --measure linear --fd-dgamma 0)
-    g_cpu=$1 g_kb=$2
+    r=$(run "$W" --measure none)
+    r_cpu=${r% *} r_kb=${r#* }
+    r=$(run "$W" --measure linear --fd-dgamma 0)
+    g_cpu=${r% *} g_kb=${r#* }
     nodes=$(sed -n 's/.*"n_nodes": *\([0-9]*\).*/\1/p' "$T")
     G=$(sed -n 's/.*"G": *\([-0-9.e+]*\).*/\1/p' "$T")
     awk -v W="$W" -v n="$nodes" -v r="$r_cpu" -v g="$g_cpu" -v rk="$r_kb" -v gk="$g_kb" -v G="$G" \
