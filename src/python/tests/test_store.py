@@ -42,7 +42,7 @@ def test_points_are_summary_csv(quick_store, store):
         assert (p["campaign"], p["motor"], p["motor_span"]) == (
             row["campaign"], row["motor"].split("/")[0], row.get("motor_span", "segment"))
     assert (pts["n"] == 3).all() and (pts["failed"] == 0).all() and (pts["pending"] == 0).all()
-    assert (pts["method"] == "newton").all() and (pts["measure"] == "linear").all()
+    assert (pts["measure"] == "linear").all()  # the relaxer is a budget, not a point's
     assert (pts["sigma_M"] == pts["rho_M"] * pts["f0"]).all()
 
 
@@ -163,3 +163,11 @@ def test_plot_is_the_plot_tools(quick_store, store):
     assert fig.motornet_layout["n_series"] == 1
     with pytest.raises(plot.PlotError, match="f0 varies too"):
         store.plot("quick", x="rho_M")
+
+
+def test_schema_version():
+    """The package reads the schema the program writes: one version per schema/*.sql."""
+    import glob
+    from motornet import store
+    n = len(glob.glob(os.path.join(ROOT, "schema", "[0-9][0-9][0-9]_*.sql")))
+    assert store.SCHEMA_VERSION == n, "schema/ has %d migrations: bump SCHEMA_VERSION" % n
