@@ -16,7 +16,7 @@ import os
 import sqlite3
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src", "python"))
 from motornet.robust import (BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED,  # noqa: E402
                              bootstrap_median_interval)
