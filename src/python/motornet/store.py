@@ -12,7 +12,7 @@ import pandas as pd
 from . import core, params
 
 # The store's schema version this package reads (schema/*.sql; PRAGMA user_version).
-SCHEMA_VERSION = 7  # the number of schema/*.sql migrations (test_schema_version checks it)
+SCHEMA_VERSION = 8  # the number of schema/*.sql migrations (test_schema_version checks it)
 # A point's parameters, in job-file order (its settings follow, from the settings JSON).
 # The text columns; every other column is a number (NULL: nan), whatever SQLite returned.
 _TEXT = {"campaign", "created", "code_version", "motor", "motor_span", "hash", "quantity",

@@ -1,4 +1,4 @@
--- motornet results store, schema version 7: the paired ratios of a realization against its
+-- motornet results store, schema version 8: the paired ratios of a realization against its
 -- motor-free twin (the same network and noise: common random numbers make them pairs), and
 -- per point their robust summaries. G/G0 and Gamma/Gamma0 are skewed across networks (a few
 -- networks can carry a mean), so the median and the geometric mean exp(mean ln) stand beside
