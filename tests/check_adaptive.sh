@@ -271,7 +271,7 @@ dump "$T/g2.db" | cmp -s - "$T/g1.txt" && dump "$T/gk.db" | cmp -s - "$T/g1.txt"
 # realization on its iteration cap (exit 3, 'failing': no batch); the second retries them on
 # the same points before it decides any batch, so the store is that of a run with the larger
 # budget from the start
-echo 'relax: {max_iter: 2}' >>"$T/g.yaml"
+sed -i 's/^relax: {method: newton}$/relax: {method: newton, max_iter: 2}/' "$T/g.yaml"
 "$M" run "$T/g.yaml" --db "$T/gr.db" --threads 2 --quiet 2>/dev/null
 rc=$?
 sed -i 's/max_iter: 2}/max_iter: 5000}/' "$T/g.yaml"
