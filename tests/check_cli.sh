@@ -4,7 +4,8 @@
 # pass, and reports the independent mistakes of a file in one pass; run records such a parameter error failed once and never retries it, and counts
 # realizations, not attempts; --version; did-you-mean for unknown options and commands; a
 # clean end of a runner leaves no DB.lock; drop deletes a campaign and is refused while a
-# runner holds the store. Run from the repository root.
+# runner holds the store; the JSON of draw and realize parses, file names escaped. Run from the
+# repository root.
 set -u
 check_name=check_cli
 . tests/lib.sh
@@ -77,6 +78,21 @@ nt=$(grep -c '^<text' "$T/d1.svg")
 grep -q '^motornet draw: wrote no PNG: rsvg-convert is not installed' "$T/d3.err" && [ ! -e "$T/d3.png" ] &&
     grep -q '"png": null' "$T/d3.json" && ok "draw without rsvg-convert: says on stderr that it wrote no PNG" ||
     { bad "draw without rsvg-convert:"; cat "$T/d3.err"; }
+
+# the JSON of draw and realize parses, a file name with a quote and a backslash included
+(cd "$T" && "$M" draw --db r.db --realization 1 --out 'q"b\s.svg' --no-png >dq.json 2>/dev/null) || bad "draw --out 'q\"b\\s.svg'"
+"$M" realize --W 8 --seed 2 --no-relax >"$T/rq.json" 2>/dev/null || bad "realize --no-relax"
+if /usr/bin/python3 - "$T/dq.json" "$T/rq.json" <<'EOF'; then
+import json, sys
+d = json.load(open(sys.argv[1]))
+r = json.load(open(sys.argv[2]))
+assert d["svg"] == 'q"b\\s.svg' and d["png"] is None, d
+assert r["W"] == 8 and r["seed"] == 2 and r["method"] == "none", r
+EOF
+    ok "draw --out 'q\"b\\s.svg' and realize print JSON that parses, the file name intact"
+else
+    bad "JSON of draw or realize:"; cat "$T/dq.json" "$T/rq.json"
+fi
 
 # validate: the expanded axes, the estimate as h:mm:ss, and with --db what would be new
 sed 's/^rho_M: .*/rho_M: [0.2, 0.3]/' "$T/rho.yaml" >"$T/ok.yaml"

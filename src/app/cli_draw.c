@@ -485,19 +485,22 @@ static void print_summary(const char *out_path, const char *png, const char *xyz
                           const realize_result *r, int field, double arrow_scale)
 {
     fputc('{', stdout);
-    json_str(stdout, "svg", out_path);
-    json_str(stdout, "png", png);
-    json_str(stdout, "xyz", xyz_path);
-    printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ", n->n_nodes,
-           n->n_bonds, n->n_crosslinks, n->n_motors);
-    json_str(stdout, "motor_span", span_name(n->span));
+    json_str(stdout, "svg", out_path, 1);
+    json_str(stdout, "png", png, 1);
+    json_str(stdout, "xyz", xyz_path, 1);
+    json_int(stdout, "n_nodes", n->n_nodes, 1);
+    json_int(stdout, "n_bonds", n->n_bonds, 1);
+    json_int(stdout, "n_crosslinks", n->n_crosslinks, 1);
+    json_int(stdout, "n_motors", n->n_motors, 1);
+    json_str(stdout, "motor_span", span_name(n->span), 1);
     json_num(stdout, "motor_length_mean", r->motor_length_mean, 1);
     json_num(stdout, "folded_fraction", r->folded_fraction, 1);
     json_num(stdout, "G", r->G, 1);
     json_num(stdout, "G0", r->G0, 1);
     json_num(stdout, "Gamma", r->Gamma, 1);
     json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
-    printf("\"converged\": %s}\n", r->converged ? "true" : "false");
+    json_bool(stdout, "converged", r->converged, 0);
+    fputs("}\n", stdout);
 }
 
 int cmd_draw(int argc, char **argv)

@@ -33,17 +33,20 @@ static int parse_value(const opt *o, const char *text)
         char *end;
         errno = 0;
         long c = strtol(text, &end, 10);
-        if (!*text || *end || errno || c < 1 || c > 100000)
+        if (*text < '0' || *text > '9' || *end || errno || c < 1 || c > 100000)
             return -1;
         *(int *)o->target = (int)c;
         return 0;
     }
     case OPT_U64: {
+        /* strtoull skips blanks, takes a sign (negating "-1" to 2^64 - 1) and saturates on
+         * overflow with errno: only digits, and no ERANGE */
         char *end;
-        if (!*text || *text == '-')
+        if (*text < '0' || *text > '9')
             return -1;
+        errno = 0;
         unsigned long long u = strtoull(text, &end, 10);
-        if (*end)
+        if (*end || errno)
             return -1;
         *(uint64_t *)o->target = u;
         return 0;

@@ -17,23 +17,27 @@
 static void print_json(FILE *f, const realize_params *p, const realize_result *r, int field)
 {
     const net_params *np = &p->net;
-    fprintf(f, "{\"W\": %d, ", np->W);
+    fputc('{', f);
+    json_int(f, "W", np->W, 1);
     json_num(f, "Q", np->Q, 1);
     json_num(f, "kappa", np->kappa, 1);
     json_num(f, "rho_m", np->rho_m, 1);
     json_num(f, "f0", np->f0, 1);
-    fprintf(f, "\"motor\": \"%s\", ", motor_name(np->motor));
-    fprintf(f, "\"motor_span\": \"%s\", ", span_name(np->span));
+    json_str(f, "motor", motor_name(np->motor), 1);
+    json_str(f, "motor_span", span_name(np->span), 1);
     json_num(f, "motor_eps", np->motor_eps, 1);
-    fprintf(f, "\"n_sub\": %d, \"seed\": %llu, ", np->n_sub, (unsigned long long)np->seed);
+    json_int(f, "n_sub", np->n_sub, 1);
+    json_u64(f, "seed", np->seed, 1);
     json_num(f, "gamma", p->gamma, 1);
     json_num(f, "perturb", p->perturb, 1);
     json_num(f, "area", r->area, 1);
-    fprintf(f,
-            "\"n_nodes\": %d, \"n_bonds\": %d, \"n_bend\": %d, \"n_crosslinks\": %d, "
-            "\"n_motors\": %d, \"n_filaments\": %d, \"maxwell\": %d, ",
-            r->n_nodes, r->n_bonds, r->n_bend, r->n_crosslinks, r->n_motors, r->n_filaments,
-            r->maxwell);
+    json_int(f, "n_nodes", r->n_nodes, 1);
+    json_int(f, "n_bonds", r->n_bonds, 1);
+    json_int(f, "n_bend", r->n_bend, 1);
+    json_int(f, "n_crosslinks", r->n_crosslinks, 1);
+    json_int(f, "n_motors", r->n_motors, 1);
+    json_int(f, "n_filaments", r->n_filaments, 1);
+    json_int(f, "maxwell", r->maxwell, 1);
     json_num(f, "energy", r->e.total, 1);
     json_num(f, "energy_stretch", r->e.stretch, 1);
     json_num(f, "energy_bend", r->e.bend, 1);
@@ -41,14 +45,17 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "sigma", r->e.sigma, 1);
     json_num(f, "folded_fraction", r->folded_fraction, 1);
     json_num(f, "motor_length_mean", r->motor_length_mean, 1);
-    fputs("\"folded_by_length\": {", f);
+    json_key(f, "folded_by_length");
+    fputc('{', f);
     static const char *const m_names[4] = {"1", "2", "3", ">=4"};
     for (int g = 0; g < 4; g++) {
-        fprintf(f, "\"%s\": {\"motors\": %d, ", m_names[g], r->motors_by_length[g]);
+        json_key(f, m_names[g]);
+        fputc('{', f);
+        json_int(f, "motors", r->motors_by_length[g], 1);
         json_num(f, "folded", r->folded_by_length[g], 0);
         fputs(g < 3 ? "}, " : "}}, ", f);
     }
-    fprintf(f, "\"n_strands\": %d, ", r->n_strands);
+    json_int(f, "n_strands", r->n_strands, 1);
     json_num(f, "G", r->G, 1);
     json_num(f, "G_fd", r->G_fd, 1);
     json_num(f, "G0", r->G0, 1);
@@ -56,16 +63,18 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "Gamma", r->Gamma, 1);
     json_num(f, "Gamma0", r->Gamma0, 1);
     json_num(f, "sigma_c", r->sigma_c, 1);
-    fprintf(f, "\"method\": \"%s\", ", p->relax ? p->method : "none");
+    json_str(f, "method", p->relax ? p->method : "none", 1);
     json_num(f, "ftol", p->ftol, 1);
-    fprintf(f, "\"iterations\": %d, \"evaluations\": %d, ", r->iterations, r->evaluations);
+    json_int(f, "iterations", r->iterations, 1);
+    json_int(f, "evaluations", r->evaluations, 1);
     json_num(f, "max_force", r->max_force, 1);
-    fprintf(f, "\"converged\": %s, \"stop_reason\": \"%s\", ", r->converged ? "true" : "false",
-            r->stop_reason);
+    json_bool(f, "converged", r->converged, 1);
+    json_str(f, "stop_reason", r->stop_reason, 1);
     if (r->relax_fallback > 0) /* only then: the output of every other run stays as it was */
-        fprintf(f, "\"relax_fallback\": %d, ", r->relax_fallback);
+        json_int(f, "relax_fallback", r->relax_fallback, 1);
     if (p->measure & MEASURE_RAMP) {
-        fputs("\"curve\": [", f);
+        json_key(f, "curve");
+        fputc('[', f);
         for (int k = 0; k < r->n_curve; k++) {
             const curve_point *c = &r->curve[k];
             fputs(k ? ", {" : "{", f);
@@ -79,7 +88,8 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
         fputs("], ", f);
     }
     if (field && r->na_field) {
-        fputs("\"nonaffine_field\": [", f);
+        json_key(f, "nonaffine_field");
+        fputc('[', f);
         for (int k = 0; k < r->n_na; k++)
             fprintf(f, "%s[%.9g, %.9g, %.9g, %.9g]", k ? ", " : "", r->na_field[4 * k],
                     r->na_field[4 * k + 1], r->na_field[4 * k + 2], r->na_field[4 * k + 3]);
