@@ -475,10 +475,9 @@ static void test_methods_agree(void **state)
     }
 }
 
-/* A time budget that runs out leaves every measurement NAN, says "timeout", and does not
- * spend more time than the budget (plus one relaxer iteration: ~8 ms here, ~30 ms under
- * ASan; measured 0.200-0.221 s in all). Without the budget this realization takes several
- * seconds; 1 s leaves room for a loaded machine. */
+/* A time budget that runs out leaves every measurement NAN and says "timeout", never before
+ * the budget (this realization takes several seconds without it). That the relaxers stop
+ * within one iteration of it is test_relax.c's test_timeout, counted in evaluations. */
 static void test_time_budget(void **state)
 {
     (void)state;
@@ -493,7 +492,7 @@ static void test_time_budget(void **state)
     assert_true(isnan(r.G) && isnan(r.G0) && isnan(r.G_fd) && isnan(r.sigma_c));
     print_message("0.2 s budget: stopped after %.3f s wall, %d iterations\n", r.wall_s,
                   r.iterations);
-    assert_true(r.wall_s >= 0.2 && r.wall_s < 1.0);
+    assert_true(r.wall_s >= 0.2);
     realize_result_free(&r);
 }
 

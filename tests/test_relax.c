@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "linesearch.h"
 #include "relax.h"
 
@@ -22,7 +23,10 @@ static const char *const all_methods[] = {"cg", "fire", "gsl-cg", "gsl-bfgs2"};
 typedef struct {
     int n, calls, bomb; /* bomb > 0: NaN from that evaluation on */
     double cond, e0, *u, *lam, *c, *y;
-    long sleep_ns; /* per evaluation, for the timeout test */
+    long sleep_ns;  /* per evaluation, for the timeout test */
+    double budget;  /* > 0: count the evaluations later than budget s after the first */
+    double t_first; /* the first evaluation's time (clock_now_s), no earlier than the start */
+    int late;       /* evaluations after t_first + budget, all of them past the deadline */
 } quad;
 
 static double quad_fdf(void *ctx, const double *x, double *g)
@@ -30,6 +34,13 @@ static double quad_fdf(void *ctx, const double *x, double *g)
     quad *q = ctx;
     int n = q->n;
     q->calls++;
+    if (q->budget > 0) {
+        double now = clock_now_s();
+        if (q->calls == 1)
+            q->t_first = now;
+        else if (now - q->t_first > q->budget)
+            q->late++;
+    }
     if (q->sleep_ns) {
         struct timespec t = {0, q->sleep_ns};
         nanosleep(&t, NULL);
@@ -376,6 +387,9 @@ static void test_max_iter(void **state)
     }
 }
 
+/* A time budget stops every method with RELAX_TIMEOUT, never before the budget, and within
+ * the iteration under way when it runs out: the evaluations after it are at most one line
+ * search (50). Counted in evaluations, not seconds, so a loaded machine cannot fail it. */
 static void test_timeout(void **state)
 {
     (void)state;
@@ -387,12 +401,14 @@ static void test_timeout(void **state)
     for (int k = 0; k < N_ALL; k++) {
         relax_settings s = {1e-14, 1000000, 0.05};
         relax_report r;
-        struct timespec a, b;
-        clock_gettime(CLOCK_MONOTONIC, &a);
+        q->calls = q->late = 0;
+        q->budget = s.max_seconds;
+        double t0 = clock_now_s();
         assert_int_equal(relax_run(all_methods[k], &p, &s, x, &r), RELAX_TIMEOUT);
-        clock_gettime(CLOCK_MONOTONIC, &b);
-        double dt = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
-        assert_true(dt >= 0.05 && dt < 1.0); /* one line search is at most 50 evals */
+        assert_true(clock_now_s() - t0 >= s.max_seconds);
+        print_message("%s: %d evaluations, %d after the budget\n", all_methods[k], q->calls,
+                      q->late);
+        assert_true(q->late <= 50);
         assert_true(r.iterations > 0 && r.evaluations > 0 && isfinite(r.energy));
     }
     free(x);
