@@ -79,6 +79,20 @@ grep -q '^motornet draw: wrote no PNG: rsvg-convert is not installed' "$T/d3.err
     grep -q '"png": null' "$T/d3.json" && ok "draw without rsvg-convert: says on stderr that it wrote no PNG" ||
     { bad "draw without rsvg-convert:"; cat "$T/d3.err"; }
 
+# one owner of the ranges (realize_params_check): a job file and realize refuse the same bad
+# value with the same message, the job file's at the value's FILE:LINE:COL
+printf 'measure: [ramp]\nramp: {steps: 1}\nrelax: {ftol: -1}\nf0: 2\nQ: 1\nperturb: -1\n' >"$T/ranges.yaml"
+"$M" validate "$T/ranges.yaml" 2>"$T/ranges.err" >/dev/null
+same=0
+for pair in "2:15|--measure ramp --ramp 1e-3:1:1" "3:15|--ftol -1" "4:5|--f0 2" \
+    "5:4|--Q 1" "6:10|--perturb -1"; do
+    "$M" realize ${pair#*|} 2>"$T/r1.err" >/dev/null
+    want="$T/ranges.yaml:${pair%%|*}: $(sed 's/^motornet realize: //' "$T/r1.err")"
+    grep -qxF "$want" "$T/ranges.err" && same=$((same + 1)) || echo "  not in the job's errors: $want"
+done
+[ $same = 5 ] && ok "the job file and realize refuse 5 bad values with the core's message" ||
+    { bad "ranges: $same of 5 the same"; cat "$T/ranges.err"; }
+
 # the JSON of draw and realize parses, a file name with a quote and a backslash included
 (cd "$T" && "$M" draw --db r.db --realization 1 --out 'q"b\s.svg' --no-png >dq.json 2>/dev/null) || bad "draw --out 'q\"b\\s.svg'"
 "$M" realize --W 8 --seed 2 --no-relax >"$T/rq.json" 2>/dev/null || bad "realize --no-relax"

@@ -4,6 +4,7 @@
  * documented in docs/CAMPAIGNS.md and jobs/example.yaml. */
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,6 +47,28 @@ static int parse_measure(yaml_ctx *c, yaml_node_t *n, unsigned *out)
     return 0;
 }
 
+/* Keeps q, the parameters with the value at node v changed, when the core's check
+ * (realize_params_check, the one owner of every range) accepts it: else the core's message at
+ * v's FILE:LINE:COL, and *p as it was (so that one error does not hide or cause another). The
+ * ramp is checked whatever the measurements: its values were written to be used. */
+static int settle(yaml_ctx *c, yaml_node_t *v, const realize_params *q, realize_params *p)
+{
+    realize_params t = *q;
+    t.measure |= MEASURE_RAMP;
+    char err[200];
+    if (realize_params_check(&t, err, sizeof err))
+        return YC_FAIL(c, v, "%s", err);
+    *p = *q;
+    return 0;
+}
+
+/* An integer read from YAML as an int parameter: beyond int, the nearest int (which the
+ * core's check refuses as out of range). */
+static int clamp_int(long long i)
+{
+    return i < INT_MIN ? INT_MIN : i > INT_MAX ? INT_MAX : (int)i;
+}
+
 static int parse_ramp(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 {
     static const char *const names[] = {"min", "max", "steps", "spacing", "sigma_c_factor", NULL};
@@ -55,38 +78,35 @@ static int parse_ramp(yaml_ctx *c, yaml_node_t *n, realize_params *p)
     yaml_node_t *v;
     long long steps;
     int sp;
-    if ((v = yc_lookup(c, n, "min", NULL)) && yc_get_double(c, v, "ramp.min", &p->ramp_min))
-        return -1;
-    if ((v = yc_lookup(c, n, "max", NULL)) && yc_get_double(c, v, "ramp.max", &p->ramp_max))
-        return -1;
     if ((v = yc_lookup(c, n, "steps", NULL))) {
+        realize_params q = *p;
         if (yc_get_int(c, v, "ramp.steps", &steps))
             return -1;
-        if (steps < REALIZE_RAMP_MIN_STEPS || steps > REALIZE_RAMP_MAX_STEPS)
-            return YC_FAIL(c, v, "ramp.steps: %lld is out of range (%d <= steps <= %d)", steps,
-                           REALIZE_RAMP_MIN_STEPS, REALIZE_RAMP_MAX_STEPS);
-        p->ramp_steps = (int)steps;
+        q.ramp_steps = clamp_int(steps);
+        if (settle(c, v, &q, p))
+            return -1;
+    }
+    if ((v = yc_lookup(c, n, "sigma_c_factor", NULL))) {
+        realize_params q = *p;
+        if (yc_get_double(c, v, "ramp.sigma_c_factor", &q.sigma_c_factor) || settle(c, v, &q, p))
+            return -1;
+    }
+    /* min, max and spacing only make sense together: checked at once, at max if given */
+    realize_params q = *p;
+    yaml_node_t *at = n;
+    if ((v = yc_lookup(c, n, "min", NULL)) && yc_get_double(c, v, "ramp.min", &q.ramp_min))
+        return -1;
+    if ((v = yc_lookup(c, n, "max", NULL))) {
+        if (yc_get_double(c, v, "ramp.max", &q.ramp_max))
+            return -1;
+        at = v;
     }
     if ((v = yc_lookup(c, n, "spacing", NULL))) {
         if (yc_get_choice(c, v, "spacing", spacings, &sp))
             return -1;
-        p->ramp_log = sp == 0;
+        q.ramp_log = sp == 0;
     }
-    if ((v = yc_lookup(c, n, "sigma_c_factor", NULL))) {
-        if (yc_get_double(c, v, "ramp.sigma_c_factor", &p->sigma_c_factor))
-            return -1;
-        if (!(p->sigma_c_factor > 1))
-            return YC_FAIL(c, v, "ramp.sigma_c_factor: %s is out of range (> 1)", yc_stext(v));
-    }
-    if (!(p->ramp_min >= 0))
-        return YC_FAIL(c, n, "ramp: min must be >= 0");
-    if (p->ramp_log && !(p->ramp_min > 0))
-        return YC_FAIL(c, n, "ramp: min must be > 0 with log spacing");
-    if (!(p->ramp_max > p->ramp_min)) {
-        yaml_node_t *at = yc_lookup(c, n, "max", NULL);
-        return YC_FAIL(c, at ? at : n, "ramp: max must be larger than min");
-    }
-    return 0;
+    return settle(c, at, &q, p);
 }
 
 static int apply_preset(yaml_ctx *c, yaml_node_t *n, realize_params *p)
@@ -125,28 +145,23 @@ static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
         snprintf(p->method, sizeof p->method, "%s", s);
     }
     if ((v = yc_lookup(c, n, "ftol", NULL))) {
-        if (yc_get_double(c, v, "relax.ftol", &p->ftol))
+        realize_params q = *p;
+        if (yc_get_double(c, v, "relax.ftol", &q.ftol) || settle(c, v, &q, p))
             return -1;
-        if (!(p->ftol > 0))
-            return YC_FAIL(c, v, "relax.ftol: %s is out of range (ftol > 0)", yc_stext(v));
     }
     if ((v = yc_lookup(c, n, "max_iter", NULL))) {
+        realize_params q = *p;
         long long it;
         if (yc_get_int(c, v, "relax.max_iter", &it))
             return -1;
-        if (it < 0 || it > 2000000000LL)
-            return YC_FAIL(c, v,
-                           "relax.max_iter: %lld is out of range (>= 0; 0 means the method's "
-                           "default)",
-                           it);
-        p->max_iter = (int)it;
+        q.max_iter = clamp_int(it);
+        if (settle(c, v, &q, p))
+            return -1;
     }
     if ((v = yc_lookup(c, n, "max_seconds", NULL))) {
-        if (yc_get_double(c, v, "relax.max_seconds", &p->max_seconds))
+        realize_params q = *p;
+        if (yc_get_double(c, v, "relax.max_seconds", &q.max_seconds) || settle(c, v, &q, p))
             return -1;
-        if (!(p->max_seconds >= 0))
-            return YC_FAIL(c, v, "relax.max_seconds: %s is out of range (>= 0; 0 means none)",
-                           yc_stext(v));
     }
     if ((v = yc_lookup(c, n, "fallback", NULL)) &&
         yc_get_choice(c, v, "relax.fallback", fallback_names, &p->fallback))
@@ -343,11 +358,9 @@ static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, j
             bad = YC_FAIL(c, v, "max_memory: %s is out of range (> 0, in GB)", yc_stext(v));
     }
     if ((v = yc_lookup(c, root, "perturb", NULL))) {
-        if (yc_get_double(c, v, "perturb", &base->perturb))
+        realize_params q = *base;
+        if (yc_get_double(c, v, "perturb", &q.perturb) || settle(c, v, &q, base))
             bad = -1;
-        else if (!(base->perturb >= 0 && base->perturb <= REALIZE_MAX_PERTURB))
-            bad = YC_FAIL(c, v, "perturb: %s is out of range (0 <= perturb <= %g, in l0)",
-                          yc_stext(v), REALIZE_MAX_PERTURB);
     }
     return bad;
 }

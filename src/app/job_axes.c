@@ -1,6 +1,6 @@
 /* job_axes.c - the grid axes of a job file (job_axes.h): each axis as a value, a list or a
- * logspace/linspace range, every value checked against MODEL.md's limits, repeats refused, and
- * the zip groups that vary axes together. */
+ * logspace/linspace range, every value checked by the core (net_params_check), repeats
+ * refused, and the zip groups that vary axes together. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +18,9 @@ static const struct {
 static const char *const axis_names[] = {"W",     "Q",     "kappa",      "rho_M", "f0",
                                          "motor", "n_sub", "motor_span", NULL};
 
+/* Value v of axis a: its range is the core's (net_params_check, on the defaults with v set),
+ * its message at the value's FILE:LINE:COL; the job file's own limits on the grid's size
+ * (JOB_MAX_W, JOB_MAX_N_SUB) on top. */
 static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
 {
     char t[40];
@@ -25,33 +28,36 @@ static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
         snprintf(t, sizeof t, "%s", yc_stext(at));
     else
         job_format_double(v, t, sizeof t);
-    switch (a) {
+    net_params q;
+    net_params_default(&q);
+    switch (a) { /* the integer axes are integers within +-1e9 (axis_scalar) or a range's */
     case AX_W:
-        if (v < 8 || v > JOB_MAX_W || fmod(v, 2) != 0)
-            return YC_FAIL(c, at, "W: %s is out of range (W must be even, 8 <= W <= %d)", t,
-                           JOB_MAX_W);
+        if (v > JOB_MAX_W)
+            return YC_FAIL(c, at, "W: %s is out of range (W <= %d in a job file)", t, JOB_MAX_W);
+        q.W = (int)fmax(v, -1e9);
         break;
     case AX_Q:
-        if (!(v >= 0 && v < 1))
-            return YC_FAIL(c, at, "Q: %s is out of range (0 <= Q < 1)", t);
+        q.Q = v;
         break;
     case AX_KAPPA:
-        if (!(v >= 0))
-            return YC_FAIL(c, at, "kappa: %s is out of range (kappa >= 0)", t);
+        q.kappa = v;
         break;
     case AX_RHO:
-        if (!(v >= 0))
-            return YC_FAIL(c, at, "rho_M: %s is out of range (rho_M >= 0)", t);
+        q.rho_m = v;
         break;
     case AX_F0:
-        if (!(v >= 0 && v <= 1))
-            return YC_FAIL(c, at, "f0: %s is out of range (0 <= f0 <= 1, in units of mu)", t);
+        q.f0 = v;
         break;
     case AX_NSUB:
-        if (v < 1 || v > JOB_MAX_N_SUB)
-            return YC_FAIL(c, at, "n_sub: %s is out of range (1 <= n_sub <= %d)", t, JOB_MAX_N_SUB);
+        if (v > JOB_MAX_N_SUB)
+            return YC_FAIL(c, at, "n_sub: %s is out of range (n_sub <= %d in a job file)", t,
+                           JOB_MAX_N_SUB);
+        q.n_sub = (int)fmax(v, -1e9);
         break;
     }
+    char err[200];
+    if (net_params_check(&q, err, sizeof err))
+        return YC_FAIL(c, at, "%s", err);
     return 0;
 }
 

@@ -51,11 +51,11 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
     /* Every message starts with the parameter's name, so the CLI can show it as is. The
      * comparisons are written so that NaN fails them. */
     if (p->W < 8 || p->W % 2 != 0) {
-        err_set(err, errlen, "W must be even and >= 8 (got %d)", p->W);
+        err_set(err, errlen, "W: %d is out of range (W must be even, W >= 8)", p->W);
         return -1;
     }
     if (p->n_sub < 1) {
-        err_set(err, errlen, "n_sub must be >= 1 (got %d)", p->n_sub);
+        err_set(err, errlen, "n_sub: %d is out of range (n_sub >= 1)", p->n_sub);
         return -1;
     }
     /* All indices are int: the full lattice's node count (times 2 for coordinates) and bond
@@ -67,19 +67,19 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
         return -1;
     }
     if (!(p->Q >= 0.0 && p->Q < 1.0)) {
-        err_set(err, errlen, "Q must be in [0, 1) (got %g)", p->Q);
+        err_set(err, errlen, "Q: %.15g is out of range (0 <= Q < 1)", p->Q);
         return -1;
     }
     if (!(p->kappa >= 0.0 && isfinite(p->kappa))) {
-        err_set(err, errlen, "kappa must be finite and >= 0 (got %g)", p->kappa);
+        err_set(err, errlen, "kappa: %.15g is out of range (kappa >= 0)", p->kappa);
         return -1;
     }
     if (!(p->rho_m >= 0.0 && isfinite(p->rho_m))) {
-        err_set(err, errlen, "rho_m must be finite and >= 0 (got %g)", p->rho_m);
+        err_set(err, errlen, "rho_M: %.15g is out of range (rho_M >= 0)", p->rho_m);
         return -1;
     }
     if (!(p->f0 >= 0.0 && p->f0 <= 1.0)) {
-        err_set(err, errlen, "f0 must be in [0, 1] (mu) (got %g)", p->f0);
+        err_set(err, errlen, "f0: %.15g is out of range (0 <= f0 <= 1, in units of mu)", p->f0);
         return -1;
     }
     if (p->motor != MOTOR_DIPOLE && p->motor != MOTOR_RESTLENGTH) {
@@ -91,7 +91,7 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
         return -1;
     }
     if (!(p->motor_eps > 0.0 && isfinite(p->motor_eps))) {
-        err_set(err, errlen, "motor_eps must be finite and > 0 (got %g)", p->motor_eps);
+        err_set(err, errlen, "motor_eps: %.15g is out of range (motor_eps > 0, in l0)", p->motor_eps);
         return -1;
     }
     return 0;
