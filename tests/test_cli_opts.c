@@ -23,8 +23,8 @@ static void test_u64(void **state)
     uint64_t u = 7;
     assert_int_equal(parse_one_text(OPT_U64, &u, "18446744073709551615"), 0);
     assert_true(u == UINT64_MAX);
-    static const char *const refused[] = {"18446744073709551616", "99999999999999999999",
-                                          "-1", " -1", "+1", " 1", "1x", "", "1e3"};
+    static const char *const refused[] = {
+        "18446744073709551616", "99999999999999999999", "-1", " -1", "+1", " 1", "1x", "", "1e3"};
     for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
         u = 7;
         assert_int_equal(parse_one_text(OPT_U64, &u, refused[k]), 2);
@@ -40,8 +40,8 @@ static void test_count(void **state)
     int c = 7;
     assert_int_equal(parse_one_text(OPT_COUNT, &c, "100000"), 0);
     assert_int_equal(c, 100000);
-    static const char *const refused[] = {"100001", "0", "-1", "+2", " 2", "9223372036854775808",
-                                          "99999999999999999999", "2.0", ""};
+    static const char *const refused[] = {
+        "100001", "0", "-1", "+2", " 2", "9223372036854775808", "99999999999999999999", "2.0", ""};
     for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
         c = 7;
         assert_int_equal(parse_one_text(OPT_COUNT, &c, refused[k]), 2);
@@ -57,8 +57,8 @@ static void test_int(void **state)
     assert_int_equal(i, -1000000000);
     assert_int_equal(parse_one_text(OPT_INT, &i, "1000000000"), 0);
     assert_int_equal(i, 1000000000);
-    static const char *const refused[] = {"1000000001", "2147483648", "99999999999999999999",
-                                          "1e400", "inf", "nan", "1.5", "3x", ""};
+    static const char *const refused[] = {
+        "1000000001", "2147483648", "99999999999999999999", "1e400", "inf", "nan", "1.5", "3x", ""};
     for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
         i = 7;
         assert_int_equal(parse_one_text(OPT_INT, &i, refused[k]), 2);

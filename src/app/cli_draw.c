@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "err.h"
 #include "job.h"
 #include "json_out.h"
 #include "names.h"
@@ -281,7 +282,7 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     double H_px = f.h + 16 * n_cap + 4;
     FILE *out = fopen(path, "w");
     if (!out) {
-        snprintf(err, errlen, "cannot write '%s'", path);
+        err_set(err, errlen, "cannot write '%s'", path);
         return -1;
     }
     fprintf(out,
@@ -306,7 +307,7 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     svg_caption(out, &f, cap, n_cap);
     fputs("</svg>\n", out);
     if (fclose(out) != 0) {
-        snprintf(err, errlen, "error writing '%s'", path);
+        err_set(err, errlen, "error writing '%s'", path);
         return -1;
     }
     return 0;
@@ -320,7 +321,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
     frame f = {.Lx = n->Lx, .Ly = n->Ly, .g = dw->p->gamma};
     FILE *out = fopen(path, "w");
     if (!out) {
-        snprintf(err, errlen, "cannot write '%s'", path);
+        err_set(err, errlen, "cannot write '%s'", path);
         return -1;
     }
     int *motor_end = calloc((size_t)n->n_nodes + 1, sizeof *motor_end);
@@ -329,7 +330,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
         free(motor_end);
         free(na);
         fclose(out);
-        snprintf(err, errlen, "out of memory");
+        err_set(err, errlen, "out of memory");
         return -1;
     }
     for (int m = 0; m < n->n_motors; m++)
@@ -364,7 +365,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
     free(motor_end);
     free(na);
     if (fclose(out) != 0) {
-        snprintf(err, errlen, "error writing '%s'", path);
+        err_set(err, errlen, "error writing '%s'", path);
         return -1;
     }
     return 0;

@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "cli_opts.h"
 #include "clock.h"
+#include "err.h"
 #include "store.h"
 
 static const char MERGE_USAGE[] = "motornet merge TARGET.db SHARD.db [SHARD.db ...] [--extend] "
@@ -41,11 +42,11 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
 {
     struct stat a, b;
     if (stat(path, &a) != 0) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        err_set(err, errlen, "%s: %s", path, strerror(errno));
         return STORE_REFUSED;
     }
     if (stat(target, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
-        snprintf(err, errlen, "%s: is the target itself", path);
+        err_set(err, errlen, "%s: is the target itself", path);
         return STORE_REFUSED;
     }
     store *s = NULL;
@@ -53,10 +54,10 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
     if (rc)
         return rc;
     if (store_version(s) != store_n_migrations) {
-        snprintf(err, errlen,
-                 "%s: schema version %d, but this motornet writes version %d: merge "
-                 "shards written by the same motornet (refusing)",
-                 path, store_version(s), store_n_migrations);
+        err_set(err, errlen,
+                "%s: schema version %d, but this motornet writes version %d: merge "
+                "shards written by the same motornet (refusing)",
+                path, store_version(s), store_n_migrations);
         store_close(s);
         return STORE_REFUSED;
     }
@@ -74,23 +75,23 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
             if (store_campaigns_add(ref, c))
                 rc = STORE_ERROR;
         } else if (!r) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: its campaign '%s' is not in "
-                     "%s (refusing; merge it into another database)",
-                     path, c->name, target);
+            err_set(err, errlen,
+                    "%s: a shard of another campaign: its campaign '%s' is not in "
+                    "%s (refusing; merge it into another database)",
+                    path, c->name, target);
             rc = STORE_REFUSED;
         } else if (r->seed != c->seed) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: campaign '%s' has seed %lld "
-                     "there but %lld in %s (refusing)",
-                     path, c->name, c->seed, r->seed, target);
+            err_set(err, errlen,
+                    "%s: a shard of another campaign: campaign '%s' has seed %lld "
+                    "there but %lld in %s (refusing)",
+                    path, c->name, c->seed, r->seed, target);
             rc = STORE_REFUSED;
         } else if (!extend && strcmp(r->yaml_hash, c->yaml_hash) != 0) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: campaign '%s' has job hash %s "
-                     "there but %s in %s (refusing; --extend merges a grown grid of the same "
-                     "campaign)",
-                     path, c->name, c->yaml_hash, r->yaml_hash, target);
+            err_set(err, errlen,
+                    "%s: a shard of another campaign: campaign '%s' has job hash %s "
+                    "there but %s in %s (refusing; --extend merges a grown grid of the same "
+                    "campaign)",
+                    path, c->name, c->yaml_hash, r->yaml_hash, target);
             rc = STORE_REFUSED;
         }
     }

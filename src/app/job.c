@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "job.h"
 #include "job_axes.h"
 #include "names.h"
@@ -462,7 +463,7 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
     *out = NULL;
     job *j = calloc(1, sizeof *j);
     if (!j) {
-        snprintf(err, errlen, "%s: out of memory", fname);
+        err_set(err, errlen, "%s: out of memory", fname);
         return -1;
     }
     snprintf(j->file, sizeof j->file, "%s", fname);
@@ -472,7 +473,7 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
     }
     if (!yaml_parser_initialize(&ps)) {
         job_free(j);
-        snprintf(err, errlen, "%s: out of memory", fname);
+        err_set(err, errlen, "%s: out of memory", fname);
         return -1;
     }
     yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
@@ -489,7 +490,7 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
     if (rc == 0) {
         j->yaml = malloc(len + 1);
         if (!j->yaml) {
-            snprintf(err, errlen, "%s: out of memory", fname);
+            err_set(err, errlen, "%s: out of memory", fname);
             rc = -1;
         } else {
             memcpy(j->yaml, text, len);
@@ -511,7 +512,7 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
     *out = NULL;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        err_set(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
     size_t cap = 4096, len = 0;
@@ -519,7 +520,7 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
     for (;;) {
         if (!buf) {
             fclose(f);
-            snprintf(err, errlen, "%s: out of memory", path);
+            err_set(err, errlen, "%s: out of memory", path);
             return -1;
         }
         len += fread(buf + len, 1, cap - len, f);
@@ -528,7 +529,7 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
         if (cap >= (size_t)16 << 20) {
             free(buf);
             fclose(f);
-            snprintf(err, errlen, "%s: larger than 16 MiB: not a job file", path);
+            err_set(err, errlen, "%s: larger than 16 MiB: not a job file", path);
             return -1;
         }
         char *nb = realloc(buf, cap * 2);
@@ -541,12 +542,12 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
     fclose(f);
     if (bad) {
         free(buf);
-        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(e));
+        err_set(err, errlen, "%s: cannot read: %s", path, strerror(e));
         return -1;
     }
     if (memchr(buf, 0, len)) {
         free(buf);
-        snprintf(err, errlen, "%s: contains NUL bytes: not a YAML job file", path);
+        err_set(err, errlen, "%s: contains NUL bytes: not a YAML job file", path);
         return -1;
     }
     int rc = job_load_text(buf, len, path, force, out, err, errlen);

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "err.h"
+
 double mem_available_bytes(void)
 {
     long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
@@ -35,10 +37,10 @@ int mem_check(const net_params *p, double limit_bytes, const char *why, const ch
     double est = net_memory_estimate(p);
     if (!(limit_bytes > 0) || est <= limit_bytes)
         return 0;
-    snprintf(err, errlen,
-             "W=%d n_sub=%d Q=%g needs an estimated %.3g GB per realization, over "
-             "the limit of %.3g GB (%s): %s",
-             p->W, p->n_sub, p->Q, est / 1e9, limit_bytes / 1e9, why, override);
+    err_set(err, errlen,
+            "W=%d n_sub=%d Q=%g needs an estimated %.3g GB per realization, over "
+            "the limit of %.3g GB (%s): %s",
+            p->W, p->n_sub, p->Q, est / 1e9, limit_bytes / 1e9, why, override);
     return -1;
 }
 

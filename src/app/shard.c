@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "canon.h"
+#include "err.h"
 #include "shard.h"
 
 int shard_offset(const char *hash, int nshards)
@@ -35,19 +36,18 @@ int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t er
             i = n = -1;
     }
     if (i < 0 || n < 0) {
-        snprintf(err, errlen,
-                 "--shard needs I/N (shard I of N, counted from 1: 1/4 .. 4/4), "
-                 "got '%s'",
-                 text);
+        err_set(err, errlen,
+                "--shard needs I/N (shard I of N, counted from 1: 1/4 .. 4/4), "
+                "got '%s'",
+                text);
         return -1;
     }
     if (n < 1 || n > SHARD_MAX) {
-        snprintf(err, errlen, "--shard %s: N must be 1 .. %d", text, SHARD_MAX);
+        err_set(err, errlen, "--shard %s: N must be 1 .. %d", text, SHARD_MAX);
         return -1;
     }
     if (i < 1 || i > n) {
-        snprintf(err, errlen, "--shard %s: I must be 1 .. %ld (shards are counted from 1)", text,
-                 n);
+        err_set(err, errlen, "--shard %s: I must be 1 .. %ld (shards are counted from 1)", text, n);
         return -1;
     }
     *shard = (int)i - 1;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "clock.h"
+#include "err.h"
 #include "store_impl.h"
 
 int store_sql_fail(store *s, int rc, const char *what, char *err, size_t errlen)
@@ -25,12 +26,12 @@ int store_sql_fail(store *s, int rc, const char *what, char *err, size_t errlen)
         if (sts[i])
             sqlite3_reset(sts[i]);
     if (full)
-        snprintf(err, errlen,
-                 "%s: %s: the database or the disk is full (free space, then run the "
-                 "same command again to resume)",
-                 s->path, what);
+        err_set(err, errlen,
+                "%s: %s: the database or the disk is full (free space, then run the "
+                "same command again to resume)",
+                s->path, what);
     else
-        snprintf(err, errlen, "%s: %s: %s", s->path, what, sqlite3_errmsg(s->db));
+        err_set(err, errlen, "%s: %s: %s", s->path, what, sqlite3_errmsg(s->db));
     if (!sqlite3_get_autocommit(s->db))
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
     return full ? STORE_FULL : STORE_ERROR;
@@ -64,25 +65,25 @@ static int check_magic(const char *path, char *err, size_t errlen)
     if (stat(path, &sb) != 0) {
         if (errno == ENOENT)
             return 0; /* absent: created later */
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno)); /* e.g. a loop */
+        err_set(err, errlen, "%s: cannot open: %s", path, strerror(errno)); /* e.g. a loop */
         return STORE_ERROR;
     }
     if (!S_ISREG(sb.st_mode)) {
-        snprintf(err, errlen, "%s: not a regular file", path);
+        err_set(err, errlen, "%s: not a regular file", path);
         return STORE_REFUSED;
     }
     if (sb.st_size == 0)
         return 0;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        err_set(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return STORE_ERROR;
     }
     char magic[16] = {0};
     size_t n = fread(magic, 1, sizeof magic, f);
     fclose(f);
     if (n != sizeof magic || memcmp(magic, "SQLite format 3", 16) != 0) {
-        snprintf(err, errlen, "%s: not a SQLite database (refusing to touch it)", path);
+        err_set(err, errlen, "%s: not a SQLite database (refusing to touch it)", path);
         return STORE_REFUSED;
     }
     return 0;
@@ -147,7 +148,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return rc;
     store *s = calloc(1, sizeof *s);
     if (!s) {
-        snprintf(err, errlen, "%s: out of memory", path);
+        err_set(err, errlen, "%s: out of memory", path);
         return STORE_ERROR;
     }
     s->lock_fd = -1;
@@ -155,8 +156,8 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
     snprintf(s->path, sizeof s->path, "%s", path);
     int flags = s->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &s->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot open: %s%s%s%s", path,
-                 s->db ? sqlite3_errmsg(s->db) : "out of memory", os_reason(s->db, path));
+        err_set(err, errlen, "%s: cannot open: %s%s%s%s", path,
+                s->db ? sqlite3_errmsg(s->db) : "out of memory", os_reason(s->db, path));
         store_close(s);
         return STORE_ERROR;
     }
@@ -166,32 +167,32 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
     if (pragma_int(s->db, "PRAGMA application_id", &app) != SQLITE_OK ||
         pragma_int(s->db, "PRAGMA user_version", &ver) != SQLITE_OK ||
         pragma_int(s->db, "SELECT count(*) FROM sqlite_schema", &objects) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot read: %s%s%s%s", path, sqlite3_errmsg(s->db),
-                 os_reason(s->db, path));
+        err_set(err, errlen, "%s: cannot read: %s%s%s%s", path, sqlite3_errmsg(s->db),
+                os_reason(s->db, path));
         int notadb = sqlite3_errcode(s->db) == SQLITE_NOTADB; /* before s is freed */
         store_close(s);
         return notadb ? STORE_REFUSED : STORE_ERROR;
     }
     if (app != STORE_APPLICATION_ID && (app != 0 || objects > 0 || ver != 0)) {
-        snprintf(err, errlen,
-                 "%s: a SQLite database of another application (application_id "
-                 "0x%08llx, %lld schema objects), not a motornet store: refusing to touch it",
-                 path, (unsigned long long)(app & 0xffffffffLL), objects);
+        err_set(err, errlen,
+                "%s: a SQLite database of another application (application_id "
+                "0x%08llx, %lld schema objects), not a motornet store: refusing to touch it",
+                path, (unsigned long long)(app & 0xffffffffLL), objects);
         store_close(s);
         return STORE_REFUSED;
     }
     if (ver > store_n_migrations) {
-        snprintf(err, errlen,
-                 "%s: schema version %lld is newer than this motornet's %d: use a "
-                 "newer motornet",
-                 path, ver, store_n_migrations);
+        err_set(err, errlen,
+                "%s: schema version %lld is newer than this motornet's %d: use a "
+                "newer motornet",
+                path, ver, store_n_migrations);
         store_close(s);
         return STORE_REFUSED;
     }
     s->version = (int)ver;
     if (s->readonly) {
         if (ver == 0) {
-            snprintf(err, errlen, "%s: an empty database, not a motornet store", path);
+            err_set(err, errlen, "%s: an empty database, not a motornet store", path);
             store_close(s);
             return STORE_REFUSED;
         }
@@ -200,10 +201,10 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
              * is migrated first (in one transaction, every row kept) where it can be written */
             store_close(s);
             if (access(path, W_OK) != 0) {
-                snprintf(err, errlen,
-                         "%s: schema version %lld is older than this motornet's %d and the file "
-                         "cannot be written to migrate it: copy it somewhere writable",
-                         path, ver, store_n_migrations);
+                err_set(err, errlen,
+                        "%s: schema version %lld is older than this motornet's %d and the file "
+                        "cannot be written to migrate it: copy it somewhere writable",
+                        path, ver, store_n_migrations);
                 return STORE_REFUSED;
             }
             int rc = store_open(path, STORE_READWRITE, out, err, errlen);
@@ -221,7 +222,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         sqlite3_finalize(st);
     }
     if (strcmp(mode_s, "wal") != 0) {
-        snprintf(err, errlen, "%s: cannot switch to WAL mode: %s", path, sqlite3_errmsg(s->db));
+        err_set(err, errlen, "%s: cannot switch to WAL mode: %s", path, sqlite3_errmsg(s->db));
         store_close(s);
         return STORE_ERROR;
     }
@@ -315,7 +316,7 @@ int store_lock(store *s, char *err, size_t errlen)
         if (rc != 1)
             return rc;
     }
-    snprintf(err, errlen, "%s: the runner lock keeps being removed under us", lp);
+    err_set(err, errlen, "%s: the runner lock keeps being removed under us", lp);
     return STORE_ERROR;
 }
 
@@ -324,7 +325,7 @@ static int lock_once(store *s, const char *lp, char *err, size_t errlen)
 {
     int fd = open(lp, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
-        snprintf(err, errlen, "%s: cannot open the runner lock: %s", lp, strerror(errno));
+        err_set(err, errlen, "%s: cannot open the runner lock: %s", lp, strerror(errno));
         return STORE_ERROR;
     }
     struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
@@ -333,13 +334,13 @@ static int lock_once(store *s, const char *lp, char *err, size_t errlen)
         long pid = lock_file_pid(fd);
         close(fd);
         if (e == EACCES || e == EAGAIN) {
-            snprintf(err, errlen,
-                     "%s: another motornet run (pid %ld) is writing this database: "
-                     "wait for it to finish or stop it",
-                     s->path, pid);
+            err_set(err, errlen,
+                    "%s: another motornet run (pid %ld) is writing this database: "
+                    "wait for it to finish or stop it",
+                    s->path, pid);
             return STORE_LOCKED;
         }
-        snprintf(err, errlen, "%s: cannot lock: %s", lp, strerror(e));
+        err_set(err, errlen, "%s: cannot lock: %s", lp, strerror(e));
         return STORE_ERROR;
     }
     if (!same_file(fd, lp)) {
@@ -350,7 +351,7 @@ static int lock_once(store *s, const char *lp, char *err, size_t errlen)
     char buf[32];
     int n = snprintf(buf, sizeof buf, "%ld\n", (long)getpid());
     if (ftruncate(fd, 0) != 0 || pwrite(fd, buf, (size_t)n, 0) != n) {
-        snprintf(err, errlen, "%s: cannot write the runner lock: %s", lp, strerror(errno));
+        err_set(err, errlen, "%s: cannot write the runner lock: %s", lp, strerror(errno));
         close(fd);
         return STORE_ERROR;
     }
@@ -376,7 +377,7 @@ long store_runner_pid(const char *path)
 int store_reclaim(store *s, char *err, size_t errlen)
 {
     if (s->lock_fd < 0) {
-        snprintf(err, errlen, "%s: reclaiming needs the runner lock", s->path);
+        err_set(err, errlen, "%s: reclaiming needs the runner lock", s->path);
         return STORE_ERROR;
     }
     int rc = store_exec(s,

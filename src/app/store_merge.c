@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "store_impl.h"
 
 void store_merge_begin(void)
@@ -32,8 +33,8 @@ int store_read_campaigns(store *s, const char *path, store_campaigns *cs, char *
     sqlite3_stmt *st;
     if (sqlite3_prepare_v2(store_db(s), "SELECT name, yaml_hash, seed FROM campaigns ORDER BY id",
                            -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot read its campaigns: %s", path,
-                 sqlite3_errmsg(store_db(s)));
+        err_set(err, errlen, "%s: cannot read its campaigns: %s", path,
+                sqlite3_errmsg(store_db(s)));
         return -1;
     }
     int rc;
@@ -44,14 +45,14 @@ int store_read_campaigns(store *s, const char *path, store_campaigns *cs, char *
         c.seed = sqlite3_column_int64(st, 2);
         if (store_campaigns_add(cs, &c)) {
             sqlite3_finalize(st);
-            snprintf(err, errlen, "out of memory");
+            err_set(err, errlen, "out of memory");
             return -1;
         }
     }
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) {
-        snprintf(err, errlen, "%s: cannot read its campaigns: %s", path,
-                 sqlite3_errmsg(store_db(s)));
+        err_set(err, errlen, "%s: cannot read its campaigns: %s", path,
+                sqlite3_errmsg(store_db(s)));
         return -1;
     }
     return 0;
@@ -168,39 +169,39 @@ int store_merge_shard(store *s, const char *path, store_merge_counts *mc, char *
     char uri[4200];
     memset(mc, 0, sizeof *mc);
     if (ro_uri(path, uri, sizeof uri)) {
-        snprintf(err, errlen, "%s: path too long", path);
+        err_set(err, errlen, "%s: path too long", path);
         return STORE_ERROR;
     }
     sqlite3_stmt *st;
     if (sqlite3_prepare_v2(db, "ATTACH ?1 AS shard", -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot attach: %s", path, sqlite3_errmsg(db));
+        err_set(err, errlen, "%s: cannot attach: %s", path, sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     sqlite3_bind_text(st, 1, uri, -1, SQLITE_STATIC);
     int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) {
-        snprintf(err, errlen, "%s: cannot attach: %s", path, sqlite3_errmsg(db));
+        err_set(err, errlen, "%s: cannot attach: %s", path, sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     int status = 0;
     if (sqlite3_exec(db, "BEGIN IMMEDIATE", NULL, NULL, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: cannot begin: %s", path, sqlite3_errmsg(db));
+        err_set(err, errlen, "%s: cannot begin: %s", path, sqlite3_errmsg(db));
         status = STORE_ERROR;
     }
     for (int i = 0; i < N_STEPS && !status; i++) {
         if (!merge_steps[i].what || !strcmp(merge_steps[i].what, "campaigns")) {
             char *e = NULL;
             if (sqlite3_exec(db, merge_steps[i].sql, NULL, NULL, &e) != SQLITE_OK) {
-                snprintf(err, errlen, "%s: merge: %s", path, e ? e : sqlite3_errmsg(db));
+                err_set(err, errlen, "%s: merge: %s", path, e ? e : sqlite3_errmsg(db));
                 status = sqlite3_errcode(db) == SQLITE_FULL ? STORE_FULL : STORE_ERROR;
             }
             sqlite3_free(e);
             continue;
         }
         if (sqlite3_prepare_v2(db, merge_steps[i].sql, -1, &st, NULL) != SQLITE_OK) {
-            snprintf(err, errlen, "%s: merge (%s): %s", path, merge_steps[i].what,
-                     sqlite3_errmsg(db));
+            err_set(err, errlen, "%s: merge (%s): %s", path, merge_steps[i].what,
+                    sqlite3_errmsg(db));
             status = STORE_ERROR;
             break;
         }
@@ -210,17 +211,17 @@ int store_merge_shard(store *s, const char *path, store_merge_counts *mc, char *
             rc = sqlite3_step(st);
         sqlite3_finalize(st);
         if (rc != SQLITE_DONE) {
-            snprintf(err, errlen, "%s: merge (%s): %s", path, merge_steps[i].what,
-                     sqlite3_errmsg(db));
+            err_set(err, errlen, "%s: merge (%s): %s", path, merge_steps[i].what,
+                    sqlite3_errmsg(db));
             status = sqlite3_errcode(db) == SQLITE_FULL ? STORE_FULL : STORE_ERROR;
             break;
         }
         const char *w = merge_steps[i].what;
         if (!strcmp(w, "seed check") && n > 0) {
-            snprintf(err, errlen,
-                     "%s: %lld realizations have other seeds than in the target: "
-                     "not the same campaign (refusing)",
-                     path, n);
+            err_set(err, errlen,
+                    "%s: %lld realizations have other seeds than in the target: "
+                    "not the same campaign (refusing)",
+                    path, n);
             status = STORE_REFUSED;
         } else if (!strcmp(w, "new realizations"))
             mc->new_real = n;
@@ -234,7 +235,7 @@ int store_merge_shard(store *s, const char *path, store_merge_counts *mc, char *
             mc->missing = n;
     }
     if (!status && sqlite3_exec(db, "COMMIT", NULL, NULL, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s: commit: %s", path, sqlite3_errmsg(db));
+        err_set(err, errlen, "%s: commit: %s", path, sqlite3_errmsg(db));
         status = sqlite3_errcode(db) == SQLITE_FULL ? STORE_FULL : STORE_ERROR;
     }
     if (status && !sqlite3_get_autocommit(db))

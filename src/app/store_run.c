@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "clock.h"
+#include "err.h"
 #include "shard.h"
 #include "store_impl.h"
 
@@ -25,7 +26,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     s->run_index = malloc((size_t)j->n_points * sizeof *s->run_index);
     if (!pairs || !s->run_ids || !s->run_index) {
         free(pairs);
-        snprintf(err, errlen, "%s: out of memory", s->path);
+        err_set(err, errlen, "%s: out of memory", s->path);
         return STORE_ERROR;
     }
     for (int i = 0; i < j->n_points; i++)
@@ -159,8 +160,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
             if (rc != SQLITE_DONE)
                 return store_sql_fail(s, rc, "claim", err, errlen);
             if (t->point_index < 0) {
-                snprintf(err, errlen, "%s: claimed point %lld is not in the run", s->path,
-                         (long long)t->point_id);
+                err_set(err, errlen, "%s: claimed point %lld is not in the run", s->path,
+                        (long long)t->point_id);
                 return STORE_ERROR;
             }
             return 1;
@@ -280,8 +281,8 @@ static int mark_done(store *s, const store_task *t, const realize_result *r, cha
         return store_sql_fail(s, rc, "write result", err, errlen);
     if (sqlite3_changes(s->db) != 1) {
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
-        snprintf(err, errlen, "%s: realization %lld is no longer running", s->path,
-                 (long long)t->realization_id);
+        err_set(err, errlen, "%s: realization %lld is no longer running", s->path,
+                (long long)t->realization_id);
         return STORE_ERROR;
     }
     return 0;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "store_impl.h"
 
 struct store_rows {
@@ -21,7 +22,7 @@ static int eval(store_rows *q, int64_t point_id, const job_rule *r, store_point_
     memset(ps, 0, sizeof *ps);
     if (!r->adaptive || store_point_eval(q->db, point_id, r, ps) == SQLITE_OK)
         return 0;
-    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
     return STORE_ERROR;
 }
 
@@ -30,12 +31,12 @@ static int rows_open(store *s, const char *sql, store_rows **out, char *err, siz
     *out = NULL;
     store_rows *q = calloc(1, sizeof *q);
     if (!q) {
-        snprintf(err, errlen, "out of memory");
+        err_set(err, errlen, "out of memory");
         return STORE_ERROR;
     }
     q->db = store_db(s);
     if (sqlite3_prepare_v2(q->db, sql, -1, &q->st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
         free(q);
         return STORE_ERROR;
     }
@@ -51,7 +52,7 @@ static int rows_step(store_rows *q, char *err, size_t errlen)
         return 1;
     if (rc == SQLITE_DONE)
         return 0;
-    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
     return STORE_ERROR;
 }
 
@@ -227,7 +228,7 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
                            "c.id = p.campaign_id WHERE CASE WHEN ?1 >= 0 THEN r.id = ?1 ELSE "
                            "r.point_id = ?2 AND r.idx = ?3 END",
                            -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     sqlite3_bind_int64(st, 1, rid);
@@ -247,13 +248,13 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
     sqlite3_finalize(st);
     if (rc != SQLITE_ROW) {
         if (rc != SQLITE_DONE)
-            snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+            err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return rc == SQLITE_DONE ? 0 : STORE_ERROR;
     }
     if (sqlite3_prepare_v2(db,
                            "SELECT yaml FROM submissions WHERE campaign_id = ?1 ORDER BY id DESC",
                            -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     sqlite3_bind_int64(st, 1, cid);
@@ -272,7 +273,7 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
     }
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) {
-        snprintf(err, errlen, "reading the campaign's job files: %s", sqlite3_errstr(rc));
+        err_set(err, errlen, "reading the campaign's job files: %s", sqlite3_errstr(rc));
         store_realization_free(out);
         return STORE_ERROR;
     }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "names.h"
 #include "store_impl.h"
 
@@ -40,11 +41,11 @@ static int find_campaign(store *s, const job *j, const char *code_version, store
         if (seed == j->seed)
             return 0;
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
-        snprintf(err, errlen,
-                 "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "
-                 "'%s' already in %s: give this job another name",
-                 j->file, j->seed_line ? j->seed_line : 1, j->seed_col ? j->seed_col : 1,
-                 (unsigned long long)j->seed, (unsigned long long)seed, j->name, s->path);
+        err_set(err, errlen,
+                "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "
+                "'%s' already in %s: give this job another name",
+                j->file, j->seed_line ? j->seed_line : 1, j->seed_col ? j->seed_col : 1,
+                (unsigned long long)j->seed, (unsigned long long)seed, j->name, s->path);
         return STORE_CONFLICT;
     }
     sqlite3_finalize(st);
@@ -272,7 +273,7 @@ int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err,
 {
     memset(d, 0, sizeof *d);
     if (s->lock_fd < 0) {
-        snprintf(err, errlen, "%s: dropping a campaign needs the runner lock", s->path);
+        err_set(err, errlen, "%s: dropping a campaign needs the runner lock", s->path);
         return STORE_ERROR;
     }
     static const char *const sql[] = {

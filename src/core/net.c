@@ -91,7 +91,8 @@ int net_params_check(const net_params *p, char *err, size_t errlen)
         return -1;
     }
     if (!(p->motor_eps > 0.0 && isfinite(p->motor_eps))) {
-        err_set(err, errlen, "motor_eps: %.15g is out of range (motor_eps > 0, in l0)", p->motor_eps);
+        err_set(err, errlen, "motor_eps: %.15g is out of range (motor_eps > 0, in l0)",
+                p->motor_eps);
         return -1;
     }
     return 0;

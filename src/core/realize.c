@@ -3,6 +3,7 @@
  * are motors), then measure linear response, non-affinity and the strain ramp from there.
  * G0 comes from the very same network (same seed) without motors. */
 #include "realize.h"
+#include "err.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -238,7 +239,7 @@ static int stress_at(const net *n, const double *pos, double gamma, double *sigm
 {
     energy_parts e;
     if (energy_eval(n, pos, gamma, &e, NULL) != 0) {
-        snprintf(err, errlen, "out of memory for the energy of %d nodes", n->n_nodes);
+        err_set(err, errlen, "out of memory for the energy of %d nodes", n->n_nodes);
         return -1;
     }
     *sigma = e.sigma;
@@ -267,7 +268,7 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
     if (!r->curve || !sig || !K) {
         free(sig);
         free(K);
-        snprintf(err, errlen, "ramp: out of memory");
+        err_set(err, errlen, "ramp: out of memory");
         return -1;
     }
     double g_prev = gamma0;
@@ -284,7 +285,7 @@ static int run_ramp(run_state *rs, const net *n, double *pos, double gamma0, dou
         if (energy_eval(n, pos, g, &e, NULL) != 0) {
             free(sig);
             free(K);
-            snprintf(err, errlen, "ramp: out of memory for the energy");
+            err_set(err, errlen, "ramp: out of memory for the energy");
             return -1;
         }
         curve_point *c = &r->curve[k];
@@ -348,7 +349,7 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
     int rc = 0, na = (p->measure & MEASURE_NONAFFINE) != 0;
     double *du0 = na ? malloc(sizeof(double) * 2 * (size_t)passive->n_nodes) : NULL;
     if (na && !du0) {
-        snprintf(err, errlen, "out of memory for the motor-free twin");
+        err_set(err, errlen, "out of memory for the motor-free twin");
         rc = -1;
     } else if (halted(rs)) {
         r->G0 = NAN;
@@ -376,7 +377,7 @@ static int measure_all(run_state *rs, const net *n, const double *pos, double *t
     if (p->measure & MEASURE_NONAFFINE) {
         r->na_field = malloc(sizeof(double) * 4 * (size_t)(n->n_crosslinks + 1));
         if (!r->na_field) {
-            snprintf(err, errlen, "out of memory for the non-affine field");
+            err_set(err, errlen, "out of memory for the non-affine field");
             return -1;
         }
         r->Gamma = measure_nonaffinity(n, pos, du, r->na_field);
@@ -427,7 +428,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     double *du = malloc(sizeof(double) * 2 * N);
     int rc = -1;
     if (!pos || !tmp || !du) {
-        snprintf(err, errlen, "out of memory for %d nodes", N);
+        err_set(err, errlen, "out of memory for %d nodes", N);
         goto done;
     }
     count_network(n, r);
@@ -435,7 +436,7 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     if (p->relax)
         relax_at(&rs, n, pos, p->gamma);
     if (energy_eval(n, pos, p->gamma, &r->e, NULL) != 0) {
-        snprintf(err, errlen, "out of memory for the energy of %d nodes", N);
+        err_set(err, errlen, "out of memory for the energy of %d nodes", N);
         goto done;
     }
     r->folded_fraction = net_folded_fraction(n, pos, p->gamma);
