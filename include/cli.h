@@ -4,8 +4,23 @@
 #ifndef MOTORNET_CLI_H
 #define MOTORNET_CLI_H
 
+#include "store.h"
+
 /* The store of run and status when --db is not given. */
 #define CLI_DEFAULT_DB "results.db"
+
+/* "motornet CMD: MESSAGE" on stderr, one line (the newline added): the one place a
+ * subcommand's messages get their prefix. */
+__attribute__((format(printf, 2, 3))) void cli_error(const char *cmd, const char *fmt, ...);
+
+/* The exit status of a failed store call rc: 2 when the store refused its input
+ * (STORE_REFUSED: not a motornet database, a newer schema, another campaign's shard), else 1. */
+int cli_store_status(int rc);
+
+/* Opens the existing database db in mode (store_open's) for the commands that read a store
+ * (status, summary, drop): 0 and *out, or the message printed with cli_error and the exit
+ * status (1 when db does not exist). */
+int cli_store_open(const char *cmd, const char *db, int mode, store **out);
 
 int cmd_realize(int argc, char **argv);  /* cli_realize.c: one realization, JSON out */
 int cmd_draw(int argc, char **argv);     /* cli_draw.c: SVG/XYZ picture of one realization */

@@ -379,7 +379,7 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
     char err[1024];
     store *s = NULL;
     if (store_open(db, STORE_READONLY, &s, err, sizeof err)) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         return 1;
     }
     store_realization sr;
@@ -387,11 +387,11 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
     store_close(s);
     if (rc <= 0) {
         if (rc == 0 && rid >= 0)
-            fprintf(stderr, "motornet draw: %s: no realization with id %lld\n", db, rid);
+            cli_error("draw", "%s: no realization with id %lld", db, rid);
         else if (rc == 0)
-            fprintf(stderr, "motornet draw: %s: point %lld has no realization %d\n", db, pid, idx);
+            cli_error("draw", "%s: point %lld has no realization %d", db, pid, idx);
         else
-            fprintf(stderr, "motornet draw: %s: %s\n", db, err);
+            cli_error("draw", "%s: %s", db, err);
         return rc == 0 ? 2 : 1;
     }
     int found = 0;
@@ -408,14 +408,12 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
         job_free(j);
     }
     if (!found)
-        fprintf(stderr,
-                "motornet draw: %s: realization %lld: its point %s is in none of the job files "
-                "of campaign '%s' as this motornet expands them\n",
+        cli_error("draw",
+                "%s: realization %lld: its point %s is in none of the job files "
+                "of campaign '%s' as this motornet expands them",
                 db, sr.realization_id, sr.hash, sr.campaign);
     else
-        fprintf(
-            stderr,
-            "motornet draw: realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'\n",
+        cli_error("draw", "realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'",
             sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
     store_realization_free(&sr);
     return found ? 0 : 1;
@@ -426,8 +424,8 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
 static int from_store(const char *db, int rid, int pid, int idx, int field, realize_params *p)
 {
     if ((rid >= 0) == (pid >= 0 || idx >= 0) || (pid >= 0) != (idx >= 0)) {
-        fprintf(stderr,
-                "motornet draw: --db needs either --realization ID or --point ID --idx I\n");
+        cli_error("draw",
+                "--db needs either --realization ID or --point ID --idx I");
         return 2;
     }
     int rc = stored_params(db, rid, pid, idx, p);
@@ -472,11 +470,13 @@ static char *png_beside(const char *svg)
     int made = svg_to_png(svg, png);
     if (made > 0)
         return png;
-    fprintf(stderr,
-            made < 0 ? "motornet draw: wrote no PNG: rsvg-convert is not installed (make deps "
-                       "installs librsvg2-bin); the SVG is %s\n"
-                     : "motornet draw: wrote no PNG: rsvg-convert failed; the SVG is %s\n",
-            svg);
+    if (made < 0)
+        cli_error("draw",
+                  "wrote no PNG: rsvg-convert is not installed (make deps installs "
+                  "librsvg2-bin); the SVG is %s",
+                  svg);
+    else
+        cli_error("draw", "wrote no PNG: rsvg-convert failed; the SVG is %s", svg);
     free(png);
     return NULL;
 }
@@ -554,27 +554,27 @@ int cmd_draw(int argc, char **argv)
     if (rc)
         return rc;
     if (field && !(o.p.measure & MEASURE_NONAFFINE)) {
-        fprintf(stderr, "motornet draw: --field needs --measure to include nonaffine\n");
+        cli_error("draw", "--field needs --measure to include nonaffine");
         return 2;
     }
     if (arrow_scale < 0) {
-        fprintf(stderr, "motornet draw: --arrow-scale must be >= 0\n");
+        cli_error("draw", "--arrow-scale must be >= 0");
         return 2;
     }
     size_t len = strlen(out_path);
     if (len < 5 || strcmp(out_path + len - 4, ".svg")) {
-        fprintf(stderr, "motornet draw: --out must name a .svg file (got '%s')\n", out_path);
+        cli_error("draw", "--out must name a .svg file (got '%s')", out_path);
         return 2;
     }
     char err[256];
     realize_result r;
     if (realize_run(&o.p, &r, err, sizeof err) != 0) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         return 1;
     }
     net *n = net_build(&o.p.net, err, sizeof err);
     if (!n) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         realize_result_free(&r);
         return 1;
     }
@@ -588,7 +588,7 @@ int cmd_draw(int argc, char **argv)
     char *png = NULL;
     if (write_svg(out_path, &dw, err, sizeof err) != 0 ||
         (xyz_path && write_xyz(xyz_path, &dw, err, sizeof err) != 0)) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         rc = 1;
     } else if (!no_png) {
         png = png_beside(out_path);

@@ -30,27 +30,21 @@ int cmd_drop(int argc, char **argv)
             fprintf(stderr, "usage: %s\n", DROP_USAGE);
         return 2;
     }
-    if (access(db, F_OK) != 0) {
-        fprintf(stderr, "motornet drop: %s: no such database\n", db);
-        return 1;
-    }
+    store *s;
+    if ((rc = cli_store_open("drop", db, STORE_READWRITE, &s)))
+        return rc;
     char err[1024];
-    store *s = NULL;
-    if ((rc = store_open(db, STORE_READWRITE, &s, err, sizeof err))) {
-        fprintf(stderr, "motornet drop: %s\n", err);
-        return rc == STORE_REFUSED ? 2 : 1;
-    }
     store_dropped d;
     if ((rc = store_lock(s, err, sizeof err)) ||
         (rc = store_drop_campaign(s, pos[0], &d, err, sizeof err))) {
-        fprintf(stderr, "motornet drop: %s%s\n", err,
+        cli_error("drop", "%s%s", err,
                 rc == STORE_LOCKED ? " (nothing dropped)" : "");
         store_close(s);
         return 1;
     }
     store_close(s);
     if (!d.found) {
-        fprintf(stderr, "motornet drop: %s: no campaign named '%s'\n", db, pos[0]);
+        cli_error("drop", "%s: no campaign named '%s'", db, pos[0]);
         return 1;
     }
     printf("dropped campaign '%s' from %s: %lld points, %lld realizations, %lld results, %lld "

@@ -139,8 +139,8 @@ int cmd_merge(int argc, char **argv)
     if (access(target, F_OK) == 0) {
         if ((rc = store_open(target, STORE_READONLY, &s, err, sizeof err)) ||
             (rc = store_read_campaigns(s, target, &ref, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            cli_error("merge", "%s", err);
+            status = cli_store_status(rc);
             store_close(s);
             goto out_ref;
         }
@@ -149,16 +149,16 @@ int cmd_merge(int argc, char **argv)
     }
     for (int i = 1; i < n_pos; i++)
         if ((rc = check_shard(pos[i], target, &ref, extend, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\nnothing merged\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            cli_error("merge", "%s\nnothing merged", err);
+            status = cli_store_status(rc);
             goto out_ref;
         }
     /* 2. the merge, one shard at a time */
     status = 1;
     if ((rc = store_open(target, STORE_READWRITE, &s, err, sizeof err)) ||
         (rc = store_lock(s, err, sizeof err))) {
-        fprintf(stderr, "motornet merge: %s\n", err);
-        status = rc == STORE_REFUSED ? 2 : 1;
+        cli_error("merge", "%s", err);
+        status = cli_store_status(rc);
         goto out_store;
     }
     double t_all = clock_now_s();
@@ -167,9 +167,9 @@ int cmd_merge(int argc, char **argv)
         store_merge_counts mc;
         double t0 = clock_now_s();
         if ((rc = store_merge_shard(s, pos[i], &mc, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n%s%s is as it was before this shard\n", err,
+            cli_error("merge", "%s\n%s%s is as it was before this shard", err,
                     i > 1 ? "the shards before it are merged; " : "", target);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            status = cli_store_status(rc);
             goto out_store;
         }
         missing = mc.missing;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "cli_opts.h"
 #include "yaml_check.h"
 
@@ -82,9 +83,9 @@ static void unknown_option(const char *cmd, const opt *tab, int n, const char *a
     names[k] = NULL;
     const char *dym = yc_did_you_mean(name, names);
     if (dym)
-        fprintf(stderr, "motornet %s: unknown option '%s' (did you mean '%s'?)\n", cmd, name, dym);
+        cli_error(cmd, "unknown option '%s' (did you mean '%s'?)", name, dym);
     else
-        fprintf(stderr, "motornet %s: unknown option '%s' (see --help)\n", cmd, name);
+        cli_error(cmd, "unknown option '%s' (see --help)", name);
 }
 
 /* One option at argv[*i] (advancing *i past its value). Returns 0 or 2. */
@@ -92,7 +93,7 @@ static int parse_one(const char *cmd, const opt *o, const char *eq, int argc, ch
 {
     if (o->kind == OPT_FLAG) {
         if (eq) {
-            fprintf(stderr, "motornet %s: %s takes no value\n", cmd, o->name);
+            cli_error(cmd, "%s takes no value", o->name);
             return 2;
         }
         *(int *)o->target = 1;
@@ -100,15 +101,15 @@ static int parse_one(const char *cmd, const opt *o, const char *eq, int argc, ch
     }
     const char *val = eq ? eq + 1 : (*i + 1 < argc ? argv[++*i] : NULL);
     if (!val) {
-        fprintf(stderr, "motornet %s: %s needs a value\n", cmd, o->name);
+        cli_error(cmd, "%s needs a value", o->name);
         return 2;
     }
     if (parse_value(o, val) == 0)
         return 0;
     if (o->kind == OPT_COUNT)
-        fprintf(stderr, "motornet %s: %s needs a positive integer, got '%s'\n", cmd, o->name, val);
+        cli_error(cmd, "%s needs a positive integer, got '%s'", o->name, val);
     else
-        fprintf(stderr, "motornet %s: %s: not a valid value: '%s'\n", cmd, o->name, val);
+        cli_error(cmd, "%s: not a valid value: '%s'", o->name, val);
     return 2;
 }
 
@@ -134,7 +135,7 @@ int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **arg
             return 2;
         }
         if (*n_pos >= max_pos) {
-            fprintf(stderr, "motornet %s: unexpected argument '%s' (see --help)\n", cmd, a);
+            cli_error(cmd, "unexpected argument '%s' (see --help)", a);
             return 2;
         }
         pos[(*n_pos)++] = a;

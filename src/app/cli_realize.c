@@ -135,25 +135,25 @@ int cmd_realize(int argc, char **argv)
     const realize_params *pp = &o.p;
     char err[512];
     if (!(max_memory_gb >= 0)) {
-        fprintf(stderr, "motornet realize: --max-memory must be >= 0 (GB; 0: the default)\n");
+        cli_error("realize", "--max-memory must be >= 0 (GB; 0: the default)");
         return 2;
     }
     if (mem_check(&pp->net, max_memory_gb > 0 ? max_memory_gb * 1e9 : mem_default_limit(1),
                   max_memory_gb > 0 ? "--max-memory" : "half of this machine's memory",
                   "raise it with --max-memory GB", err, sizeof err)) {
-        fprintf(stderr, "motornet realize: %s\n", err);
+        cli_error("realize", "%s", err);
         return 2;
     }
     realize_result r;
     if (realize_run(pp, &r, err, sizeof err) != 0) {
-        fprintf(stderr, "motornet realize: %s\n", err);
+        cli_error("realize", "%s", err);
         return 1;
     }
     int rc = 0;
     if (export_path) {
         net *n = net_build(&pp->net, err, sizeof err);
         if (!n || export_lammps(n, r.pos, pp->gamma, export_path, err, sizeof err) != 0) {
-            fprintf(stderr, "motornet realize: --export-lammps: %s\n", err);
+            cli_error("realize", "--export-lammps: %s", err);
             rc = 1;
         }
         net_free(n);

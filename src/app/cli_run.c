@@ -80,7 +80,7 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
         o->threads = omp_get_num_procs();
     char err[256];
     if (o->shard_s && shard_parse(o->shard_s, &o->shard, &o->nshards, err, sizeof err)) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         return 2;
     }
     return -1;
@@ -93,7 +93,7 @@ static void print_table(store *s, FILE *f)
     store_rows *q;
     char err[512];
     if (store_run_summary(s, &q, err, sizeof err)) {
-        fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
+        cli_error("run", "cannot summarize: %s", err);
         return;
     }
     fputc('\n', f);
@@ -121,7 +121,10 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
         (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
         (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err))) ||
         (rc = rs->grown = store_run_grow(s, err, sizeof err)) < 0) {
-        fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
+        if (rc == STORE_CONFLICT) /* the message names the file and line of the conflict */
+            fprintf(stderr, "%s\n", err);
+        else
+            cli_error("run", "%s", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
     store_run_retry_repeats(s, o->retry_failed);
@@ -174,23 +177,23 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
                          const store_counts *c, int stopped)
 {
     if (st->error) {
-        fprintf(stderr, "motornet run: stopped: %s\n", st->err);
+        cli_error("run", "stopped: %s", st->err);
         fprintf(stderr, "nothing written is lost; resume with: motornet run %s --db %s\n",
                 o->job_path, o->db);
         return 1;
     }
     if (stopped) {
-        fprintf(stderr,
-                "motornet run: interrupted with %lld of %lld done; resume with: "
-                "motornet run %s --db %s\n",
+        cli_error("run",
+                "interrupted with %lld of %lld done; resume with: "
+                "motornet run %s --db %s",
                 c->done, c->total, o->job_path, o->db);
         return 1;
     }
     if (c->exhausted > 0 || c->done < c->total) {
-        fprintf(stderr,
-                "motornet run: %lld realizations stay failed (after %d attempts, or at once "
+        cli_error("run",
+                "%lld realizations stay failed (after %d attempts, or at once "
                 "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, seed, error FROM "
-                "realizations WHERE status = 'failed'\"\n",
+                "realizations WHERE status = 'failed'\"",
                 c->total - c->done, o->max_attempts, o->db);
         return 1;
     }
@@ -220,7 +223,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     snprintf(st.runner, sizeof st.runner, "%s:%ld", host, (long)getpid());
     store_counts c;
     if (store_run_counts(s, o->max_attempts, &c, err, sizeof err)) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         return 1;
     }
     st.pg.quiet = o->quiet;
@@ -269,16 +272,16 @@ int cmd_run(int argc, char **argv)
     }
     store *s = NULL;
     if ((rc = store_open(o.db, STORE_READWRITE, &s, err, sizeof err))) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         job_free(j);
-        return rc == STORE_REFUSED ? 2 : 1;
+        return cli_store_status(rc);
     }
     int status = 1;
     run_start rs = {0, 0};
     store_added add;
     int64_t *ids = malloc((size_t)j->n_points * sizeof *ids);
     if (!ids)
-        fprintf(stderr, "motornet run: out of memory\n");
+        cli_error("run", "out of memory");
     else if (!(status = submit(s, j, &o, ids, &add, &rs)))
         status = run_submitted(s, j, &o, &add, &rs);
     free(ids);

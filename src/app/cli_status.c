@@ -150,7 +150,7 @@ static int print_campaigns(store_rows *q, const char *db)
         }
         if (step != 1) {
             if (step < 0)
-                fprintf(stderr, "motornet status: %s: %s\n", db, err);
+                cli_error("status", "%s: %s", db, err);
             break;
         }
         if (id != cs.id) {
@@ -162,7 +162,7 @@ static int print_campaigns(store_rows *q, const char *db)
             cs.rule = r.rule;
         }
         if (add_point(&cs, &r)) {
-            fprintf(stderr, "motornet status: out of memory\n");
+            cli_error("status", "out of memory");
             break;
         }
     }
@@ -189,19 +189,13 @@ int cmd_status(int argc, char **argv)
     }
     if (rc)
         return 2;
-    if (access(db, F_OK) != 0) {
-        fprintf(stderr, "motornet status: %s: no such database\n", db);
-        return 1;
-    }
+    store *s;
+    if ((rc = cli_store_open("status", db, STORE_READ_CURRENT, &s)))
+        return rc;
     char err[1024];
-    store *s = NULL;
-    if ((rc = store_open(db, STORE_READ_CURRENT, &s, err, sizeof err))) {
-        fprintf(stderr, "motornet status: %s\n", err);
-        return rc == STORE_REFUSED ? 2 : 1;
-    }
     store_rows *q;
     if (store_status(s, pos[0], &q, err, sizeof err)) {
-        fprintf(stderr, "motornet status: %s: %s\n", db, err);
+        cli_error("status", "%s: %s", db, err);
         store_close(s);
         return 1;
     }
@@ -210,7 +204,7 @@ int cmd_status(int argc, char **argv)
     store_close(s);
     if (!n_campaigns) {
         if (pos[0])
-            fprintf(stderr, "motornet status: %s: no campaign named '%s'\n", db, pos[0]);
+            cli_error("status", "%s: no campaign named '%s'", db, pos[0]);
         else
             printf("%s: no campaigns yet\n", db);
         return pos[0] ? 1 : 0;

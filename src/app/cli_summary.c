@@ -33,19 +33,13 @@ int cmd_summary(int argc, char **argv)
     }
     if (rc)
         return 2;
-    if (access(db, F_OK) != 0) {
-        fprintf(stderr, "motornet summary: %s: no such database\n", db);
-        return 1;
-    }
+    store *s;
+    if ((rc = cli_store_open("summary", db, STORE_READ_CURRENT, &s)))
+        return rc;
     char err[1024];
-    store *s = NULL;
-    if ((rc = store_open(db, STORE_READ_CURRENT, &s, err, sizeof err))) {
-        fprintf(stderr, "motornet summary: %s\n", err);
-        return rc == STORE_REFUSED ? 2 : 1;
-    }
     store_rows *q;
     if (store_summary(s, pos[0], &q, err, sizeof err)) {
-        fprintf(stderr, "motornet summary: %s: %s\n", db, err);
+        cli_error("summary", "%s: %s", db, err);
         store_close(s);
         return 1;
     }
@@ -54,7 +48,7 @@ int cmd_summary(int argc, char **argv)
     store_rows_close(q);
     store_close(s);
     if (n == 0 && pos[0]) {
-        fprintf(stderr, "motornet summary: %s: no campaign named '%s'\n", db, pos[0]);
+        cli_error("summary", "%s: no campaign named '%s'", db, pos[0]);
         return 1;
     }
     return n < 0 ? 1 : 0;

@@ -112,7 +112,7 @@ static int print_new(const job *j, const char *db)
     store_added a;
     if (store_open(db, STORE_READONLY, &s, err, sizeof err) ||
         store_preview(s, j, &a, err, sizeof err)) {
-        fprintf(stderr, "motornet validate: %s\n", err);
+        cli_error("validate", "%s", err);
         store_close(s);
         return 1;
     }

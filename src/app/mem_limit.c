@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "err.h"
 
 double mem_available_bytes(void)
@@ -55,7 +56,7 @@ int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd
         char *end;
         gb = strtod(opt_gb, &end);
         if (end == opt_gb || *end || !(gb > 0) || !isfinite(gb)) {
-            fprintf(stderr, "motornet %s: --max-memory needs a number of GB > 0, got '%s'\n", cmd,
+            cli_error(cmd, "--max-memory needs a number of GB > 0, got '%s'",
                     opt_gb);
             return -1;
         }
@@ -76,7 +77,7 @@ int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd
                   "use fewer --threads, or raise the limit with --max-memory GB (max_memory: GB "
                   "in the job)",
                   err, sizeof err)) {
-        fprintf(stderr, "motornet %s: %s: %s\n", cmd, j->file, err);
+        cli_error(cmd, "%s: %s", j->file, err);
         return -1;
     }
     return 0;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "names.h"
 #include "realize_opts.h"
 #include "relax.h"
@@ -108,12 +109,12 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
 {
     realize_params *p = &o->p;
     if (motor_find(o->motor, &p->net.motor)) {
-        fprintf(stderr, "motornet %s: --motor must be dipole or restlength (got '%s')\n", cmd,
+        cli_error(cmd, "--motor must be dipole or restlength (got '%s')",
                 o->motor);
         return 2;
     }
     if (span_find(o->motor_span, &p->net.span) != 0) {
-        fprintf(stderr, "motornet %s: --motor-span must be segment or strand (got '%s')\n", cmd,
+        cli_error(cmd, "--motor-span must be segment or strand (got '%s')",
                 o->motor_span);
         return 2;
     }
@@ -121,34 +122,33 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
      * asked to. */
     const char *measure = o->measure ? o->measure : o->no_relax ? "none" : default_measure;
     if (parse_measure(measure, &p->measure) != 0) {
-        fprintf(stderr, "motornet %s: --measure: unknown measurement in '%s'\n", cmd, measure);
+        cli_error(cmd, "--measure: unknown measurement in '%s'", measure);
         return 2;
     }
     if (o->ramp) {
         if (parse_ramp(o->ramp, p) != 0) {
-            fprintf(stderr,
-                    "motornet %s: --ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
-                    "whole one), got '%s'\n",
-                    cmd, o->ramp);
+            cli_error(cmd,
+                    "--ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
+                    "whole one), got '%s'", o->ramp);
             return 2;
         }
         p->measure |= MEASURE_RAMP;
     }
     if (strlen(o->method) >= sizeof p->method || !relax_method_find(o->method)) {
-        fprintf(stderr, "motornet %s: --method must be one of %s (got '%s')\n", cmd,
+        cli_error(cmd, "--method must be one of %s (got '%s')",
                 relax_method_names(), o->method);
         return 2;
     }
     snprintf(p->method, sizeof p->method, "%s", o->method);
     if (o->fallback && fallback_find(o->fallback, &p->fallback) != 0) {
-        fprintf(stderr, "motornet %s: --fallback must be newton or none (got '%s')\n", cmd,
+        cli_error(cmd, "--fallback must be newton or none (got '%s')",
                 o->fallback);
         return 2;
     }
     p->relax = !o->no_relax;
     char err[256];
     if (realize_params_check(p, err, sizeof err) != 0) {
-        fprintf(stderr, "motornet %s: %s\n", cmd, err);
+        cli_error(cmd, "%s", err);
         return 2;
     }
     return 0;

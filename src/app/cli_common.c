@@ -1,0 +1,38 @@
+/* cli_common.c - what the subcommands share (cli.h): the message prefix, the exit status of a
+ * store error, and opening an existing store. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+void cli_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "motornet %s: ", cmd);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int cli_store_status(int rc)
+{
+    return rc == STORE_REFUSED ? 2 : 1;
+}
+
+int cli_store_open(const char *cmd, const char *db, int mode, store **out)
+{
+    *out = NULL;
+    if (access(db, F_OK) != 0) {
+        cli_error(cmd, "%s: no such database", db);
+        return 1;
+    }
+    char err[1024];
+    int rc = store_open(db, mode, out, err, sizeof err);
+    if (rc) {
+        cli_error(cmd, "%s", err);
+        return cli_store_status(rc);
+    }
+    return 0;
+}
