@@ -409,12 +409,12 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
     }
     if (!found)
         cli_error("draw",
-                "%s: realization %lld: its point %s is in none of the job files "
-                "of campaign '%s' as this motornet expands them",
-                db, sr.realization_id, sr.hash, sr.campaign);
+                  "%s: realization %lld: its point %s is in none of the job files "
+                  "of campaign '%s' as this motornet expands them",
+                  db, sr.realization_id, sr.hash, sr.campaign);
     else
         cli_error("draw", "realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'",
-            sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
+                  sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
     store_realization_free(&sr);
     return found ? 0 : 1;
 }
@@ -424,8 +424,7 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
 static int from_store(const char *db, int rid, int pid, int idx, int field, realize_params *p)
 {
     if ((rid >= 0) == (pid >= 0 || idx >= 0) || (pid >= 0) != (idx >= 0)) {
-        cli_error("draw",
-                "--db needs either --realization ID or --point ID --idx I");
+        cli_error("draw", "--db needs either --realization ID or --point ID --idx I");
         return 2;
     }
     int rc = stored_params(db, rid, pid, idx, p);

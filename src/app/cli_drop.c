@@ -37,8 +37,7 @@ int cmd_drop(int argc, char **argv)
     store_dropped d;
     if ((rc = store_lock(s, err, sizeof err)) ||
         (rc = store_drop_campaign(s, pos[0], &d, err, sizeof err))) {
-        cli_error("drop", "%s%s", err,
-                rc == STORE_LOCKED ? " (nothing dropped)" : "");
+        cli_error("drop", "%s%s", err, rc == STORE_LOCKED ? " (nothing dropped)" : "");
         store_close(s);
         return 1;
     }

@@ -168,7 +168,7 @@ int cmd_merge(int argc, char **argv)
         double t0 = clock_now_s();
         if ((rc = store_merge_shard(s, pos[i], &mc, err, sizeof err))) {
             cli_error("merge", "%s\n%s%s is as it was before this shard", err,
-                    i > 1 ? "the shards before it are merged; " : "", target);
+                      i > 1 ? "the shards before it are merged; " : "", target);
             status = cli_store_status(rc);
             goto out_store;
         }

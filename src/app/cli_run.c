@@ -184,17 +184,18 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     }
     if (stopped) {
         cli_error("run",
-                "interrupted with %lld of %lld done; resume with: "
-                "motornet run %s --db %s",
-                c->done, c->total, o->job_path, o->db);
+                  "interrupted with %lld of %lld done; resume with: "
+                  "motornet run %s --db %s",
+                  c->done, c->total, o->job_path, o->db);
         return 1;
     }
     if (c->exhausted > 0 || c->done < c->total) {
         cli_error("run",
-                "%lld realizations stay failed (after %d attempts, or at once "
-                "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, seed, error FROM "
-                "realizations WHERE status = 'failed'\"",
-                c->total - c->done, o->max_attempts, o->db);
+                  "%lld realizations stay failed (after %d attempts, or at once "
+                  "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, "
+                  "seed, error FROM "
+                  "realizations WHERE status = 'failed'\"",
+                  c->total - c->done, o->max_attempts, o->db);
         return 1;
     }
     if (!o->quiet && o->nshards > 1)

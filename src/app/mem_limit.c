@@ -56,8 +56,7 @@ int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd
         char *end;
         gb = strtod(opt_gb, &end);
         if (end == opt_gb || *end || !(gb > 0) || !isfinite(gb)) {
-            cli_error(cmd, "--max-memory needs a number of GB > 0, got '%s'",
-                    opt_gb);
+            cli_error(cmd, "--max-memory needs a number of GB > 0, got '%s'", opt_gb);
             return -1;
         }
         snprintf(why, sizeof why, "--max-memory");

@@ -109,13 +109,11 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
 {
     realize_params *p = &o->p;
     if (motor_find(o->motor, &p->net.motor)) {
-        cli_error(cmd, "--motor must be dipole or restlength (got '%s')",
-                o->motor);
+        cli_error(cmd, "--motor must be dipole or restlength (got '%s')", o->motor);
         return 2;
     }
     if (span_find(o->motor_span, &p->net.span) != 0) {
-        cli_error(cmd, "--motor-span must be segment or strand (got '%s')",
-                o->motor_span);
+        cli_error(cmd, "--motor-span must be segment or strand (got '%s')", o->motor_span);
         return 2;
     }
     /* Measurements of an unrelaxed state mean nothing, so --no-relax measures none unless
@@ -128,21 +126,20 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
     if (o->ramp) {
         if (parse_ramp(o->ramp, p) != 0) {
             cli_error(cmd,
-                    "--ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
-                    "whole one), got '%s'", o->ramp);
+                      "--ramp: want GMIN:GMAX:STEPS[:log|lin] (numbers, STEPS a "
+                      "whole one), got '%s'",
+                      o->ramp);
             return 2;
         }
         p->measure |= MEASURE_RAMP;
     }
     if (strlen(o->method) >= sizeof p->method || !relax_method_find(o->method)) {
-        cli_error(cmd, "--method must be one of %s (got '%s')",
-                relax_method_names(), o->method);
+        cli_error(cmd, "--method must be one of %s (got '%s')", relax_method_names(), o->method);
         return 2;
     }
     snprintf(p->method, sizeof p->method, "%s", o->method);
     if (o->fallback && fallback_find(o->fallback, &p->fallback) != 0) {
-        cli_error(cmd, "--fallback must be newton or none (got '%s')",
-                o->fallback);
+        cli_error(cmd, "--fallback must be newton or none (got '%s')", o->fallback);
         return 2;
     }
     p->relax = !o->no_relax;
