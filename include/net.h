@@ -14,6 +14,20 @@ typedef enum { MOTOR_DIPOLE = 0, MOTOR_RESTLENGTH = 1 } motor_model;
  * between two consecutive crosslinks of it (m >= 1 segments). */
 typedef enum { MOTOR_SPAN_SEGMENT = 0, MOTOR_SPAN_STRAND = 1 } motor_span;
 
+/* Strands and motors are counted in groups by their length m in lattice segments: m = 1, 2, 3
+ * and m >= 4, the last group taking every longer one (the store has a column per group). */
+#define NET_LENGTH_GROUPS 4
+
+/* The group of length m >= 1. */
+static inline int net_length_group(int m)
+{
+    return m >= NET_LENGTH_GROUPS ? NET_LENGTH_GROUPS - 1 : (m >= 1 ? m - 1 : 0);
+}
+
+/* A motor of m segments is folded when its ends are closer than NET_FOLD_RATIO m l0
+ * (docs/MODEL_CHOICES.md, "Folded"). */
+#define NET_FOLD_RATIO 0.3
+
 /* Everything that defines one network realization. */
 typedef struct {
     int W;             /* lattice side, even, >= 8 */
@@ -93,7 +107,7 @@ typedef struct {
     int n_segments;         /* after pruning */
     int n_crosslinks;
     int n_motor_candidates;     /* segment: segments between two crosslinks; strand: strands */
-    int n_strands_by_len[4];    /* strands of m = 1, 2, 3, >= 4 segments between two crosslinks */
+    int n_strands_by_len[NET_LENGTH_GROUPS]; /* strands between two crosslinks, by length */
     int phantom_count[3];       /* vertices whose phantom is direction 0, 1, 2 */
     int n_pieces_diluted;       /* filament pieces after dilution (before pruning) */
     double mean_length_diluted; /* mean piece length after dilution, in l0 (rings count W or 2W) */
@@ -152,14 +166,14 @@ static inline double net_area(const net *n)
  * amp * noise. */
 void net_initial_state(const net *n, double gamma, double amp, double *pos);
 
-/* Fraction of motors whose end-to-end distance |r_ij| < 0.3 m l0 at pos, m = motor_len
+/* Fraction of motors whose end-to-end distance |r_ij| < NET_FOLD_RATIO m l0 at pos, m = motor_len
  * (0 without motors). */
 double net_folded_fraction(const net *n, const double *pos, double gamma);
 
 /* The folded fraction among the motors of m = 1, 2, 3, >= 4 segments, in frac[0..3] (NAN
  * where no motor has that length); count[0..3] (may be NULL) receives how many motors each. */
-void net_folded_by_length(const net *n, const double *pos, double gamma, double frac[4],
-                          int count[4]);
+void net_folded_by_length(const net *n, const double *pos, double gamma,
+                          double frac[NET_LENGTH_GROUPS], int count[NET_LENGTH_GROUPS]);
 
 /* Mean motor_len of the motors in l0 (NAN without motors; exactly 1 for the segment span). */
 double net_motor_length_mean(const net *n);

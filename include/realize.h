@@ -78,10 +78,10 @@ typedef struct {
     double area;
     /* final state (at gamma, after relaxation) */
     energy_parts e;
-    double folded_fraction;     /* motors with r_ij < 0.3 m l0 */
+    double folded_fraction;     /* motors with r_ij < NET_FOLD_RATIO m l0 */
     double motor_length_mean;   /* mean span m of the motors in l0 (NAN without motors) */
-    double folded_by_length[4]; /* folded fraction among motors of m = 1, 2, 3, >= 4 (NAN: none) */
-    int motors_by_length[4];    /* how many motors have m = 1, 2, 3, >= 4 */
+    double folded_by_length[NET_LENGTH_GROUPS]; /* folded fraction per length group (NAN: none) */
+    int motors_by_length[NET_LENGTH_GROUPS];    /* how many motors in each length group */
     int n_strands;              /* strands between two crosslinks (motor candidates of `strand`) */
     /* relaxation (summed over every relaxation of the realization) */
     int iterations, evaluations, converged;

@@ -47,13 +47,13 @@ static void print_json(FILE *f, const realize_params *p, const realize_result *r
     json_num(f, "motor_length_mean", r->motor_length_mean, 1);
     json_key(f, "folded_by_length");
     fputc('{', f);
-    static const char *const m_names[4] = {"1", "2", "3", ">=4"};
-    for (int g = 0; g < 4; g++) {
+    static const char *const m_names[NET_LENGTH_GROUPS] = {"1", "2", "3", ">=4"};
+    for (int g = 0; g < NET_LENGTH_GROUPS; g++) {
         json_key(f, m_names[g]);
         fputc('{', f);
         json_int(f, "motors", r->motors_by_length[g], 1);
         json_num(f, "folded", r->folded_by_length[g], 0);
-        fputs(g < 3 ? "}, " : "}}, ", f);
+        fputs(g < NET_LENGTH_GROUPS - 1 ? "}, " : "}}, ", f);
     }
     json_int(f, "n_strands", r->n_strands, 1);
     json_num(f, "G", r->G, 1);

@@ -231,7 +231,7 @@ static void bind_result(store *s, const store_task *t, const realize_result *r)
     sqlite3_bind_int(st, 20, r->maxwell);
     sqlite3_bind_int(st, 21, r->evaluations);
     store_bind_real(st, 22, r->motor_length_mean); /* NAN (NULL) without motors */
-    for (int g = 0; g < 4; g++)
+    for (int g = 0; g < NET_LENGTH_GROUPS; g++)    /* columns folded_m1 .. folded_m4 */
         store_bind_real(st, 23 + g, r->folded_by_length[g]);
     if (isfinite(r->G))
         sqlite3_bind_int(st, 27, r->G < 0);

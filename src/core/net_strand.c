@@ -89,7 +89,7 @@ int net_strands_find(net *n)
     memset(n->n_strands_by_len, 0, sizeof n->n_strands_by_len);
     for (int k = 0; k < n->n_strands; k++)
         if (net_strand_is_candidate(n, k, MOTOR_SPAN_STRAND))
-            n->n_strands_by_len[n->strand_len[k] < 4 ? n->strand_len[k] - 1 : 3]++;
+            n->n_strands_by_len[net_length_group(n->strand_len[k])]++;
     free(succ);
     free(has_pred);
     free(used);
@@ -120,13 +120,13 @@ void net_motor_place(net *n, int m, int k)
             n->bond_rest[n->strand_bonds[q]] = n->s - n->f0 / n->n_sub;
 }
 
-/* Is motor m folded at pos: |r_ij| < 0.3 m l0. */
+/* Is motor m folded at pos: |r_ij| < NET_FOLD_RATIO m l0. */
 static int motor_folded(const net *n, const double *pos, double gamma, int m)
 {
     double rx, ry;
     net_image_vector(n, pos, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m],
                      &rx, &ry);
-    double lim = 0.3 * n->motor_len[m];
+    double lim = NET_FOLD_RATIO * n->motor_len[m];
     return rx * rx + ry * ry < lim * lim;
 }
 
@@ -140,16 +140,16 @@ double net_folded_fraction(const net *n, const double *pos, double gamma)
     return (double)folded / n->n_motors;
 }
 
-void net_folded_by_length(const net *n, const double *pos, double gamma, double frac[4],
-                          int count[4])
+void net_folded_by_length(const net *n, const double *pos, double gamma,
+                          double frac[NET_LENGTH_GROUPS], int count[NET_LENGTH_GROUPS])
 {
-    int c[4] = {0, 0, 0, 0}, f[4] = {0, 0, 0, 0};
+    int c[NET_LENGTH_GROUPS] = {0}, f[NET_LENGTH_GROUPS] = {0};
     for (int m = 0; m < n->n_motors; m++) {
-        int len = n->motor_len[m], g = len >= 4 ? 3 : (len >= 1 ? len - 1 : 0);
+        int g = net_length_group(n->motor_len[m]);
         c[g]++;
         f[g] += motor_folded(n, pos, gamma, m);
     }
-    for (int g = 0; g < 4; g++) {
+    for (int g = 0; g < NET_LENGTH_GROUPS; g++) {
         frac[g] = c[g] > 0 ? (double)f[g] / c[g] : NAN;
         if (count)
             count[g] = c[g];

@@ -405,7 +405,7 @@ static void count_network(const net *n, realize_result *r)
     r->n_crosslinks = n->n_crosslinks;
     r->n_motors = n->n_motors;
     r->n_filaments = n->n_filaments;
-    for (int g = 0; g < 4; g++)
+    for (int g = 0; g < NET_LENGTH_GROUPS; g++)
         r->n_strands += n->n_strands_by_len[g];
     r->maxwell = net_maxwell_count(n, 0);
     r->area = net_area(n);
