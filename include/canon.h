@@ -13,23 +13,20 @@
 /* The seed of realization idx of a point with lattice W and dilution Q in a campaign with
  * seed campaign_seed. Only these four enter (common random numbers: every kappa, rho_M, f0,
  * motor and n_sub of a grid runs on the same networks). Stable: splitmix64 finalizer of the
- * FNV-1a 64 hash of the text "seed=S;W=W;Q=Q;idx=I" (Q in job_format_double form), with the
+ * FNV-1a 64 hash of the text "seed=S;W=W;Q=Q;idx=I" (Q in canon_format_double form), with the
  * top bit cleared so that it fits SQLite's signed INTEGER. */
-uint64_t job_seed(uint64_t campaign_seed, int W, double Q, int idx);
+uint64_t canon_seed(uint64_t campaign_seed, int W, double Q, int idx);
 
 /* The one text form of a double in canonical texts: the shortest "%.Ng" (N = 1..17) that
  * reads back as the same double ("0.001" for both 1e-3 and 0.001). Returns buf. */
-char *job_format_double(double x, char *buf, size_t len);
+char *canon_format_double(double x, char *buf, size_t len);
 
 /* FNV-1a 64 of n bytes. */
-uint64_t job_fnv1a64(const void *data, size_t n);
+uint64_t canon_fnv1a64(const void *data, size_t n);
 
 /* The canonical text of p (the parameters that define a point's results, sorted keys) into
  * buf; the hash of that text into hash (17 bytes). */
-void job_point_canonical(const realize_params *p, char *buf, size_t len, char hash[17]);
-
-/* Name of a motor model ("dipole", "restlength"). */
-const char *job_motor_name(motor_model m);
+void canon_point_text(const realize_params *p, char *buf, size_t len, char hash[17]);
 
 /* The splitmix64 finalizer (Steele, Lea, Flood 2014): the one bit mixer of seeds and shards. */
 uint64_t canon_splitmix64(uint64_t x);

@@ -21,11 +21,11 @@
 #define JOB_MAX_N_SUB 64
 
 /* One expanded grid point: the full parameters of its realizations (p.net.seed is left 0:
- * the seed of a realization comes from job_seed), the canonical text of everything that
+ * the seed of a realization comes from canon_seed), the canonical text of everything that
  * defines its results and the hash of that text. */
 typedef struct {
     realize_params p;
-    char canon[512];       /* sorted "key=value;" text, floats in job_format_double form */
+    char canon[512];       /* sorted "key=value;" text, floats in canon_format_double form */
     char hash[17];         /* FNV-1a 64 of canon, 16 lower-case hex digits */
     char settings[384];    /* measurement and relaxer settings as a JSON object */
     int rho_line, rho_col; /* where its rho_M value is in the file (0 when defaulted) */

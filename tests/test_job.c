@@ -269,19 +269,19 @@ static void test_hash_functions_pinned(void **state)
 {
     (void)state;
     /* FNV-1a 64 reference values */
-    assert_true(job_fnv1a64("", 0) == 0xcbf29ce484222325ULL);
-    assert_true(job_fnv1a64("a", 1) == 0xaf63dc4c8601ec8cULL);
-    assert_true(job_fnv1a64("foobar", 6) == 0x85944171f73967e8ULL);
+    assert_true(canon_fnv1a64("", 0) == 0xcbf29ce484222325ULL);
+    assert_true(canon_fnv1a64("a", 1) == 0xaf63dc4c8601ec8cULL);
+    assert_true(canon_fnv1a64("foobar", 6) == 0x85944171f73967e8ULL);
     char buf[40];
-    assert_string_equal(job_format_double(1e-3, buf, sizeof buf), "0.001");
-    assert_string_equal(job_format_double(0.001, buf, sizeof buf), "0.001");
-    assert_string_equal(job_format_double(1e-5, buf, sizeof buf), "1e-05");
-    assert_string_equal(job_format_double(-0.0, buf, sizeof buf), "0");
-    assert_string_equal(job_format_double(0.1 + 0.2, buf, sizeof buf), "0.30000000000000004");
-    assert_string_equal(job_format_double(16, buf, sizeof buf), "16");
+    assert_string_equal(canon_format_double(1e-3, buf, sizeof buf), "0.001");
+    assert_string_equal(canon_format_double(0.001, buf, sizeof buf), "0.001");
+    assert_string_equal(canon_format_double(1e-5, buf, sizeof buf), "1e-05");
+    assert_string_equal(canon_format_double(-0.0, buf, sizeof buf), "0");
+    assert_string_equal(canon_format_double(0.1 + 0.2, buf, sizeof buf), "0.30000000000000004");
+    assert_string_equal(canon_format_double(16, buf, sizeof buf), "16");
     /* the seed mapping is part of the store's contract: pinned */
-    assert_true(job_seed(1, 16, 0.25, 0) == 0x54e44e08987627fdULL);
-    assert_true(job_seed(1, 16, 0.25, 0) < (1ULL << 63));
+    assert_true(canon_seed(1, 16, 0.25, 0) == 0x54e44e08987627fdULL);
+    assert_true(canon_seed(1, 16, 0.25, 0) < (1ULL << 63));
 }
 
 static void test_seeds_common_random_numbers(void **state)
@@ -294,15 +294,15 @@ static void test_seeds_common_random_numbers(void **state)
     for (int a = 0; a < j->n_points; a++)
         for (int b = 0; b < j->n_points; b++) {
             const net_params *x = &j->points[a].p.net, *y = &j->points[b].p.net;
-            uint64_t sx = job_seed(42, x->W, x->Q, 1), sy = job_seed(42, y->W, y->Q, 1);
+            uint64_t sx = canon_seed(42, x->W, x->Q, 1), sy = canon_seed(42, y->W, y->Q, 1);
             if (x->W == y->W && x->Q == y->Q)
                 assert_true(sx == sy);
             else
                 assert_true(sx != sy);
         }
-    assert_true(job_seed(42, 16, 0.25, 0) != job_seed(42, 16, 0.25, 1));
-    assert_true(job_seed(42, 16, 0.25, 0) != job_seed(43, 16, 0.25, 0));
-    assert_true(job_seed(42, 16, 0.25, 0) == job_seed(42, 16, 2.5e-1, 0));
+    assert_true(canon_seed(42, 16, 0.25, 0) != canon_seed(42, 16, 0.25, 1));
+    assert_true(canon_seed(42, 16, 0.25, 0) != canon_seed(43, 16, 0.25, 0));
+    assert_true(canon_seed(42, 16, 0.25, 0) == canon_seed(42, 16, 2.5e-1, 0));
     job_free(j);
 }
 

@@ -240,7 +240,7 @@ static double hashed_imbalance(const job *j, int N)
             char t[64];
             snprintf(t, sizeof t, "%s;%d", j->points[p].hash, i);
             char h[17];
-            snprintf(h, sizeof h, "%016llx", (unsigned long long)job_fnv1a64(t, strlen(t)));
+            snprintf(h, sizeof h, "%016llx", (unsigned long long)canon_fnv1a64(t, strlen(t)));
             double e = shard_cost_estimate(&j->points[p].p);
             c[shard_offset(h, N)] += e;
             tot += e;

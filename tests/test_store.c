@@ -308,7 +308,7 @@ static void test_resubmit(void **state)
     assert_int_equal(q1(s, "SELECT count(DISTINCT seed) FROM realizations"), 3);
     char sql[200];
     snprintf(sql, sizeof sql, "SELECT count(*) FROM realizations WHERE idx = 2 AND seed = %lld",
-             (long long)job_seed(5, 16, 0.25, 2));
+             (long long)canon_seed(5, 16, 0.25, 2));
     assert_int_equal(q1(s, sql), 4);
     /* the same job again: nothing */
     int64_t ids2[8];
@@ -391,7 +391,7 @@ static void test_claim_retry_reclaim(void **state)
         assert_int_equal(t[i].idx, i / 4);
         assert_int_equal(t[i].point_index, i % 4);
         assert_int_equal(t[i].attempts, 1);
-        assert_true(t[i].seed == job_seed(5, 16, 0.25, t[i].idx));
+        assert_true(t[i].seed == canon_seed(5, 16, 0.25, t[i].idx));
     }
     store_task none;
     assert_int_equal(store_claim(s, 2, "host:1", &none, err, sizeof err), 0);
@@ -502,7 +502,7 @@ static void test_adaptive(void **state)
     assert_true(q1(s, "SELECT min(seed = (SELECT seed FROM realizations WHERE point_id = 2 AND "
                       "idx = r.idx)) FROM realizations r WHERE point_id = 1 AND idx < 3") == 1);
     assert_true((uint64_t)q1(s, "SELECT seed FROM realizations WHERE point_id = 1 AND idx = 6") ==
-                job_seed(j->seed, 8, 0.25, 6));
+                canon_seed(j->seed, 8, 0.25, 6));
     store_point_state ps[2];
     adaptive_states(s, ps, 2);
     assert_int_equal(ps[0].state, STORE_MAX_REACHED);

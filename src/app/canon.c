@@ -7,7 +7,7 @@
 #include "canon.h"
 #include "names.h"
 
-uint64_t job_fnv1a64(const void *data, size_t n)
+uint64_t canon_fnv1a64(const void *data, size_t n)
 {
     const unsigned char *p = data;
     uint64_t h = 0xcbf29ce484222325ULL;
@@ -26,7 +26,7 @@ uint64_t canon_splitmix64(uint64_t x)
     return x ^ (x >> 31);
 }
 
-char *job_format_double(double x, char *buf, size_t len)
+char *canon_format_double(double x, char *buf, size_t len)
 {
     if (x == 0) { /* one form for +0 and -0 */
         snprintf(buf, len, "0");
@@ -40,23 +40,18 @@ char *job_format_double(double x, char *buf, size_t len)
     return buf;
 }
 
-uint64_t job_seed(uint64_t campaign_seed, int W, double Q, int idx)
+uint64_t canon_seed(uint64_t campaign_seed, int W, double Q, int idx)
 {
     char q[32], text[128];
-    job_format_double(Q, q, sizeof q);
+    canon_format_double(Q, q, sizeof q);
     int n = snprintf(text, sizeof text, "seed=%llu;W=%d;Q=%s;idx=%d",
                      (unsigned long long)campaign_seed, W, q, idx);
-    return canon_splitmix64(job_fnv1a64(text, (size_t)n)) & 0x7fffffffffffffffULL;
+    return canon_splitmix64(canon_fnv1a64(text, (size_t)n)) & 0x7fffffffffffffffULL;
 }
 
 void canon_hex64(uint64_t h, char out[17])
 {
     snprintf(out, 17, "%016llx", (unsigned long long)h);
-}
-
-const char *job_motor_name(motor_model m)
-{
-    return motor_name(m);
 }
 
 const char *canon_measure_text(unsigned m, char *buf, size_t len)
@@ -80,11 +75,11 @@ static int kv_cmp(const void *a, const void *b)
     return strcmp(((const kv *)a)->key, ((const kv *)b)->key);
 }
 
-void job_point_canonical(const realize_params *p, char *buf, size_t len, char hash[17])
+void canon_point_text(const realize_params *p, char *buf, size_t len, char hash[17])
 {
     kv f[24];
     int n = 0;
-#define KV_D(k, x) (f[n].key = (k), job_format_double((x), f[n].val, sizeof f[n].val), n++)
+#define KV_D(k, x) (f[n].key = (k), canon_format_double((x), f[n].val, sizeof f[n].val), n++)
 #define KV_I(k, x) (f[n].key = (k), snprintf(f[n].val, sizeof f[n].val, "%d", (x)), n++)
 #define KV_S(k, x) (f[n].key = (k), snprintf(f[n].val, sizeof f[n].val, "%s", (x)), n++)
     KV_I("W", p->net.W);
@@ -92,7 +87,7 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
     KV_D("kappa", p->net.kappa);
     KV_D("rho_m", p->net.rho_m);
     KV_D("f0", p->net.f0);
-    KV_S("motor", job_motor_name(p->net.motor));
+    KV_S("motor", motor_name(p->net.motor));
     KV_I("n_sub", p->net.n_sub);
     /* The span joins the canonical text only when it is not the span every point had before
      * it existed, so existing stores' point hashes stay what they were. */
@@ -129,7 +124,7 @@ void job_point_canonical(const realize_params *p, char *buf, size_t len, char ha
     buf[0] = 0;
     for (int i = 0; i < n && used < len; i++)
         used += (size_t)snprintf(buf + used, len - used, "%s=%s;", f[i].key, f[i].val);
-    canon_hex64(job_fnv1a64(buf, strlen(buf)), hash);
+    canon_hex64(canon_fnv1a64(buf, strlen(buf)), hash);
 }
 
 void canon_point_settings(const realize_params *p, char *buf, size_t len)
@@ -139,9 +134,9 @@ void canon_point_settings(const realize_params *p, char *buf, size_t len)
                      "{\"measure\":\"%s\",\"perturb\":%s,\"relax\":{\"method\":\"%s\","
                      "\"ftol\":%s,\"max_iter\":%d,\"max_seconds\":%s%s}",
                      canon_measure_text(p->measure, m, sizeof m),
-                     job_format_double(p->perturb, a, sizeof a), p->method,
-                     job_format_double(p->ftol, b, sizeof b), p->max_iter,
-                     job_format_double(p->max_seconds > 0 ? p->max_seconds : 0, c, sizeof c),
+                     canon_format_double(p->perturb, a, sizeof a), p->method,
+                     canon_format_double(p->ftol, b, sizeof b), p->max_iter,
+                     canon_format_double(p->max_seconds > 0 ? p->max_seconds : 0, c, sizeof c),
                      p->fallback ? "" : ",\"fallback\":\"none\"");
     if (n < 0 || (size_t)n >= len)
         return;
@@ -149,11 +144,11 @@ void canon_point_settings(const realize_params *p, char *buf, size_t len)
         n += snprintf(buf + n, len - (size_t)n,
                       ",\"ramp\":{\"min\":%s,\"max\":%s,\"steps\":%d,\"spacing\":\"%s\","
                       "\"sigma_c_factor\":%s}",
-                      job_format_double(p->ramp_min, a, sizeof a),
-                      job_format_double(p->ramp_max, b, sizeof b), p->ramp_steps,
+                      canon_format_double(p->ramp_min, a, sizeof a),
+                      canon_format_double(p->ramp_max, b, sizeof b), p->ramp_steps,
                       p->ramp_log ? "log" : "lin",
-                      job_format_double(p->sigma_c_factor, d, sizeof d));
+                      canon_format_double(p->sigma_c_factor, d, sizeof d));
     if ((size_t)n < len)
         snprintf(buf + n, len - (size_t)n, ",\"motor_eps\":%s}",
-                 job_format_double(p->net.motor_eps, e, sizeof e));
+                 canon_format_double(p->net.motor_eps, e, sizeof e));
 }

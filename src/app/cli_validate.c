@@ -13,6 +13,7 @@
 #include "job.h"
 #include "mem_limit.h"
 #include "motor_check.h"
+#include "names.h"
 #include "progress.h"
 #include "shard.h"
 #include "store.h"
@@ -87,11 +88,11 @@ static void print_axes(const job *j)
         for (int m = 0; m < n; m++) {
             char b[32];
             if (k == 5)
-                snprintf(b, sizeof b, "%s", job_motor_name((motor_model)(int)seen[m]));
+                snprintf(b, sizeof b, "%s", motor_name((motor_model)(int)seen[m]));
             else if (k == 7)
                 snprintf(b, sizeof b, "%s", seen[m] ? "strand" : "segment");
             else
-                job_format_double(seen[m], b, sizeof b);
+                canon_format_double(seen[m], b, sizeof b);
             printf("%s%s", m ? ", " : " ", b);
         }
         printf("%s\n", more ? ", ..." : "");

@@ -414,7 +414,7 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
         char perr[200];
         if (realize_params_check(&pt->p, perr, sizeof perr))
             return YC_FAIL(c, root, "%s", perr);
-        job_point_canonical(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
+        canon_point_text(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
         canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);
         for (int d = nd - 1; d >= 0; d--) {
             if (++idx[d] < dim_len[d])
@@ -496,7 +496,7 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
             memcpy(j->yaml, text, len);
             j->yaml[len] = 0;
             j->yaml_len = len;
-            canon_hex64(job_fnv1a64(text, len), j->yaml_hash);
+            canon_hex64(canon_fnv1a64(text, len), j->yaml_hash);
         }
     }
     if (rc) {

@@ -27,7 +27,7 @@ static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at)
     if (at->type == YAML_SCALAR_NODE) /* quote the value as written */
         snprintf(t, sizeof t, "%s", yc_stext(at));
     else
-        job_format_double(v, t, sizeof t);
+        canon_format_double(v, t, sizeof t);
     net_params q;
     net_params_default(&q);
     switch (a) { /* the integer axes are integers within +-1e9 (axis_scalar) or a range's */
@@ -174,7 +174,7 @@ static int axis_range(yaml_ctx *c, int a, axis *ax, yaml_node_t *map)
         if (axis_def[a].kind == K_INT && v != floor(v)) {
             char tv[32];
             return YC_FAIL(c, map, "%s: %s gives %s, not an integer", key, rn,
-                           job_format_double(v, tv, sizeof tv));
+                           canon_format_double(v, tv, sizeof tv));
         }
         if (check_axis_value(c, a, v, map))
             return -1;

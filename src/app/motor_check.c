@@ -52,7 +52,7 @@ static int fewest_candidates(const job *j, int i, int *have, int *at_idx, uint64
             break;
         }
         *budget -= cost;
-        uint64_t seed = job_seed(j->seed, p->net.W, p->net.Q, idx);
+        uint64_t seed = canon_seed(j->seed, p->net.W, p->net.Q, idx);
         int want, h;
         char err[512];
         if (motor_check(p, seed, &want, &h, err, sizeof err) < 0) {

@@ -140,7 +140,7 @@ static int grow_point(store *s, int i)
         sqlite3_reset(st);
         sqlite3_bind_int64(st, 1, s->run_ids[i]);
         sqlite3_bind_int(st, 2, k);
-        sqlite3_bind_int64(st, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)canon_seed(j->seed, np->W, np->Q, k));
         if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
             sqlite3_finalize(st);
             return -(rc ? rc : SQLITE_ERROR);

@@ -85,7 +85,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
     sqlite3_bind_double(ins_p, 6, np->rho_m);
     sqlite3_bind_double(ins_p, 7, np->f0);
     sqlite3_bind_double(ins_p, 8, np->rho_m * np->f0);
-    store_bind_text(ins_p, 9, job_motor_name(np->motor));
+    store_bind_text(ins_p, 9, motor_name(np->motor));
     sqlite3_bind_int(ins_p, 10, np->n_sub);
     store_bind_text(ins_p, 11, pt->settings);
     store_bind_text(ins_p, 12, pt->canon);
@@ -107,7 +107,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
         sqlite3_reset(ins_r);
         sqlite3_bind_int64(ins_r, 1, *pid);
         sqlite3_bind_int(ins_r, 2, k);
-        sqlite3_bind_int64(ins_r, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        sqlite3_bind_int64(ins_r, 3, (sqlite3_int64)canon_seed(j->seed, np->W, np->Q, k));
         if ((rc = step_done(ins_r)))
             return rc;
         a->new_realizations += sqlite3_changes(s->db);

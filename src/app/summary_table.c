@@ -25,7 +25,7 @@ static void num(char *cell, int has, double x, int csv, int se)
     if (!has)
         snprintf(cell, CELL, "%s", csv ? "" : "-");
     else if (csv)
-        job_format_double(x, cell, CELL);
+        canon_format_double(x, cell, CELL);
     else
         snprintf(cell, CELL, se ? "%.2g" : "%.4g", x);
 }
@@ -35,10 +35,10 @@ static void fill(table_row *t, const store_point_row *r, int csv)
     /* the parameters exactly, as the job file gives them (0.00234035, not 0.00234) */
     snprintf(t->c[0], CELL, "%s", r->campaign);
     snprintf(t->c[1], CELL, "%d", r->W);
-    job_format_double(r->Q, t->c[2], CELL);
-    job_format_double(r->kappa, t->c[3], CELL);
-    job_format_double(r->rho_m, t->c[4], CELL);
-    job_format_double(r->f0, t->c[5], CELL);
+    canon_format_double(r->Q, t->c[2], CELL);
+    canon_format_double(r->kappa, t->c[3], CELL);
+    canon_format_double(r->rho_m, t->c[4], CELL);
+    canon_format_double(r->f0, t->c[5], CELL);
     snprintf(t->c[6], CELL, "%s", r->motor);
     snprintf(t->c[7], CELL, "%d", r->n_sub);
     snprintf(t->c[8], CELL, "%d", r->n);

@@ -30,14 +30,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (int i = 0; i < j->n_points; i = i < 63 ? i + 1 : i < j->n_points - 1 ? j->n_points - 1 : i + 1) {
         const job_point *pt = &j->points[i];
         char canon[512], hash[17];
-        job_point_canonical(&pt->p, canon, sizeof canon, hash);
+        canon_point_text(&pt->p, canon, sizeof canon, hash);
         if (strcmp(canon, pt->canon) || strcmp(hash, pt->hash) || strlen(pt->hash) != 16)
             abort(); /* the canonical text is a pure function of the parameters */
         char perr[256];
         if (pt->p.net.W < 8 || pt->p.net.W > JOB_MAX_W || pt->p.net.n_sub < 1 ||
             pt->p.net.n_sub > JOB_MAX_N_SUB || realize_params_check(&pt->p, perr, sizeof perr))
             abort(); /* what the runner gets passes the one check of realize_run */
-        (void)job_seed(j->seed, pt->p.net.W, pt->p.net.Q, j->realizations - 1);
+        (void)canon_seed(j->seed, pt->p.net.W, pt->p.net.Q, j->realizations - 1);
     }
     job_free(j);
     return 0;
