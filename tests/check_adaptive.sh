@@ -15,14 +15,8 @@ check_name=check_adaptive
 
 cp jobs/adaptive.yaml "$T/a.yaml" # {min: 2, max: 12, target: 0.2, of: G_G0}, f0 = 0, 0.004, 0.02
 
-# Everything but wall times, attempts, dates and who ran it, floats with all their digits.
-dump() {
-    sqlite3 "$1" "SELECT p.f0, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
-        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g', s.G, s.G_fd, s.G0, s.G_aff,
-        s.energy, s.max_force), s.converged, s.n_crosslinks, s.n_motors, s.evaluations
-        FROM realizations r JOIN points p ON p.id = r.point_id
-        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
-}
+# dump (lib.sh) names each point by its f0: a fixed campaign's point has another hash
+dump_key=p.f0
 # n per point, by f0
 counts() {
     q "$1" "SELECT group_concat(f0 || ':' || n, ' ') FROM (SELECT p.f0, count(r.id) AS n

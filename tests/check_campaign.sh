@@ -22,17 +22,6 @@ ramp: {min: 0.01, max: 0.3, steps: 4}
 EOF
 N=32 # 2 x 2 x 2 points x 4 realizations
 
-# Everything but wall times, attempts and who ran it, floats with all their digits.
-dump() {
-    sqlite3 "$1" "SELECT p.hash, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
-        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
-        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
-        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors,
-        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma, c.K,
-                c.energy), ';') FROM curves c WHERE c.realization_id = r.id)
-        FROM realizations r JOIN points p ON p.id = r.point_id
-        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
-}
 
 # 1. the reference: uninterrupted, one thread
 "$M" run "$T/tiny.yaml" --db "$T/ref.db" --threads 1 --quiet

@@ -23,18 +23,7 @@ ramp: {min: 0.01, max: 0.3, steps: 3}
 YAML
 N=32 # 8 points x 4 realizations
 
-# Everything but wall times, attempts, dates and who ran it, floats with all their digits.
-dump() {
-    sqlite3 "$1" "SELECT p.hash, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
-        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
-        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
-        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors, s.n_filaments,
-        s.maxwell, s.evaluations,
-        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma,
-                c.K, c.energy, c.bend_fraction), ';') FROM curves c WHERE c.realization_id = r.id)
-        FROM realizations r JOIN points p ON p.id = r.point_id
-        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
-}
+# The row counts of each table and the points' canonical texts (dump, lib.sh, has the rows).
 counts() {
     q "$1" "SELECT (SELECT count(*) FROM campaigns), (SELECT count(*) FROM submissions),
         (SELECT count(*) FROM points), (SELECT count(*) FROM realizations),

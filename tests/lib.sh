@@ -1,7 +1,8 @@
 # lib.sh - the preamble the check_*.sh scripts share; source it from the repository root
 # after setting check_name. Gives $M, the binary under test ($MOTORNET) as an absolute path;
 # $T, a scratch directory removed at exit; ok/bad, which count failures in $fails; and
-# q DB SQL, one sqlite3 query.
+# q DB SQL, one sqlite3 query; dump DB, every stored row of every realization but wall times,
+# attempts and who ran it, one line each, each point named by $dump_key (default its hash).
 : "${MOTORNET:?set MOTORNET to the motornet binary}"
 case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
 T=$(mktemp -d "/tmp/motornet_${check_name}.XXXXXX")
@@ -10,3 +11,14 @@ fails=0
 ok() { echo "ok   $*"; }
 bad() { echo "FAIL $*"; fails=$((fails + 1)); }
 q() { sqlite3 "$1" "$2"; }
+dump() {
+    sqlite3 "$1" "SELECT ${dump_key:-p.hash}, r.idx, r.seed, r.status, r.iterations, r.n_nodes,
+        r.n_bonds, r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
+        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
+        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors, s.n_filaments,
+        s.maxwell, s.evaluations,
+        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma,
+                c.K, c.energy, c.bend_fraction), ';') FROM curves c WHERE c.realization_id = r.id)
+        FROM realizations r JOIN points p ON p.id = r.point_id
+        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
+}

@@ -1,24 +1,13 @@
 /* test_job.c - the job loader: grid expansion (lists, ranges, zip), canonical texts and
  * hashes, realization seeds, and every file of tests/bad_jobs with its exact message. Run from
  * the repository root. */
-#include "testutil.h"
+#include "job_checks.h"
 
 #include <math.h>
 #include <dirent.h>
 #include <string.h>
 
 #include "job.h"
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("unexpected error: %s\n", err);
-        fail();
-    }
-    return j;
-}
 
 static void test_lists(void **state)
 {

@@ -3,24 +3,13 @@
  * store's claims), stability when an axis value, a point or realizations are added, and the
  * balance of the estimated cost (exact when N divides the realizations; measured otherwise,
  * against plain hashing of each realization). */
-#include "testutil.h"
+#include "job_checks.h"
 
 #include <string.h>
 #include <unistd.h>
 
 #include "shard.h"
 #include "store.h"
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("%s\n", err);
-        fail();
-    }
-    return j;
-}
 
 static void test_parse(void **state)
 {

@@ -3,7 +3,7 @@
  * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
  * results, the runner lock, and a full database followed by a resume. Run from the repository root.
  */
-#include "testutil.h"
+#include "job_checks.h"
 
 #include <string.h>
 #include <sys/wait.h>
@@ -46,17 +46,6 @@ static char *slurp(const char *path, size_t *len)
     b[*len] = 0;
     fclose(f);
     return b;
-}
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("%s\n", err);
-        fail();
-    }
-    return j;
 }
 
 static long long q1(store *s, const char *sql)

@@ -11,15 +11,10 @@
 # never with a crash or a sanitizer report. Prints "survived N kills" at the end.
 # TORTURE_SEED fixes the random moments (printed, to replay a failure).
 set -u
-: "${MOTORNET:?set MOTORNET to the motornet binary}"
-case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
+check_name=torture
+. tests/lib.sh
 KILLS=${1:-300}
 SEED=${TORTURE_SEED:-$$}
-T=$(mktemp -d /tmp/motornet_torture.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fails=0
-bad() { echo "FAIL $*"; fails=$((fails + 1)); }
-q() { sqlite3 "$1" "$2"; }
 
 cat >"$T/job.yaml" <<'YAML'
 name: torture
@@ -35,17 +30,6 @@ ramp: {min: 0.01, max: 0.1, steps: 2}
 YAML
 N=32
 
-# Everything but wall times, attempts and who ran it (tests/check_campaign.sh's dump).
-dump() {
-    sqlite3 "$1" "SELECT p.hash, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
-        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
-        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
-        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors,
-        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma, c.K,
-                c.energy), ';') FROM curves c WHERE c.realization_id = r.id)
-        FROM realizations r JOIN points p ON p.id = r.point_id
-        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
-}
 
 "$M" run "$T/job.yaml" --db "$T/ref.db" --threads 1 --quiet || bad "the undisturbed run failed"
 dump "$T/ref.db" >"$T/ref.txt"

@@ -8,15 +8,11 @@
 # root, with $MOTORNET the binary under test (default build/motornet).
 set -u
 MOTORNET=${MOTORNET:-build/motornet}
-case $MOTORNET in /*) M=$MOTORNET ;; *) M=$(pwd)/$MOTORNET ;; esac
+check_name=check_slurm
+. tests/lib.sh
 export MOTORNET=$M
-T=$(mktemp -d /tmp/motornet_check_slurm.XXXXXX)
 export MOTORNET_SLURM_DIR=$T/slurm SLURM_CONF=$T/slurm/slurm.conf
 t0=$(date +%s)
-fails=0
-ok() { echo "ok   $*"; }
-bad() { echo "FAIL $*"; fails=$((fails + 1)); }
-q() { sqlite3 "$1" "$2"; }
 cleanup() {
     [ -n "${jobs_all:-}" ] && scancel $jobs_all 2>/dev/null
     sh tests/slurm/setup.sh stop
@@ -41,17 +37,6 @@ ramp: {min: 0.01, max: 0.2, steps: 2}
 YAML
 N=32
 
-dump() {
-    sqlite3 "$1" "SELECT p.hash, r.idx, r.seed, r.status, r.iterations, r.n_nodes, r.n_bonds,
-        r.stop_reason, printf('%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g',
-        s.G, s.G_fd, s.G0, s.G_aff, s.Gamma, s.sigma_c, s.energy, s.bend_fraction, s.sigma0,
-        s.max_force), s.converged, s.folded_fraction, s.n_crosslinks, s.n_motors, s.n_filaments,
-        s.maxwell, s.evaluations,
-        (SELECT group_concat(printf('%d:%.17g:%.17g:%.17g:%.17g:%.17g', c.step, c.gamma, c.sigma,
-                c.K, c.energy, c.bend_fraction), ';') FROM curves c WHERE c.realization_id = r.id)
-        FROM realizations r JOIN points p ON p.id = r.point_id
-        LEFT JOIN results s ON s.realization_id = r.id ORDER BY p.hash, r.idx"
-}
 done_in() { # the done realizations in the copied-back shards
     n=0
     for f in "$T"/camp/shard_*.db; do
