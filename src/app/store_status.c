@@ -85,22 +85,9 @@ int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
     return rc;
 }
 
-/* The columns of the rule of campaign c (a store older than campaign_rules: fixed). */
+/* The columns of the rule of campaign c (no row: a fixed count). Every store that is read has
+ * campaign_rules: store_open migrates an older one or refuses it. */
 #define RULE_COLS "cr.adaptive, cr.min, cr.max, cr.batch, cr.target, cr.quantity"
-#define RULE_NONE "NULL, NULL, NULL, NULL, NULL, NULL"
-
-/* 1 if the store has the adaptive rules' table (a store older than schema 4 has not). */
-static int has_rules_table(store *s)
-{
-    sqlite3_stmt *t;
-    int has = 0;
-    if (sqlite3_prepare_v2(store_db(s), "SELECT 1 FROM sqlite_schema WHERE name = 'campaign_rules'",
-                           -1, &t, NULL) == SQLITE_OK) {
-        has = sqlite3_step(t) == SQLITE_ROW;
-        sqlite3_finalize(t);
-    }
-    return has;
-}
 
 /* The rule in the six RULE_COLS columns from col on (all NULL: a fixed count). */
 static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
@@ -120,14 +107,12 @@ static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
 
 int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int rules = has_rules_table(s);
-    char sql[1400];
-    snprintf(sql, sizeof sql,
-             SUMMARY_COLS ", %s FROM point_summary ps %s WHERE ?1 IS NULL OR ps.campaign = ?1 "
-                          "ORDER BY ps.point_id",
-             rules ? RULE_COLS : RULE_NONE,
-             rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = ps.campaign_id" : "");
-    int rc = rows_open(s, sql, out, err, errlen);
+    int rc =
+        rows_open(s,
+                  SUMMARY_COLS ", " RULE_COLS " FROM point_summary ps LEFT JOIN campaign_rules "
+                               "cr ON cr.campaign_id = ps.campaign_id WHERE ?1 IS NULL OR "
+                               "ps.campaign = ?1 ORDER BY ps.point_id",
+                  out, err, errlen);
     if (rc == 0) {
         (*out)->per_row_rule = 1;
         if (campaign)
@@ -170,21 +155,18 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
 
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int has_rules = has_rules_table(s);
-    char sql[1400];
-    snprintf(sql, sizeof sql,
-             "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-             "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, p.n_sub, "
-             "count(*), total(r.status = 'done'), "
-             "total(r.status = 'failed'), total(r.status = 'pending'), "
-             "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1) FROM "
-             "campaigns c "
-             "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
-             "LEFT JOIN results s ON s.realization_id = r.id %s WHERE ?1 IS NULL OR c.name = "
-             "?1 GROUP BY p.id ORDER BY c.id, p.id",
-             has_rules ? RULE_COLS : RULE_NONE,
-             has_rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id" : "");
+    const char *sql =
+        "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
+        "p.motor || CASE p.motor_span WHEN 'strand' THEN '/strand' ELSE '' END, p.n_sub, "
+        "count(*), total(r.status = 'done'), "
+        "total(r.status = 'failed'), total(r.status = 'pending'), "
+        "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
+        "r.wall_s END), p.id, " RULE_COLS ", total(r.status = 'done' AND s.shear_unstable = 1) "
+        "FROM campaigns c "
+        "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
+        "LEFT JOIN results s ON s.realization_id = r.id "
+        "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id WHERE ?1 IS NULL OR c.name = "
+        "?1 GROUP BY p.id ORDER BY c.id, p.id";
     int rc = rows_open(s, sql, out, err, errlen);
     if (rc == 0 && campaign)
         sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
