@@ -1,6 +1,7 @@
 # motornet - build, test, benchmark. `make` builds build/motornet and build/libmotornet.a
 # (the physics core: no I/O). `make check` installs what is missing, then runs every test,
-# plainly and under AddressSanitizer + UBSan.
+# plainly and under AddressSanitizer + UBSan (the four slowest sanitizer runs in
+# `make check-asan-long`).
 
 .DEFAULT_GOAL := all
 CC      ?= cc
@@ -57,7 +58,7 @@ $(eval $(call flavour,build/asan,$(ASAN)))
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures clean format FORCE
+.PHONY: all deps run check check-build check-fast check-asan-long bench figures clean format FORCE
 all: build/motornet build/libmotornet.a
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
@@ -80,12 +81,30 @@ deps:
 run: deps build/motornet
 	./build/motornet run jobs/quick.yaml --db results.db
 
+# The tests as FLAVOUR:TEST for tests/run_all.sh, which runs TEST_JOBS of them at a time:
+# every tests/test_*.c and tests/check_*.sh, plainly (build) and under sanitizers (build/asan),
+# but for the sanitizer runs of the slowest checks (ASAN_LONG), which check-asan-long runs
+# (CI runs both). The slow ones come first so that the two CPUs finish together.
+TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
+UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
+SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
+ASAN_LONG    = check_adaptive.sh check_campaign.sh check_figures.sh check_merge.sh
+RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
+
 check: deps
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) check-build
 	$(MAKE) --no-print-directory check-fast
 
-check-fast: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
-	@MOTORNET=build/motornet sh tests/run_all.sh build/tests $(TESTS)
-	@MOTORNET=build/asan/motornet MOTORNET_ASAN=1 sh tests/run_all.sh build/asan/tests $(ASAN_TESTS)
+check-build: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
+
+check-fast: check-build
+	@$(RUN_TESTS) $(addprefix build:,$(SHELL_CHECKS)) \
+	  $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS))) \
+	  $(addprefix build:,$(UNIT_TESTS)) $(addprefix build/asan:,$(UNIT_TESTS))
+
+check-asan-long: deps
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/asan/motornet
+	@$(RUN_TESTS) $(addprefix build/asan:,$(ASAN_LONG))
 
 bench: deps build/motornet
 	sh tools/bench.sh
