@@ -17,6 +17,20 @@ static int parse_one_text(opt_kind kind, void *target, const char *text)
     return opts_parse("test", tab, 1, 3, argv);
 }
 
+/* Each of the n texts refused: exit code 2, the target (size bytes) as it was. */
+static void assert_refused(opt_kind kind, void *target, size_t size, const char *const *refused,
+                           size_t n)
+{
+    unsigned char before[sizeof(uint64_t)];
+    memcpy(before, target, size);
+    for (size_t k = 0; k < n; k++) {
+        assert_int_equal(parse_one_text(kind, target, refused[k]), 2);
+        assert_memory_equal(target, before, size);
+    }
+}
+
+#define N_OF(a) (sizeof(a) / sizeof *(a))
+
 static void test_u64(void **state)
 {
     (void)state;
@@ -25,11 +39,8 @@ static void test_u64(void **state)
     assert_true(u == UINT64_MAX);
     static const char *const refused[] = {
         "18446744073709551616", "99999999999999999999", "-1", " -1", "+1", " 1", "1x", "", "1e3"};
-    for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
-        u = 7;
-        assert_int_equal(parse_one_text(OPT_U64, &u, refused[k]), 2);
-        assert_true(u == 7);
-    }
+    u = 7;
+    assert_refused(OPT_U64, &u, sizeof u, refused, N_OF(refused));
     assert_int_equal(parse_one_text(OPT_U64, &u, "0"), 0);
     assert_true(u == 0);
 }
@@ -42,11 +53,8 @@ static void test_count(void **state)
     assert_int_equal(c, 100000);
     static const char *const refused[] = {
         "100001", "0", "-1", "+2", " 2", "9223372036854775808", "99999999999999999999", "2.0", ""};
-    for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
-        c = 7;
-        assert_int_equal(parse_one_text(OPT_COUNT, &c, refused[k]), 2);
-        assert_int_equal(c, 7);
-    }
+    c = 7;
+    assert_refused(OPT_COUNT, &c, sizeof c, refused, N_OF(refused));
 }
 
 static void test_int(void **state)
@@ -59,11 +67,8 @@ static void test_int(void **state)
     assert_int_equal(i, 1000000000);
     static const char *const refused[] = {
         "1000000001", "2147483648", "99999999999999999999", "1e400", "inf", "nan", "1.5", "3x", ""};
-    for (size_t k = 0; k < sizeof refused / sizeof *refused; k++) {
-        i = 7;
-        assert_int_equal(parse_one_text(OPT_INT, &i, refused[k]), 2);
-        assert_int_equal(i, 7);
-    }
+    i = 7;
+    assert_refused(OPT_INT, &i, sizeof i, refused, N_OF(refused));
 }
 
 int main(void)
