@@ -6,20 +6,24 @@
 # repository root.
 #
 # FLAVOUR is a build tree (build, build/asan) holding motornet and tests/; TEST is a file name
-# in tests/: check_*.sh runs with sh and MOTORNET=FLAVOUR/motornet (MOTORNET_ASAN=1 in a tree
-# built with sanitizers), test_* is the program FLAVOUR/tests/test_*. A new kind of test is a
-# line in run_one's case. Each test's output goes to FLAVOUR/tests/TEST.log.
+# in tests/: check_*.sh runs with sh and MOTORNET=FLAVOUR/motornet, test_* is the program
+# FLAVOUR/tests/test_*; both with MOTORNET_ASAN=1 in a tree built with sanitizers (asan in its
+# name). A new kind of test is a line in run_one's case. Each test's output goes to
+# FLAVOUR/tests/TEST.log.
 set -u
 
-# run_one FLAVOUR:TEST: runs it and writes its status and wall seconds to its .result file.
+# run_one FLAVOUR:TEST: runs it and writes its exit status, wall and CPU seconds to its .result
+# file.
 run_one() {
     flavour=${1%%:*} name=${1#*:}
     log=$flavour/tests/$name.log
     rm -f "$log.result"
-    case $flavour in *asan*) asan=1 ;; *) asan= ;; esac
+    # MOTORNET_ASAN=1 tells the tests that shrink their runs under sanitizers
+    case $flavour in *asan*) MOTORNET_ASAN=1 ;; *) MOTORNET_ASAN= ;; esac
+    export MOTORNET_ASAN
     start=$(date +%s)
     case $name in
-    *.sh) MOTORNET=$flavour/motornet MOTORNET_ASAN=$asan sh "tests/$name" ;;
+    *.sh) MOTORNET=$flavour/motornet sh "tests/$name" ;;
     *) "$flavour/tests/$name" ;;
     esac >"$log" 2>&1 </dev/null
     rc=$?
