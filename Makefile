@@ -84,11 +84,18 @@ run: deps build/motornet
 # The tests as FLAVOUR:TEST for tests/run_all.sh, which runs TEST_JOBS of them at a time:
 # every tests/test_*.c and tests/check_*.sh, plainly (build) and under sanitizers (build/asan),
 # but for the sanitizer runs of the slowest checks (ASAN_LONG), which check-asan-long runs
-# (CI runs both). The slow ones come first so that the two CPUs finish together.
+# (CI runs both). SLOW_TESTS, those of 10 CPU s or more in make check's own output, start
+# first, so that the CPUs finish together; the rest follow in name order.
 TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
 ASAN_LONG    = check_adaptive.sh check_campaign.sh check_figures.sh check_merge.sh
+SLOW_TESTS   = build:check_docs.sh build:check_figures.sh build/asan:test_relax_trust \
+               build:check_adaptive.sh build/asan:check_docs.sh build/asan:check_limits.sh \
+               build/asan:check_plot.sh build/asan:test_realize build:check_limits.sh \
+               build:check_campaign.sh build/asan:test_lammps build:test_lammps
+FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
+               $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS)) $(UNIT_TESTS))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
 
 check: deps
@@ -98,9 +105,7 @@ check: deps
 check-build: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
 
 check-fast: check-build
-	@$(RUN_TESTS) $(addprefix build:,$(SHELL_CHECKS)) \
-	  $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS))) \
-	  $(addprefix build:,$(UNIT_TESTS)) $(addprefix build/asan:,$(UNIT_TESTS))
+	@$(RUN_TESTS) $(filter $(FAST_TESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(FAST_TESTS))
 
 check-asan-long: deps
 	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/asan/motornet
