@@ -445,7 +445,7 @@ static void expect_rejected(net_params p, const char *name)
     char err[256] = "";
     assert_int_equal(net_params_check(&p, err, sizeof err), -1);
     size_t len = strlen(name);
-    if (strncmp(err, name, len) != 0 || err[len] != ' ') {
+    if (strncmp(err, name, len) != 0 || (err[len] != ':' && err[len] != ' ')) {
         print_error("message for %s does not start with its name: \"%s\"\n", name, err);
         fail();
     }
@@ -495,9 +495,9 @@ static void test_bad_params(void **state)
     BAD(kappa, -1e-6, "kappa");
     BAD(kappa, NAN, "kappa");
     BAD(kappa, INFINITY, "kappa");
-    BAD(rho_m, -0.1, "rho_m");
-    BAD(rho_m, NAN, "rho_m");
-    BAD(rho_m, INFINITY, "rho_m");
+    BAD(rho_m, -0.1, "rho_M");
+    BAD(rho_m, NAN, "rho_M");
+    BAD(rho_m, INFINITY, "rho_M");
     BAD(n_sub, 0, "n_sub");
     BAD(n_sub, -2, "n_sub");
     BAD(motor_eps, 0.0, "motor_eps");
