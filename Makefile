@@ -90,10 +90,12 @@ TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
 ASAN_LONG    = check_adaptive.sh check_campaign.sh check_figures.sh check_merge.sh
-SLOW_TESTS   = build:check_docs.sh build:check_figures.sh build/asan:test_relax_trust \
-               build:check_adaptive.sh build/asan:check_docs.sh build/asan:check_limits.sh \
-               build/asan:check_plot.sh build/asan:test_realize build:check_limits.sh \
-               build:check_campaign.sh build/asan:test_lammps build:test_lammps
+SLOW_TESTS   = build:check_docs.sh build:test_realize_extreme build:check_figures.sh \
+               build/asan:test_relax_trust build/asan:check_docs.sh build:check_adaptive.sh \
+               build/asan:check_plot.sh build/asan:test_realize build/asan:check_limits.sh \
+               build:check_limits.sh build:check_campaign.sh build:test_relax_trust \
+               build/asan:check_summary.sh build/asan:check_fuzz_regress.sh \
+               build/asan:test_lammps build/asan:check_torture.sh build/asan:check_span.sh
 FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
                $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS)) $(UNIT_TESTS))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
