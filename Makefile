@@ -5,19 +5,36 @@
 
 .DEFAULT_GOAL := all
 CC      ?= cc
+# The Python of `motornet report` and the plot tools: Debian's, which has matplotlib.
+PYTHON  ?= /usr/bin/python3
 CFLAGS  ?= -O2 -g
 WARN     = -std=c11 -Wall -Wextra -Werror -D_XOPEN_SOURCE=700
 # The code version stored with every campaign (falls back to the source's own when not in git).
 VERSION := $(shell git describe --always --dirty 2>/dev/null)
 WARN    += $(if $(VERSION),-DMOTORNET_VERSION='"$(VERSION)"')
-# A -D flag is no prerequisite: the two files that use it depend on this file, rewritten only
+# A -D flag is no prerequisite: the three files that use it depend on this file, rewritten only
 # when the version changes (else --version and campaigns' created_by go stale after a commit).
 build/gen/version.txt: FORCE
 	@mkdir -p $(@D); [ -f $@ ] && [ "$$(cat $@)" = '$(VERSION)' ] || echo '$(VERSION)' > $@
 FORCE:
-INCS     = -Iinclude -I/usr/include/suitesparse
+# Where the libraries are (docs/CLUSTER.md, "Building without root"): pkg-config for those
+# that ship a .pc (GSL, SQLite, libyaml); SUITESPARSE_INC and SUITESPARSE_LIB for CHOLMOD
+# (SuiteSparse 5 ships none); PREFIX, one prefix holding them all (a conda or spack
+# environment, a site's install), searched first and linked with its rpath.
+PREFIX          ?=
+PKG_CONFIG      ?= pkg-config
+PKGS             = gsl sqlite3 yaml-0.1
+SUITESPARSE_INC ?= $(if $(PREFIX),$(PREFIX)/include/suitesparse,/usr/include/suitesparse)
+SUITESPARSE_LIB ?= $(if $(PREFIX),-L$(PREFIX)/lib -Wl$(comma)-rpath$(comma)$(PREFIX)/lib)
+comma := ,
+PKG_ENV   = $(if $(PREFIX),PKG_CONFIG_PATH=$(PREFIX)/lib/pkgconfig:$$PKG_CONFIG_PATH)
+PKG_CFLAGS := $(shell $(PKG_ENV) $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   := $(or $(shell $(PKG_ENV) $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null),-lgsl -lgslcblas -lsqlite3 -lyaml)
+INCS     = -Iinclude $(if $(PREFIX),-I$(PREFIX)/include) -I$(SUITESPARSE_INC) $(PKG_CFLAGS)
 OMP      = -fopenmp
-LIBS     = -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm
+# GSL's CBLAS before CHOLMOD: both it and CHOLMOD's libblas define cblas_*, and the first
+# loaded wins; GSL's minimizers must keep the rounding of GSL's own (same bytes as ever).
+LIBS     = $(SUITESPARSE_LIB) $(PKG_LIBS) -lcholmod -lm
 TESTLIBS = -lcmocka
 
 CORE_SRC = $(wildcard src/core/*.c)
@@ -30,13 +47,15 @@ build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
 	@mkdir -p $(@D)
 	sh tools/schema_c.sh $(SCHEMA_SQL) > $@.tmp && mv $@.tmp $@
 
-# One build tree per flavour: build/ (optimised) and build/asan/ (sanitizers).
+# One build tree per flavour: build/ (optimised), build/asan/ (sanitizers) and build/pic/ (the
+# objects of the shared library).
 define flavour
 $(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
-$(1)/app/main.o $(1)/app/cli_run.o: build/gen/version.txt
+$(1)/app/main.o $(1)/app/cli_run.o $(1)/app/api.o: build/gen/version.txt
+$(1)/app/cli_report.o: WARN += -DMOTORNET_PYDIR='"$(CURDIR)/src/python"' -DMOTORNET_PYTHON='"$(PYTHON)"'
 $(1)/libmotornet.a: $$(patsubst src/core/%.c,$(1)/core/%.o,$$(CORE_SRC))
 	rm -f $$@ && ar rcs $$@ $$^
 $(1)/app/store_schema.o: build/gen/store_schema.c $$(wildcard include/*.h) | $(1)/app
@@ -54,17 +73,32 @@ endef
 ASAN = -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(eval $(call flavour,build,$(CFLAGS)))
 $(eval $(call flavour,build/asan,$(ASAN)))
+$(eval $(call flavour,build/pic,$(CFLAGS) -fPIC))
+
+# build/libmotornet.so, for bindings (src/python): the core and the app pieces of one realization
+# (its options, the JSON, job texts for stored realizations), exporting only motornet_api.h's
+# mn_* entry points. It links $(LIBS) as build/motornet does, in the same order: the order
+# decides whether GSL's cblas_* calls bind to libgslcblas or to the libblas that CHOLMOD
+# brings (LD_DEBUG=bindings), and so the last bits of G and of the ramps (a sigma_c 1.5e-11
+# apart at W = 8); tests/check_python.sh compares them with the program's.
+SO_APP  = api realize_cmd realize_opts cli_opts json_out mem_limit job job_axes yaml_check canon
+build/pic/api.map: | build/pic/app
+	echo '{ global: mn_*; local: *; };' > $@
+build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmotornet.a build/pic/api.map
+	$(CC) -shared $(CFLAGS) $(OMP) -Wl,--no-undefined -Wl,--version-script=build/pic/api.map \
+	  $(filter %.o %.a,$^) $(LIBS) -o $@
 
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-build check-fast check-asan-long bench figures clean format FORCE
-all: build/motornet build/libmotornet.a
+.PHONY: all deps run check check-build check-fast check-asan-long bench figures report clean format \
+        python FORCE
+all: build/motornet build/libmotornet.a build/libmotornet.so
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
 DEPS = gcc make libgsl-dev libsqlite3-dev sqlite3 libyaml-dev libsuitesparse-dev \
        libcmocka-dev lammps python3 python3-matplotlib clang libclang-rt-14-dev valgrind \
-       librsvg2-bin
+       librsvg2-bin chromium python3-numpy python3-pandas python3-cffi python3-pytest python3-venv
 # $(call install-missing,PACKAGES): apt-get install those of PACKAGES that are not installed.
 define install-missing
 	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -76,6 +110,17 @@ define install-missing
 endef
 deps:
 	$(call install-missing,$(DEPS))
+	@# the report pages' browser check drives Debian's chromium with playwright-core (npm)
+	@command -v npm >/dev/null 2>&1 || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq npm
+	@[ -d tests/browser/node_modules/playwright-core ] || \
+	  npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
+
+# `import motornet` (docs/PYTHON.md): build/venv, a virtual environment over Debian's packages
+# (numpy, pandas, matplotlib: --system-site-packages) with src/python installed editable, so an
+# edit of the package or a rebuilt build/libmotornet.so needs no reinstall.
+python: deps build/libmotornet.so
+	[ -x build/venv/bin/python ] || /usr/bin/python3 -m venv --system-site-packages build/venv
+	build/venv/bin/python -m pip install --quiet --no-build-isolation --no-deps -e src/python
 
 # The README's first command: the embedded default campaign into results.db.
 run: deps build/motornet
@@ -104,7 +149,7 @@ check: deps
 	$(MAKE) --no-print-directory -j$(TEST_JOBS) check-build
 	$(MAKE) --no-print-directory check-fast
 
-check-build: build/motornet build/asan/motornet $(TESTS) $(ASAN_TESTS)
+check-build: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
 
 check-fast: check-build
 	@$(RUN_TESTS) $(filter $(FAST_TESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(FAST_TESTS))
@@ -120,6 +165,10 @@ bench: deps build/motornet
 # `make figures SCALE=paper`: the W = 64 campaigns into docs/data/figures.db (tools/figures.sh).
 figures: deps build/motornet
 	sh tools/figures.sh
+
+# The report of the shipped W = 64 store (docs/report/, linked from the README).
+report: deps build/motornet
+	./build/motornet report --db docs/data/figures.db --out docs/report
 
 clean:
 	rm -rf build

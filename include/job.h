@@ -27,8 +27,11 @@ typedef struct {
     realize_params p;
     char canon[512];       /* sorted "key=value;" text, floats in canon_format_double form */
     char hash[17];         /* FNV-1a 64 of canon, 16 lower-case hex digits */
-    char settings[384];    /* measurement and relaxer settings as a JSON object */
+    char settings[384];    /* measurement settings and tolerance as a JSON object */
+    char relax[160];       /* the relaxer's budget as a JSON object (canon_point_relax) */
     int rho_line, rho_col; /* where its rho_M value is in the file (0 when defaulted) */
+    int group; /* the first point of the job that differs from it only in the axes of the
+                  rule's group (itself without a group): they get the same batches */
 } job_point;
 
 /* The quantity an adaptive rule watches (key realizations.of): G, G/G0, Gamma, sigma_c. */
@@ -45,12 +48,15 @@ extern const char *const job_of_names[];
 typedef struct {
     int adaptive;
     int min, max, batch;
-    double target; /* adaptive only; INFINITY: none */
-    int of;        /* JOB_OF_*, adaptive only */
+    double target;  /* adaptive only; INFINITY: none */
+    int of;         /* JOB_OF_*, adaptive only */
+    unsigned group; /* adaptive only (key group): bit a set for axis AX_a (job_axes.h); the
+                       points that differ only in those axes grow together (job_point.group) */
 } job_rule;
 
 /* What an adaptive rule samples until, as a clause: "the relative standard error of the mean
- * of G_G0 <= 0.2", or "8 are done (...)" without a target. */
+ * of G_G0 <= 0.2", or "8 are done (...)" without a target; with a group, "; grown together
+ * across motor_span". */
 void job_rule_until(const job_rule *r, char *buf, size_t n);
 
 typedef struct {
@@ -80,6 +86,13 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
                   size_t errlen);
 
 void job_free(job *j);
+
+/* The parameters of a stored realization: those of the point with this hash in the first of
+ * the n_yaml job texts (a campaign's submissions, the latest first) whose expansion holds it,
+ * with its seed, into *p. 1 if found; 0 if none holds it (a text this build no longer reads
+ * holds none). `motornet draw --db` and the library (api.c) rebuild stored realizations so. */
+int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64_t seed,
+                   realize_params *p);
 
 /* Total realizations of the grid (at most, for an adaptive rule). */
 static inline long long job_total(const job *j)

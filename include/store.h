@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "job.h"
 #include "realize.h"
@@ -36,8 +37,10 @@ typedef struct store store;
 
 /* STORE_READ_CURRENT: for reading through this build's views (status, summary): an older
  * store is migrated first where the file can be written, else refused with the reason.
- * STORE_READONLY never writes (merge's shards are read as they are). */
-enum { STORE_READWRITE = 0, STORE_READONLY = 1, STORE_READ_CURRENT = 2 };
+ * STORE_READONLY never writes (merge's shards are read as they are). STORE_READWRITE_ROLLBACK
+ * writes with a rollback journal instead of WAL: no -wal and -shm files beside the database,
+ * not even while it is read (a merge target on a shared file system, docs/CLUSTER.md). */
+enum { STORE_READWRITE = 0, STORE_READONLY = 1, STORE_READ_CURRENT = 2, STORE_READWRITE_ROLLBACK = 3 };
 
 /* Opens (and with STORE_READWRITE creates) the database at path, refusing a file that is not
  * SQLite, a SQLite file of another application (application_id, or tables without it) and a
@@ -71,7 +74,14 @@ typedef struct {
     int new_points, new_realizations;
     int new_twins; /* new points with a stored twin: same parameters, other settings */
     char twin_old[384], twin_new[384]; /* the settings of one such pair */
+    char twin_point[160];              /* the stored one of that pair: "point ID (W=.. f0=..)" */
+    int near_twins; /* new points one of whose Q, kappa, rho_M, f0 is within STORE_NEAR of a
+                       stored point's, all else equal: a value typed another way? */
+    char near[320]; /* one of them: "f0 = 0.0063 is 0.38 % from the stored 0.0063245553 ..." */
 } store_added;
+
+/* How close a new axis value must be to a stored one to be called a near twin. */
+#define STORE_NEAR 0.01
 
 /* Adds the job's campaign, points and realizations (with their seeds) in one transaction;
  * what exists already is left alone, so resubmitting the same job adds nothing and a new
@@ -80,8 +90,12 @@ typedef struct {
 int store_add_campaign(store *s, const job *j, const char *code_version, store_added *a,
                        int64_t *point_ids, char *err, size_t errlen);
 
-/* What store_add_campaign would add for j (new_points, new_realizations), without writing:
- * for validate --db. */
+/* The twins (changed settings) and near twins (a value within STORE_NEAR) among a's new
+ * points, one line each, naming a stored one; nothing if there are none. */
+void store_added_warn(FILE *f, const store_added *a, const char *campaign);
+
+/* What store_add_campaign would add for j (new_points, new_realizations, near_twins), without
+ * writing: for validate --db. */
 int store_preview(store *s, const job *j, store_added *a, char *err, size_t errlen);
 
 typedef struct {
@@ -111,33 +125,39 @@ typedef struct {
     uint64_t seed;
 } store_task;
 
-/* The start of the error of a realization that failed on its parameters (the same at every
- * attempt): never claimed again, counted as exhausted. */
-#define STORE_PARAM_ERROR "parameter error (not retried): "
+/* Why a realization failed (realizations.failure and attempts.failure): the outcome
+ * classes of realize.h (realize_outcome) and one of the runner's own. */
+enum {
+    STORE_FAILED_RETRY = REALIZE_FAILED_RETRY,     /* another attempt may pass: 'retry' */
+    STORE_FAILED_REPEATS = REALIZE_FAILED_REPEATS, /* the same at every attempt with the same
+                                                      relaxer settings: 'repeats' */
+    STORE_FAILED_PARAMETER                         /* its parameters: never again, 'parameter' */
+};
 
-/* The end of the error of a realization that failed the way it would at every attempt (an
- * iteration cap, a stall above the rounding floor: the relaxers give the same bytes each
- * time): not claimed again, counted as exhausted, unless the run retries them
- * (store_run_retry_repeats: `run --retry-failed`, after a change of the relaxer). */
-#define STORE_REPEATS_ERROR " (not retried: it fails the same way at every attempt; --retry-failed)"
+/* "retry", "repeats", "parameter" for STORE_FAILED_*. */
+const char *store_failure_name(int kind);
 
-/* Claims one realization of the run: 'pending' ones first, then 'failed' ones with fewer than
- * max_attempts attempts (and no STORE_PARAM_ERROR, nor STORE_REPEATS_ERROR unless the run
- * retries those), in order of (idx, point) so that a partial
- * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled, 0 if
- * none is left. */
+/* Claims one realization of the run: 'pending' ones first, then 'failed' ones that another
+ * attempt may pass: never a 'parameter' failure; any other whose last attempt ran with other
+ * relaxer settings than the run's point (a larger budget, another method: job_point.relax);
+ * else a 'retry' one with fewer than max_attempts attempts, and a 'repeats' one so only when
+ * the run retries those (store_run_retry_repeats). In order of (idx, point) so that a partial
+ * campaign covers the grid. Marks it 'running' by runner (host:pid). Returns 1 with *t filled,
+ * 0 if none is left. */
 int store_claim(store *s, int max_attempts, const char *runner, store_task *t, char *err,
                 size_t errlen);
 
-/* One transaction: the results row, the curve rows, the realization 'done' and, under an
- * adaptive rule, the point's next batch if this result finished one that calls for it. */
+/* One transaction: the results row, the curve rows, the realization 'done' with the relaxer
+ * settings it ran with, its row in attempts and, under an adaptive rule, the point's next
+ * batch if this result finished one that calls for it. */
 int store_write_result(store *s, const store_task *t, const realize_result *r, char *err,
                        size_t errlen);
 
-/* The realization 'failed' with its error message (kept) and wall time (and, as
- * store_write_result, the next batch in the same transaction). */
-int store_fail(store *s, const store_task *t, const char *message, double wall_s, char *err,
-               size_t errlen);
+/* The realization 'failed' (kind STORE_FAILED_*) with its error message (kept), wall time
+ * and relaxer settings, its row in attempts (and, as store_write_result, the next batch), in
+ * one transaction. */
+int store_fail(store *s, const store_task *t, int kind, const char *message, double wall_s,
+               char *err, size_t errlen);
 
 /* Gives an unfinished claim back ('pending', the attempt not counted): a clean interruption. */
 int store_release(store *s, const store_task *t, char *err, size_t errlen);
@@ -155,7 +175,7 @@ enum {
 };
 
 typedef struct {
-    int n; /* its realizations below the rule's max are idx 0 .. n - 1 */
+    int n;                            /* its realizations below the rule's max are idx 0 .. n - 1 */
     int rows, finished, failed, done; /* done = finished - failed */
     int usable;       /* done, stable (G >= 0), with a finite value of the rule's quantity */
     double mean, rse; /* of the quantity over the usable ones (rse INFINITY below 2 values,
@@ -177,14 +197,16 @@ int store_run_take_grown(store *s);
 
 typedef struct {
     long long total, done, failed, pending, running;
-    long long exhausted; /* failed with no attempt left, or on its parameters */
+    long long exhausted; /* failed and not claimed again by this run (store_claim) */
+    long long exhausted_kind[STORE_FAILED_PARAMETER + 1]; /* of those, by STORE_FAILED_* */
+    long long other_relax; /* failed with other relaxer settings than the run's: retried */
 } store_counts;
 
 /* Counts over the run's realizations (after store_run_begin). */
 int store_run_counts(store *s, int max_attempts, store_counts *c, char *err, size_t errlen);
 
-/* Whether this run's claims and counts take the STORE_REPEATS_ERROR failures too, each once
- * (not those that this runner failed itself); off after store_run_begin. */
+/* Whether this run's claims and counts take the 'repeats' failures of its relaxer settings
+ * too, each once (not those that this runner failed itself); off after store_run_begin. */
 void store_run_retry_repeats(store *s, int on);
 
 /* ---- reading summaries (store_status.c): a query's rows one at a time. */
@@ -193,38 +215,41 @@ typedef struct store_rows store_rows;
 /* One point from the point_summary view: the run's (after store_run_begin) or a campaign's. */
 typedef struct {
     char campaign[128];
+    long long point_id; /* points.id: what draw --point takes */
     int W, n_sub, n, n_unstable;
     double Q, kappa, rho_m, f0;
-    char motor[24]; /* the model, with "/strand" for a strand-span point */
+    char motor[24], motor_span[16]; /* the model (dipole, restlength); segment or strand */
     int has_G, has_G_se, has_G_G0, has_G_G0_se; /* 0 where the view has NULL */
     double G, G_se, G_G0, G_G0_se;
     store_point_state ad; /* under the run's adaptive rule (ad.state 0 for a fixed count) */
 } store_point_row;
 
-/* The run's points in point order. */
+/* The run's points, ordered by their parameters: W, Q, kappa, rho_M, f0, motor, motor_span,
+ * n_sub, then settings (so that added values take their place among the others). */
 int store_run_summary(store *s, store_rows **out, char *err, size_t errlen);
-/* Every stored point (only the named campaign's if not NULL) in point order. */
+/* Every stored point (only the named campaign's if not NULL): campaign by campaign (in the
+ * order they were created), each ordered by its parameters. */
 int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
 /* 1 with the next row in *r, 0 after the last one, STORE_ERROR with the message in err. */
 int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t errlen);
 
 /* One point of a campaign with its realizations counted by status. */
 typedef struct {
-    long long campaign_id;
+    long long campaign_id, point_id;
     char name[128], created[40];
     int W, n_sub;
     double Q, kappa, rho_m, f0;
-    char motor[24];     /* the model, with "/strand" for a strand-span point */
-    long long count[5]; /* realizations: total, done, failed, pending, running */
-    int has_wall;       /* a done realization exists: wall is their mean wall time */
+    char motor[24], motor_span[16]; /* the model (dipole, restlength); segment or strand */
+    long long count[5];             /* realizations: total, done, failed, pending, running */
+    int has_wall;                   /* a done realization exists: wall is their mean wall time */
     double wall;
     long long unstable;   /* done realizations unstable to shear (G < 0) */
     job_rule rule;        /* the campaign's (rule.adaptive 0 for a fixed count) */
     store_point_state ad; /* under an adaptive rule (ad.state 0 for a fixed count) */
 } store_status_row;
 
-/* Every point of every campaign (only of the one named campaign if not NULL), ordered by
- * campaign and point. */
+/* Every point of every campaign (only of the one named campaign if not NULL), campaign by
+ * campaign, each ordered by its parameters. */
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen);
 int store_status_next(store_rows *q, store_status_row *r, char *err, size_t errlen);
 

@@ -14,17 +14,23 @@ struct store {
     int n_run;
     int64_t *run_ids;
     int *run_index;
+    int *run_next; /* the next run position of the same adaptive group (job_point.group), in a
+                      cycle: itself for a point without a group */
     sqlite3_stmt *claim_pending, *claim_failed, *ins_result, *ins_curve, *set_done, *set_failed,
-        *set_released;
-    double last_sync;   /* monotonic time of the last commit synced to disk */
-    int retry_repeats;  /* claims and counts take STORE_REPEATS_ERROR failures too */
-    int claim_floor;    /* idx of the last pending claim: no pending row of the run lies below */
-    const job *run_job; /* the run's job (store_run_begin): its rule and seeds */
-    int n_grown;        /* rows added by adaptive growth since store_run_take_grown */
+        *set_released, *ins_attempt;
+    double last_sync;      /* monotonic time of the last commit synced to disk */
+    int retry_repeats;     /* claims and counts take 'repeats' failures too */
+    char claim_runner[96]; /* the runner of the claims (host:pid), '' before the first */
+    int claim_floor;       /* idx of the last pending claim: no pending row of the run lies below */
+    const job *run_job;    /* the run's job (store_run_begin): its rule and seeds */
+    int n_grown;           /* rows added by adaptive growth since store_run_take_grown */
 };
 
-/* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. */
-int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, store_point_state *ps);
+/* The state of a point under rule r (store_adapt.c), read on db: a SQLite code. relax: the
+ * run's relaxer settings for the point (its failures of other settings are still to be
+ * retried), NULL outside a run. */
+int store_point_eval(sqlite3 *db, int64_t point_id, const job_rule *r, const char *relax,
+                     store_point_state *ps);
 
 /* Inside a write transaction that just finished a realization of point_id: adds the point's
  * next batch if it is due under the run's adaptive rule. Rows added, or -(SQLite code). */

@@ -21,7 +21,7 @@ measure: [linear]
 YAML
 "$M" validate "$T/rho.yaml" >"$T/v.out" 2>"$T/v.err"; rc=$?
 [ $rc = 2 ] && [ "$(wc -l <"$T/v.err")" = 2 ] &&
-    grep -q "^$T/rho.yaml:5:14: rho_M = 5 asks for 277 motors but realization [01] (seed [0-9]*) of W = 8, Q = 0.25 has only [0-9]* segments between two crosslinks: at most rho_M = 0\.[0-9]* fits every realization$" "$T/v.err" &&
+    grep -q "^$T/rho.yaml:5:14: rho_M = 5 asks for 277 motors (motor_span: segment) but realization [01] (seed [0-9]*) of W = 8, Q = 0.25 has only [0-9]* segments between two crosslinks: at most rho_M = 0\.[0-9]* fits every realization of that span$" "$T/v.err" &&
     grep -q "^$T/rho.yaml:5:17: rho_M = 9 asks for 499 motors" "$T/v.err" &&
     ok "validate: rho_M = 5 and 9 refused at their FILE:LINE:COL in one pass, exit 2" ||
     { bad "validate rho_M = 5: exit $rc"; cat "$T/v.err"; }
@@ -32,6 +32,9 @@ over=$(awk -v f="$fit" 'BEGIN { printf "%.4g", f * 1.03 }')
 sed "s/^rho_M: .*/rho_M: $over/" "$T/rho.yaml" >"$T/over.yaml"
 "$M" validate "$T/fit.yaml" >/dev/null 2>&1 && ! "$M" validate "$T/over.yaml" >/dev/null 2>&1 &&
     ok "validate: rho_M = $fit (the bound printed) fits, $over does not" || bad "the bound $fit / $over"
+"$M" validate "$T/fit.yaml" --threads 1 >"$T/v1.out" 2>&1
+grep -q "about .* on 1 thread (a rough" "$T/v1.out" && grep -q "MB on 1 thread$" "$T/v1.out" &&
+    ! grep -q "1 threads" "$T/v1.out" && ok "validate --threads 1: '1 thread'" || { bad "1 thread"; cat "$T/v1.out"; }
 
 # six independent mistakes: all six reported in one pass, in file order of the checks
 printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0\nmeasure: [linaer]\nperturb: -1\n' >"$T/multi.yaml"
@@ -48,9 +51,10 @@ printf 'name: multi\nW: 16\nQ: 1.5\nkapa: 1e-3\nf0: [0.01, abc]\nrealizations: 0
 "$M" run "$T/rho.yaml" --db "$T/r.db" --threads 2 >"$T/r.out" 2>"$T/r.err"; rc=$?
 st=$(q "$T/r.db" "SELECT group_concat(p.rho_m || ':' || r.status || ':' || r.attempts, ' ') FROM realizations r
                   JOIN points p ON p.id = r.point_id ORDER BY r.id")
-[ $rc = 1 ] && [ "$st" = "0.2:done:1 0.2:done:1 5.0:failed:1 5.0:failed:1 9.0:failed:1 9.0:failed:1" ] &&
-    [ "$(q "$T/r.db" "SELECT count(*) FROM realizations WHERE error LIKE 'parameter error (not retried): rho_m = % asks for % motors%'")" = 4 ] &&
-    ok "run: the parameter errors are failed after 1 attempt each, with the message, exit 1" ||
+[ $rc = 3 ] && [ "$st" = "0.2:done:1 0.2:done:1 5.0:failed:1 5.0:failed:1 9.0:failed:1 9.0:failed:1" ] &&
+    [ "$(q "$T/r.db" "SELECT count(*) FROM realizations WHERE failure = 'parameter' AND error LIKE 'rho_m = % asks for % motors%'")" = 4 ] &&
+    grep -q "stay failed: 4 on their parameters (never retried)" "$T/r.err" &&
+    ok "run: the parameter errors are failed after 1 attempt each, with the message, exit 3" ||
     { bad "run rho.yaml: exit $rc, $st"; cat "$T/r.err"; }
 grep -q "^this run: 6 realizations (6 attempts)" "$T/r.err" && grep -q "^progress: 2/6 done (33%), 4 failed" "$T/r.err" &&
     ok "run: progress and the closing line count realizations (2 done, 4 failed of 6)" || { bad "run counts:"; cat "$T/r.err"; }

@@ -3,30 +3,14 @@
  * resubmission, claims, retries, reclaim after a dead runner, adaptive growth from crafted
  * results, the runner lock, and a full database followed by a resume. Run from the repository root.
  */
-#include "job_checks.h"
+#define STORE_TEST_DIR "/tmp/motornet_test_store_XXXXXX"
+#include "store_testutil.h"
 
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "store.h"
-
-static char tmpdir[256];
-
-static int setup(void **state)
-{
-    (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/motornet_test_store_XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
-}
 
 static void path_of(char *buf, size_t len, const char *name)
 {
@@ -46,17 +30,6 @@ static char *slurp(const char *path, size_t *len)
     b[*len] = 0;
     fclose(f);
     return b;
-}
-
-static long long q1(store *s, const char *sql)
-{
-    sqlite3_stmt *st;
-    long long v = -1;
-    assert_int_equal(sqlite3_prepare_v2(store_db(s), sql, -1, &st, NULL), SQLITE_OK);
-    if (sqlite3_step(st) == SQLITE_ROW)
-        v = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-    return v;
 }
 
 static store *open_rw(const char *path)
@@ -193,9 +166,8 @@ static void test_migrate_span(void **state)
     assert_int_equal(store_open(p, STORE_READ_CURRENT, &s, err, sizeof err), 0);
     assert_int_equal(store_version(s), store_n_migrations);
     assert_true(store_n_migrations >= 3);
-    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment' AND hash = "
-                           "'8eecc8f5cae4c9bf'"),
-                     1);
+    /* (version 7 rehashes the point: test_store_retry.c) */
+    assert_int_equal(q1(s, "SELECT count(*) FROM points WHERE motor_span = 'segment'"), 1);
     assert_int_equal(q1(s, "SELECT count(*) FROM results WHERE G = 0.5 AND folded_fraction = "
                            "0.125 AND motor_length_mean IS NULL AND folded_m1 IS NULL AND "
                            "folded_m4 IS NULL"),
@@ -388,7 +360,7 @@ static void test_claim_retry_reclaim(void **state)
     for (int i = 0; i < 8; i++)
         assert_int_equal(store_write_result(s, &t[i], &r, err, sizeof err), 0);
     assert_int_equal(store_write_result(s, &t[0], &r, err, sizeof err), STORE_ERROR); /* done */
-    assert_int_equal(store_fail(s, &t[8], "bad luck", 0.1, err, sizeof err), 0);
+    assert_int_equal(store_fail(s, &t[8], STORE_FAILED_RETRY, "bad luck", 0.1, err, sizeof err), 0);
     assert_int_equal(store_release(s, &t[9], err, sizeof err), 0);
     store_counts c;
     assert_int_equal(store_run_counts(s, 2, &c, err, sizeof err), 0);
@@ -412,7 +384,7 @@ static void test_claim_retry_reclaim(void **state)
         if (u.realization_id == t[8].realization_id) {
             retried++; /* the failed one, once more (max 2 attempts), failing again */
             assert_int_equal(u.attempts, 2);
-            assert_int_equal(store_fail(s, &u, "bad luck again", 0.1, err, sizeof err), 0);
+            assert_int_equal(store_fail(s, &u, STORE_FAILED_RETRY, "bad luck again", 0.1, err, sizeof err), 0);
         } else
             assert_int_equal(store_write_result(s, &u, &r, err, sizeof err), 0);
         got++;
@@ -477,7 +449,7 @@ static void test_adaptive(void **state)
         if (t.point_index == 0 && t.idx == 2) /* A's first batch not yet finished: no growth */
             assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE point_id = 1"), 3);
         if (isnan(g)) {
-            assert_int_equal(store_fail(s, &t, "crafted", 0.1, err, sizeof err), 0);
+            assert_int_equal(store_fail(s, &t, STORE_FAILED_RETRY, "crafted", 0.1, err, sizeof err), 0);
             continue;
         }
         r.G = g;
@@ -553,7 +525,7 @@ static void test_adaptive_failing(void **state)
     store_task t;
     while (store_claim(s, 1, "host:1", &t, err, sizeof err) == 1)
         assert_int_equal(t.idx == 1 ? store_write_result(s, &t, &r, err, sizeof err)
-                                    : store_fail(s, &t, "crafted", 0.1, err, sizeof err),
+                                    : store_fail(s, &t, STORE_FAILED_RETRY, "crafted", 0.1, err, sizeof err),
                          0);
     store_point_state ps;
     adaptive_states(s, &ps, 1);

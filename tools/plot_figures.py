@@ -11,7 +11,7 @@ is also written as DIR/figN.json, so a test can compare a plotted value with a d
       [--scale full|ci|paper] [--span segment|strand] [--dump]
       [--only 2,5] [--field PASSIVE.xyz ACTIVE.xyz]
 
-Active sigma_c (MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
+Active sigma_c (docs/MODEL.md): along one series (campaign, motor, kappa, Q, rho_M, n_sub; points
 ordered by sigma_M = rho_M f0), the first sigma_M at which the mean over realizations of G/G0
 (G0 the motor-free twin of the same network) reaches c = 2, interpolated linearly in
 log(G/G0) vs log(sigma_M) between the last point below and the first point at or above c. If
@@ -42,7 +42,7 @@ def n_range(points):
 
 
 def affine_curve(Q, gammas):
-    """sigma_aff(gamma), K_aff(gamma) of MODEL.md (mu = l0 = 1)."""
+    """sigma_aff(gamma), K_aff(gamma) of docs/MODEL.md (mu = l0 = 1)."""
     C = 0.5 * (2 / math.sqrt(3)) * (1 - Q)
     sig, K = [], []
     for g in gammas:
@@ -443,7 +443,7 @@ class Figures:
         self.save(fig, "fig7", data)
 
 
-    # The finite-size figure (issue 12): the headline points of jobs/finite_size_paper.yaml
+    # The finite-size figure: the headline points of jobs/finite_size_paper.yaml
     # at W = 32 and 96, with W = 64 from the same points of the Fig. 4 campaigns (the same
     # networks), per motor span; the last panel is their passive G0 per size.
     def finite_size(self):
@@ -485,7 +485,7 @@ class Figures:
             ax.set_title("finite size, dipole motors, %s span: Q = 1/4, $\kappa$ = 1e-3" % span,
                          fontsize=9)
             ax.legend(fontsize=7, loc="upper left")
-        # one point per size, so that each network counts once (docs/REPRODUCTION.md, pW)
+        # one point per size, so that each network counts once (docs/REPRODUCTION_QUERIES.md, pW)
         g0 = """SELECT p.W, count(*) AS n, avg(s.G0) AS G0, avg(s.G0 * s.G0) AS G02
                 FROM results s JOIN realizations r ON r.id = s.realization_id
                 JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id

@@ -1,20 +1,9 @@
-/* cli_common.c - what the subcommands share (cli.h): the message prefix, the exit status of a
- * store error, and opening an existing store. */
-#include <stdarg.h>
-#include <stdio.h>
+/* cli_common.c - what the subcommands share about a store (cli.h): the exit status of a store
+ * error, and opening an existing store. (cli_error, the message prefix, is in cli_opts.c, which
+ * build/libmotornet.so links without the store.) */
 #include <unistd.h>
 
 #include "cli.h"
-
-void cli_error(const char *cmd, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(stderr, "motornet %s: ", cmd);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
 
 int cli_store_status(int rc)
 {

@@ -17,7 +17,6 @@
 #include "summary_table.h"
 #include "version.h"
 
-
 #define DEFAULT_MAX_ATTEMPTS 3
 
 static const char RUN_USAGE[] = "motornet run JOB.yaml [--db FILE] [--threads N] [--quiet] "
@@ -50,7 +49,7 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
          "N", "3"},
         {"--retry-failed", OPT_FLAG, &o->retry_failed,
          "retry the iteration caps and stalls too, within --max-attempts (after a change of "
-         "the relaxer)",
+         "the relaxer's code; other relax settings in the job retry them by themselves)",
          NULL, "off"},
         {"--shard", OPT_TEXT, &o->shard_s,
          "run only shard I of N (1 <= I <= N; the store still lists the whole grid; "
@@ -141,21 +140,23 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
     if (j->rule.adaptive)
         fprintf(stderr,
                 "campaign '%s' in %s: %d points x %d..%d realizations (adaptive: until %s, "
-                "batches of %d), %lld so far (%d new points, %d new realizations)\n",
+                "batches of %d), %lld so far (%d new points, %d new realizations); the "
+                "progress total (N+) counts those so far and grows with each batch\n",
                 j->name, o->db, j->n_points, j->rule.min, j->rule.max, until, j->rule.batch,
                 c->total, add->new_points, add->new_realizations);
     else
         fprintf(stderr,
                 "campaign '%s' in %s: %d points x %d realizations = %lld (%d new points, "
                 "%d new realizations)\n",
-                j->name, o->db, j->n_points, j->realizations, c->total, add->new_points,
+                j->name, o->db, j->n_points, j->realizations,
+                o->nshards > 1 ? job_total(j) : c->total, add->new_points,
                 add->new_realizations);
-    if (add->new_twins)
+    store_added_warn(stderr, add, j->name);
+    if (c->other_relax)
         fprintf(stderr,
-                "%d of the new points are new only because their settings differ from points "
-                "already stored under campaign '%s' (same parameters; tell them apart by "
-                "point_summary.settings): stored %s, now %s\n",
-                add->new_twins, j->name, add->twin_old, add->twin_new);
+                "%lld failed realizations ran with other relaxer settings than this job's: "
+                "they are retried with these first\n",
+                c->other_relax);
     if (rs->reclaimed)
         fprintf(stderr,
                 "took back %d realizations left running by an earlier run that did "
@@ -167,36 +168,79 @@ static void print_plan(const job *j, const run_opts *o, const store_counts *c,
                 "them\n",
                 rs->grown);
     if (o->nshards > 1)
-        fprintf(stderr, "shard %d/%d: %lld of the %s%lld realizations of the grid\n", o->shard + 1,
-                o->nshards, c->total, j->rule.adaptive ? "at most " : "", job_total(j));
-    fprintf(stderr, "%lld done, %lld to run on %d threads\n", c->done, to_run, o->threads);
+        fprintf(stderr, "shard %d/%d: its share is %lld of the %s%lld realizations of the grid\n",
+                o->shard + 1, o->nshards, c->total, j->rule.adaptive ? "at most " : "",
+                job_total(j));
+    fprintf(stderr, "%lld done, %lld to run on %d thread%s\n", c->done, to_run, o->threads,
+            cli_plural(o->threads));
+}
+
+/* The command that resumes this run, as it works when printed: the job, the store and the
+ * shard. A batch script whose store is a scratch copy names its own resume command in
+ * MOTORNET_RESUME and the copy users can read in MOTORNET_HINT_DB (docs/CLUSTER.md). */
+static void resume_hint(const run_opts *o, char *buf, size_t len)
+{
+    const char *cmd = getenv("MOTORNET_RESUME");
+    if (cmd && *cmd)
+        snprintf(buf, len, "%s", cmd);
+    else if (o->nshards > 1)
+        snprintf(buf, len, "motornet run %s --db %s --shard %d/%d", o->job_path, o->db,
+                 o->shard + 1, o->nshards);
+    else
+        snprintf(buf, len, "motornet run %s --db %s", o->job_path, o->db);
+}
+
+static const char *hint_db(const run_opts *o)
+{
+    const char *db = getenv("MOTORNET_HINT_DB");
+    return db && *db ? db : o->db;
+}
+
+/* What stays failed after a run, by kind (store.h, STORE_FAILED_*), and what can rescue it. */
+static void print_failed(const run_opts *o, const store_counts *c)
+{
+    fprintf(stderr, "motornet run: %lld realizations stay failed:", c->total - c->done);
+    const long long *k = c->exhausted_kind;
+    if (k[STORE_FAILED_REPEATS])
+        fprintf(stderr,
+                " %lld failed the same way at every attempt with these relaxer settings (an "
+                "iteration cap, a stall): a larger relax.max_iter or another relax.method in "
+                "the job retries them on the same points, as does --retry-failed;",
+                k[STORE_FAILED_REPEATS]);
+    if (k[STORE_FAILED_RETRY])
+        fprintf(stderr,
+                " %lld after %d attempts (a larger relax.max_seconds or --max-attempts "
+                "retries them);",
+                k[STORE_FAILED_RETRY], o->max_attempts);
+    if (k[STORE_FAILED_PARAMETER])
+        fprintf(stderr, " %lld on their parameters (never retried);", k[STORE_FAILED_PARAMETER]);
+    if (c->total - c->done > c->exhausted)
+        fprintf(stderr, " %lld not finished by this run;", c->total - c->done - c->exhausted);
+    fprintf(stderr,
+            " see sqlite3 %s \"SELECT id, seed, failure, error FROM realizations WHERE status "
+            "= 'failed'\"\n",
+            hint_db(o));
 }
 
 /* The outcome after the run and its exit status. */
 static int print_outcome(const job *j, const run_opts *o, const run_state *st,
                          const store_counts *c, int stopped)
 {
+    char resume[1024];
+    resume_hint(o, resume, sizeof resume);
     if (st->error) {
         cli_error("run", "stopped: %s", st->err);
-        fprintf(stderr, "nothing written is lost; resume with: motornet run %s --db %s\n",
-                o->job_path, o->db);
+        fprintf(stderr, "nothing written is lost; resume with: %s\n", resume);
         return 1;
     }
     if (stopped) {
-        cli_error("run",
-                  "interrupted with %lld of %lld done; resume with: "
-                  "motornet run %s --db %s",
-                  c->done, c->total, o->job_path, o->db);
-        return 1;
+        cli_error("run", "interrupted with %lld of %lld done (exit status %d); resume with: %s",
+                  c->done, c->total, CLI_EXIT_INTERRUPTED, resume);
+        return CLI_EXIT_INTERRUPTED;
     }
     if (c->exhausted > 0 || c->done < c->total) {
-        cli_error("run",
-                  "%lld realizations stay failed (after %d attempts, or at once "
-                  "on a parameter error, an iteration cap or a stall); see sqlite3 %s \"SELECT id, "
-                  "seed, error FROM "
-                  "realizations WHERE status = 'failed'\"",
-                  c->total - c->done, o->max_attempts, o->db);
-        return 1;
+        print_failed(o, c);
+        return CLI_EXIT_FAILED;
     }
     if (!o->quiet && o->nshards > 1)
         fprintf(stderr,
@@ -234,6 +278,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     st.pg.failed = c.failed;
     st.pg.exhausted = c.exhausted;
     st.pg.t0 = st.pg.last = clock_now_s();
+    st.pg.provisional = j->rule.adaptive;
     long long to_run = c.total - c.done - c.exhausted, failed0 = c.failed;
     if (!o->quiet)
         print_plan(j, o, &c, add, rs);
@@ -247,9 +292,10 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
         char el[32];
         progress_duration(clock_now_s() - st.pg.t0, el, sizeof el);
         fprintf(stderr,
-                "this run: %lld realizations (%lld attempts) in %s on %d threads; the store "
+                "this run: %lld realizations (%lld attempts) in %s on %d thread%s; the store "
                 "took %.2f ms per attempt (%.3f %% of the compute)\n",
-                st.n_real, st.n_ops, el, o->threads, 1e3 * st.store_s / (double)st.n_ops,
+                st.n_real, st.n_ops, el, o->threads, cli_plural(o->threads),
+                1e3 * st.store_s / (double)st.n_ops,
                 st.compute_s > 0 ? 100 * st.store_s / st.compute_s : 0.0);
     }
     return status;

@@ -215,11 +215,31 @@ static int rule_count(yaml_ctx *c, yaml_node_t *n, const char *key, long long lo
     return 0;
 }
 
-/* realizations as a mapping {min, max, target, of, batch}: an adaptive rule (job.h). Without
+/* realizations.group: an axis key or a list of them (job_rule.group). */
+static int parse_group(yaml_ctx *c, yaml_node_t *n, job_rule *r)
+{
+    int a;
+    if (n->type == YAML_SCALAR_NODE) {
+        if (yc_get_choice(c, n, "realizations.group", job_axis_keys, &a))
+            return -1;
+        r->group |= 1u << a;
+        return 0;
+    }
+    if (n->type != YAML_SEQUENCE_NODE)
+        return YC_FAIL(c, n,
+                       "realizations.group: expected an axis or a list of axes, e.g. "
+                       "[motor_span]");
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++)
+        if (parse_group(c, yc_node(c, *it), r))
+            return -1;
+    return 0;
+}
+
+/* realizations as a mapping {min, max, target, of, batch, group}: an adaptive rule (job.h). Without
  * target and of the rule only tops every point up to min done realizations. */
 static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
 {
-    static const char *const names[] = {"min", "max", "target", "of", "batch", NULL};
+    static const char *const names[] = {"min", "max", "target", "of", "batch", "group", NULL};
     if (yc_check_keys(c, n, "realizations key", names))
         return -1;
     for (int i = 0; i < 2; i++)
@@ -230,7 +250,8 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
                            names[i]);
     yaml_node_t *v, *t = yc_lookup(c, n, "target", NULL), *of = yc_lookup(c, n, "of", NULL);
     if (!t != !of)
-        return YC_FAIL(c, t ? t : of, "realizations: '%s' needs '%s' (the relative standard "
+        return YC_FAIL(c, t ? t : of,
+                       "realizations: '%s' needs '%s' (the relative standard "
                        "error of the mean to reach, and of which quantity)",
                        t ? "target" : "of", t ? "of" : "target");
     r->adaptive = 1;
@@ -253,17 +274,22 @@ static int parse_rule(yaml_ctx *c, yaml_node_t *n, job_rule *r)
     r->batch = t ? r->min : 1; /* a top-up replaces failures one at a time */
     if ((v = yc_lookup(c, n, "batch", NULL)) && rule_count(c, v, "batch", 1, &r->batch))
         return -1;
-    return 0;
+    return (v = yc_lookup(c, n, "group", NULL)) ? parse_group(c, v, r) : 0;
 }
 
 void job_rule_until(const job_rule *r, char *buf, size_t n)
 {
     if (isfinite(r->target))
-        snprintf(buf, n, "the relative standard error of the mean of %s <= %g",
-                 job_of_names[r->of], r->target);
+        snprintf(buf, n, "the relative standard error of the mean of %s <= %g", job_of_names[r->of],
+                 r->target);
     else
-        snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)",
-                 r->min);
+        snprintf(buf, n, "%d are done (a failed realization is replaced by the next seed)", r->min);
+    for (int a = 0, k = 0; a < N_AX; a++) /* the group, as "; grown together across motor_span" */
+        if (r->group >> a & 1u) {
+            size_t l = strlen(buf);
+            snprintf(buf + l, n - l, "%s%s", k++ ? ", " : "; grown together across ",
+                     job_axis_keys[a]);
+        }
 }
 
 /* realizations: an integer (a fixed count) or a mapping (an adaptive rule). */
@@ -316,7 +342,7 @@ static int walk_campaign(yaml_ctx *c, yaml_node_t *root, job *j)
     long long sd;
     int bad = 0; /* each key checked on its own, every error reported */
     j->realizations = 1;
-    j->rule = (job_rule){0, 1, 1, 1, 0, 0};
+    j->rule = (job_rule){0, 1, 1, 1, 0, 0, 0};
     if ((v = yc_lookup(c, root, "realizations", NULL)) && parse_realizations(c, v, j))
         bad = -1;
     j->seed = 1;
@@ -366,6 +392,72 @@ static int walk_settings(yaml_ctx *c, yaml_node_t *root, realize_params *base, j
     return bad;
 }
 
+/* The mixed-radix number of a point's indices on the dimensions outside the group (a zip
+ * group is outside unless one of its axes is in the group): equal for the points that differ
+ * only in the group's axes, < n_points. */
+static long long group_key(const axis *ax, unsigned group, const int *idx, const int *dim_len,
+                           const int *dim_first, int nd)
+{
+    long long key = 0;
+    for (int d = 0; d < nd; d++) {
+        int a0 = dim_first[d], in = 0;
+        for (int a = 0; a < N_AX; a++)
+            if (a == a0 || (ax[a0].group >= 0 && ax[a].group == ax[a0].group))
+                in |= (group >> a) & 1u;
+        if (!in)
+            key = key * dim_len[d] + idx[d];
+    }
+    return key;
+}
+
+/* The points of expand, each checked. */
+static int expand_points(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_params *base,
+                         job *j, int *first, const int *dim_len, const int *dim_first, int nd)
+{
+    int idx[N_AX] = {0};
+    for (long long pi = 0; pi < j->n_points; pi++) {
+        int val[N_AX];
+        for (int d = 0; d < nd; d++) {
+            int a0 = dim_first[d];
+            for (int a = 0; a < N_AX; a++)
+                if (a == a0 || (ax[a0].group >= 0 && ax[a].group == ax[a0].group))
+                    val[a] = idx[d];
+        }
+        job_point *pt = &j->points[pi];
+        pt->p = *base;
+        pt->p.net.W = (int)ax[AX_W].v[val[AX_W]];
+        if (job_axes_value(c, ax, AX_Q, val, &pt->p.net.Q) ||
+            job_axes_value(c, ax, AX_KAPPA, val, &pt->p.net.kappa) ||
+            job_axes_value(c, ax, AX_RHO, val, &pt->p.net.rho_m) ||
+            job_axes_value(c, ax, AX_F0, val, &pt->p.net.f0))
+            return -1;
+        pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
+        pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
+        const yaml_node_t *rho_at = ax[AX_RHO].at ? ax[AX_RHO].at[val[AX_RHO]] : NULL;
+        if (rho_at) {
+            pt->rho_line = (int)rho_at->start_mark.line + 1;
+            pt->rho_col = (int)rho_at->start_mark.column + 1;
+        }
+        pt->p.net.span = ax[AX_SPAN].v[val[AX_SPAN]] ? MOTOR_SPAN_STRAND : MOTOR_SPAN_SEGMENT;
+        char perr[200];
+        if (realize_params_check(&pt->p, perr, sizeof perr))
+            return YC_FAIL(c, root, "%s", perr);
+        canon_point_text(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
+        canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);
+        canon_point_relax(&pt->p, pt->relax, sizeof pt->relax);
+        long long key = group_key(ax, j->rule.group, idx, dim_len, dim_first, nd);
+        if (first[key] < 0)
+            first[key] = (int)pi;
+        pt->group = first[key];
+        for (int d = nd - 1; d >= 0; d--) {
+            if (++idx[d] < dim_len[d])
+                break;
+            idx[d] = 0;
+        }
+    }
+    return 0;
+}
+
 /* The grid's points in odometer order (the last dimension varies fastest), each checked. */
 static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_params *base,
                   int force, job *j)
@@ -387,42 +479,14 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
     if (!j->points)
         return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
     j->n_points = (int)n_points;
-    int idx[N_AX] = {0};
-    for (long long pi = 0; pi < n_points; pi++) {
-        int val[N_AX];
-        for (int d = 0; d < nd; d++) {
-            int a0 = dim_first[d];
-            for (int a = 0; a < N_AX; a++)
-                if (a == a0 || (ax[a0].group >= 0 && ax[a].group == ax[a0].group))
-                    val[a] = idx[d];
-        }
-        job_point *pt = &j->points[pi];
-        pt->p = *base;
-        pt->p.net.W = (int)ax[AX_W].v[val[AX_W]];
-        pt->p.net.Q = ax[AX_Q].v[val[AX_Q]];
-        pt->p.net.kappa = ax[AX_KAPPA].v[val[AX_KAPPA]];
-        pt->p.net.rho_m = ax[AX_RHO].v[val[AX_RHO]];
-        pt->p.net.f0 = ax[AX_F0].v[val[AX_F0]];
-        pt->p.net.motor = ax[AX_MOTOR].v[val[AX_MOTOR]] ? MOTOR_RESTLENGTH : MOTOR_DIPOLE;
-        pt->p.net.n_sub = (int)ax[AX_NSUB].v[val[AX_NSUB]];
-        const yaml_node_t *rho_at = ax[AX_RHO].at ? ax[AX_RHO].at[val[AX_RHO]] : NULL;
-        if (rho_at) {
-            pt->rho_line = (int)rho_at->start_mark.line + 1;
-            pt->rho_col = (int)rho_at->start_mark.column + 1;
-        }
-        pt->p.net.span = ax[AX_SPAN].v[val[AX_SPAN]] ? MOTOR_SPAN_STRAND : MOTOR_SPAN_SEGMENT;
-        char perr[200];
-        if (realize_params_check(&pt->p, perr, sizeof perr))
-            return YC_FAIL(c, root, "%s", perr);
-        canon_point_text(&pt->p, pt->canon, sizeof pt->canon, pt->hash);
-        canon_point_settings(&pt->p, pt->settings, sizeof pt->settings);
-        for (int d = nd - 1; d >= 0; d--) {
-            if (++idx[d] < dim_len[d])
-                break;
-            idx[d] = 0;
-        }
-    }
-    return 0;
+    int *first = malloc((size_t)n_points * sizeof *first); /* of each group key, -1: none */
+    for (long long i = 0; first && i < n_points; i++)
+        first[i] = -1;
+    if (!first)
+        return yc_fail_at(c, 1, 1, "out of memory for %lld points", n_points);
+    int rc = expand_points(c, root, ax, base, j, first, dim_len, dim_first, nd);
+    free(first);
+    return rc;
 }
 
 /* The whole document: top-level keys, axes, campaign keys, shared settings, the grid. */
@@ -553,6 +617,26 @@ int job_load(const char *path, int force, job **out, char *err, size_t errlen)
     int rc = job_load_text(buf, len, path, force, out, err, errlen);
     free(buf);
     return rc;
+}
+
+int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64_t seed,
+                   realize_params *p)
+{
+    int found = 0;
+    for (int k = 0; k < n_yaml && !found; k++) {
+        job *j = NULL;
+        char err[1024];
+        if (job_load_text(yaml[k], strlen(yaml[k]), "stored job", 1, &j, err, sizeof err))
+            continue; /* a job file this build no longer reads: try the older ones */
+        for (int i = 0; i < j->n_points && !found; i++)
+            if (!strcmp(j->points[i].hash, hash)) {
+                *p = j->points[i].p;
+                p->net.seed = seed;
+                found = 1;
+            }
+        job_free(j);
+    }
+    return found;
 }
 
 void job_free(job *j)

@@ -19,8 +19,8 @@
 int store_sql_fail(store *s, int rc, const char *what, char *err, size_t errlen)
 {
     int full = rc == SQLITE_FULL || sqlite3_extended_errcode(s->db) == SQLITE_FULL;
-    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,  s->ins_curve,
-                           s->set_done,      s->set_failed,   s->set_released};
+    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,   s->ins_curve,
+                           s->set_done,      s->set_failed,   s->set_released, s->ins_attempt};
     for (size_t i = 0; i < sizeof sts / sizeof sts[0]; i++)
         if (sts[i])
             sqlite3_reset(sts[i]);
@@ -111,8 +111,40 @@ static const char *os_reason_text(sqlite3 *db, const char *path, int part)
     return part == 0 ? " (" : part == 1 ? strerror(e) : ")";
 }
 
+/* motornet_point_identity(canonical) and motornet_hash(text) for the migrations (schema/
+ * 007_attempts.sql rehashes the points of older stores with canon.h's functions). */
+static void sql_point_identity(sqlite3_context *cx, int argc, sqlite3_value **argv)
+{
+    (void)argc;
+    const char *c = (const char *)sqlite3_value_text(argv[0]);
+    char buf[1024];
+    canon_identity_text(c ? c : "", buf, sizeof buf);
+    sqlite3_result_text(cx, buf, -1, SQLITE_TRANSIENT);
+}
+
+static void sql_hash(sqlite3_context *cx, int argc, sqlite3_value **argv)
+{
+    (void)argc;
+    const char *c = (const char *)sqlite3_value_text(argv[0]);
+    char h[17];
+    canon_hex64(canon_fnv1a64(c ? c : "", c ? strlen(c) : 0), h);
+    sqlite3_result_text(cx, h, -1, SQLITE_TRANSIENT);
+}
+
+static int register_functions(sqlite3 *db)
+{
+    int flags = SQLITE_UTF8 | SQLITE_DETERMINISTIC;
+    int rc = sqlite3_create_function(db, "motornet_point_identity", 1, flags, NULL,
+                                     sql_point_identity, NULL, NULL);
+    return rc == SQLITE_OK
+               ? sqlite3_create_function(db, "motornet_hash", 1, flags, NULL, sql_hash, NULL, NULL)
+               : rc;
+}
+
 static int migrate(store *s, char *err, size_t errlen)
 {
+    if (s->version < store_n_migrations && register_functions(s->db) != SQLITE_OK)
+        return store_sql_fail(s, SQLITE_ERROR, "migrate", err, errlen);
     for (int v = s->version; v < store_n_migrations; v++) {
         if (store_exec(s, "BEGIN IMMEDIATE", "migrate", err, errlen))
             return STORE_ERROR;
@@ -151,7 +183,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return STORE_ERROR;
     }
     s->lock_fd = -1;
-    s->readonly = mode != STORE_READWRITE;
+    s->readonly = mode != STORE_READWRITE && mode != STORE_READWRITE_ROLLBACK;
     snprintf(s->path, sizeof s->path, "%s", path);
     int flags = s->readonly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
     if (sqlite3_open_v2(path, &s->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
@@ -214,14 +246,19 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         return *out = s, 0;
     }
     char mode_s[16] = "";
+    const char *journal = mode == STORE_READWRITE_ROLLBACK ? "delete" : "wal";
     sqlite3_stmt *st;
-    if (sqlite3_prepare_v2(s->db, "PRAGMA journal_mode = WAL", -1, &st, NULL) == SQLITE_OK) {
+    char pragma[64];
+    snprintf(pragma, sizeof pragma, "PRAGMA journal_mode = %s", journal);
+    if (sqlite3_prepare_v2(s->db, pragma, -1, &st, NULL) == SQLITE_OK) {
         if (sqlite3_step(st) == SQLITE_ROW)
             snprintf(mode_s, sizeof mode_s, "%s", (const char *)sqlite3_column_text(st, 0));
         sqlite3_finalize(st);
     }
-    if (strcmp(mode_s, "wal") != 0) {
-        err_set(err, errlen, "%s: cannot switch to WAL mode: %s", path, sqlite3_errmsg(s->db));
+    if (strcmp(mode_s, journal) != 0) {
+        err_set(err, errlen, "%s: cannot switch to %s mode: %s", path,
+                mode == STORE_READWRITE_ROLLBACK ? "rollback-journal" : "WAL",
+                sqlite3_errmsg(s->db));
         store_close(s);
         return STORE_ERROR;
     }
@@ -241,8 +278,8 @@ void store_close(store *s)
 {
     if (!s)
         return;
-    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,  s->ins_curve,
-                           s->set_done,      s->set_failed,   s->set_released};
+    sqlite3_stmt *sts[] = {s->claim_pending, s->claim_failed, s->ins_result,   s->ins_curve,
+                           s->set_done,      s->set_failed,   s->set_released, s->ins_attempt};
     for (size_t i = 0; i < sizeof sts / sizeof sts[0]; i++)
         sqlite3_finalize(sts[i]);
     if (s->db)
@@ -257,6 +294,7 @@ void store_close(store *s)
     }
     free(s->run_ids);
     free(s->run_index);
+    free(s->run_next);
     free(s);
 }
 

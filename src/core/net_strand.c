@@ -1,5 +1,5 @@
 /* net_strand.c - strands (the run of one filament between two consecutive crosslinks of it,
- * MODEL.md "Motor span") and what motors on them report: where a motor acts, its rest
+ * docs/MODEL.md "Motor span") and what motors on them report: where a motor acts, its rest
  * lengths, the folded fraction overall and by length. Works on any net, built or by hand. */
 #include <math.h>
 #include <stdlib.h>
@@ -120,8 +120,7 @@ void net_motor_place(net *n, int m, int k)
             n->bond_rest[n->strand_bonds[q]] = n->s - n->f0 / n->n_sub;
 }
 
-/* Is motor m folded at pos: |r_ij| < NET_FOLD_RATIO m l0. */
-static int motor_folded(const net *n, const double *pos, double gamma, int m)
+int net_motor_folded(const net *n, const double *pos, double gamma, int m)
 {
     double rx, ry;
     net_image_vector(n, pos, gamma, n->motor_i[m], n->motor_j[m], n->motor_nx[m], n->motor_ny[m],
@@ -136,7 +135,7 @@ double net_folded_fraction(const net *n, const double *pos, double gamma)
         return 0.0;
     int folded = 0;
     for (int m = 0; m < n->n_motors; m++)
-        folded += motor_folded(n, pos, gamma, m);
+        folded += net_motor_folded(n, pos, gamma, m);
     return (double)folded / n->n_motors;
 }
 
@@ -147,7 +146,7 @@ void net_folded_by_length(const net *n, const double *pos, double gamma,
     for (int m = 0; m < n->n_motors; m++) {
         int g = net_length_group(n->motor_len[m]);
         c[g]++;
-        f[g] += motor_folded(n, pos, gamma, m);
+        f[g] += net_motor_folded(n, pos, gamma, m);
     }
     for (int g = 0; g < NET_LENGTH_GROUPS; g++) {
         frac[g] = c[g] > 0 ? (double)f[g] / c[g] : NAN;
