@@ -1,6 +1,7 @@
 # motornet - build, test, benchmark. `make` builds build/motornet and build/libmotornet.a
 # (the physics core: no I/O). `make check` installs what is missing, then runs every test,
-# plainly and under AddressSanitizer + UBSan.
+# plainly and under AddressSanitizer + UBSan (the four slowest sanitizer runs in
+# `make check-asan-long`).
 
 .DEFAULT_GOAL := all
 CC      ?= cc
@@ -90,7 +91,8 @@ build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmot
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
-.PHONY: all deps run check check-fast bench figures report clean format python FORCE
+.PHONY: all deps run check check-build check-fast check-asan-long bench figures report clean format \
+        python FORCE
 all: build/motornet build/libmotornet.a build/libmotornet.so
 
 # Debian packages the build, the tests and the peer checks need; installs only what is missing.
@@ -124,12 +126,37 @@ python: deps build/libmotornet.so
 run: deps build/motornet
 	./build/motornet run jobs/quick.yaml --db results.db
 
+# The tests as FLAVOUR:TEST for tests/run_all.sh, which runs TEST_JOBS of them at a time:
+# every tests/test_*.c and tests/check_*.sh, plainly (build) and under sanitizers (build/asan),
+# but for the sanitizer runs of the slowest checks (ASAN_LONG), which check-asan-long runs
+# (CI runs both). SLOW_TESTS, those of 10 CPU s or more in make check's own output, start
+# first, so that the CPUs finish together; the rest follow in name order.
+TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
+UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
+SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
+ASAN_LONG    = check_adaptive.sh check_campaign.sh check_figures.sh check_merge.sh
+SLOW_TESTS   = build:check_docs.sh build:test_realize_extreme build:check_figures.sh \
+               build/asan:test_relax_trust build/asan:check_docs.sh build:check_adaptive.sh \
+               build/asan:check_plot.sh build/asan:test_realize build/asan:check_limits.sh \
+               build:check_limits.sh build:check_campaign.sh build:test_relax_trust \
+               build/asan:check_summary.sh build/asan:check_fuzz_regress.sh \
+               build/asan:test_lammps build/asan:check_torture.sh build/asan:check_span.sh
+FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
+               $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS)) $(UNIT_TESTS))
+RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
+
 check: deps
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) check-build
 	$(MAKE) --no-print-directory check-fast
 
-check-fast: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
-	@MOTORNET=build/motornet sh tests/run_all.sh build/tests $(TESTS)
-	@MOTORNET=build/asan/motornet MOTORNET_ASAN=1 sh tests/run_all.sh build/asan/tests $(ASAN_TESTS)
+check-build: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
+
+check-fast: check-build
+	@$(RUN_TESTS) $(filter $(FAST_TESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(FAST_TESTS))
+
+check-asan-long: deps
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/asan/motornet
+	@$(RUN_TESTS) $(addprefix build/asan:,$(ASAN_LONG))
 
 bench: deps build/motornet
 	sh tools/bench.sh

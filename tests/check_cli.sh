@@ -4,7 +4,8 @@
 # pass, and reports the independent mistakes of a file in one pass; run records such a parameter error failed once and never retries it, and counts
 # realizations, not attempts; --version; did-you-mean for unknown options and commands; a
 # clean end of a runner leaves no DB.lock; drop deletes a campaign and is refused while a
-# runner holds the store. Run from the repository root.
+# runner holds the store; the JSON of draw and realize parses, file names escaped. Run from the
+# repository root.
 set -u
 check_name=check_cli
 . tests/lib.sh
@@ -92,6 +93,35 @@ nt=$(grep -c '^<text' "$T/d1.svg")
 grep -q '^motornet draw: wrote no PNG: rsvg-convert is not installed' "$T/d3.err" && [ ! -e "$T/d3.png" ] &&
     grep -q '"png": null' "$T/d3.json" && ok "draw without rsvg-convert: says on stderr that it wrote no PNG" ||
     { bad "draw without rsvg-convert:"; cat "$T/d3.err"; }
+
+# one owner of the ranges (realize_params_check): a job file and realize refuse the same bad
+# value with the same message, the job file's at the value's FILE:LINE:COL
+printf 'measure: [ramp]\nramp: {steps: 1}\nrelax: {ftol: -1}\nf0: 2\nQ: 1\nperturb: -1\n' >"$T/ranges.yaml"
+"$M" validate "$T/ranges.yaml" 2>"$T/ranges.err" >/dev/null
+same=0
+for pair in "2:15|--measure ramp --ramp 1e-3:1:1" "3:15|--ftol -1" "4:5|--f0 2" \
+    "5:4|--Q 1" "6:10|--perturb -1"; do
+    "$M" realize ${pair#*|} 2>"$T/r1.err" >/dev/null
+    want="$T/ranges.yaml:${pair%%|*}: $(sed 's/^motornet realize: //' "$T/r1.err")"
+    grep -qxF "$want" "$T/ranges.err" && same=$((same + 1)) || echo "  not in the job's errors: $want"
+done
+[ $same = 5 ] && ok "the job file and realize refuse 5 bad values with the core's message" ||
+    { bad "ranges: $same of 5 the same"; cat "$T/ranges.err"; }
+
+# the JSON of draw and realize parses, a file name with a quote and a backslash included
+(cd "$T" && "$M" draw --db r.db --realization 1 --out 'q"b\s.svg' --no-png >dq.json 2>/dev/null) || bad "draw --out 'q\"b\\s.svg'"
+"$M" realize --W 8 --seed 2 --no-relax >"$T/rq.json" 2>/dev/null || bad "realize --no-relax"
+if /usr/bin/python3 - "$T/dq.json" "$T/rq.json" <<'EOF'; then
+import json, sys
+d = json.load(open(sys.argv[1]))
+r = json.load(open(sys.argv[2]))
+assert d["svg"] == 'q"b\\s.svg' and d["png"] is None, d
+assert r["W"] == 8 and r["seed"] == 2 and r["method"] == "none", r
+EOF
+    ok "draw --out 'q\"b\\s.svg' and realize print JSON that parses, the file name intact"
+else
+    bad "JSON of draw or realize:"; cat "$T/dq.json" "$T/rq.json"
+fi
 
 # validate: the expanded axes, the estimate as h:mm:ss, and with --db what would be new
 sed 's/^rho_M: .*/rho_M: [0.2, 0.3]/' "$T/rho.yaml" >"$T/ok.yaml"

@@ -1,10 +1,10 @@
 /* store_testutil.h - what the store's test files share: a scratch directory per run (define
- * STORE_TEST_DIR, the mkdtemp template, before including), a job from YAML text, and the
- * first column of a query's first row. */
+ * STORE_TEST_DIR, the mkdtemp template, before including), the first column of a query's
+ * first row, and job_checks.h's load() of a job from YAML text. */
 #ifndef MOTORNET_STORE_TESTUTIL_H
 #define MOTORNET_STORE_TESTUTIL_H
 
-#include "testutil.h"
+#include "job_checks.h"
 
 #include <string.h>
 #include <unistd.h>
@@ -26,17 +26,6 @@ static int teardown(void **state)
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
     return system(cmd) == 0 ? 0 : -1;
-}
-
-static job *load(const char *text)
-{
-    job *j = NULL;
-    char err[512];
-    if (job_load_text(text, strlen(text), "t.yaml", 0, &j, err, sizeof err)) {
-        print_error("%s\n", err);
-        fail();
-    }
-    return j;
 }
 
 static long long q1(store *s, const char *sql)

@@ -116,9 +116,9 @@ static void test_bad_options(void **state)
 {
     (void)state;
     const bad_case bad[] = {
-        {{"--W=7"}, MN_EPARAM, "W must be even and >= 8 (got 7)"},
-        {{"--Q=1"}, MN_EPARAM, "Q must be in [0, 1) (got 1)"},
-        {{"--f0=2"}, MN_EPARAM, "f0 must be in [0, 1] (mu) (got 2)"},
+        {{"--W=7"}, MN_EPARAM, "W: 7 is out of range (W must be even, W >= 8)"},
+        {{"--Q=1"}, MN_EPARAM, "Q: 1 is out of range (0 <= Q < 1)"},
+        {{"--f0=2"}, MN_EPARAM, "f0: 2 is out of range (0 <= f0 <= 1, in units of mu)"},
         {{"--motor=x"}, MN_EPARAM, "--motor must be dipole or restlength (got 'x')"},
         {{"--ftol=0"}, MN_EPARAM, "ftol: 0 is out of range (ftol > 0)"},
         {{"--W=abc"}, MN_EPARAM, "--W: not a valid value: 'abc'"},

@@ -42,8 +42,8 @@ static void write_v6_store(const char *p)
              "INSERT INTO realizations (id, point_id, idx, seed, status, attempts, runner, "
              "error) VALUES (2, 1, 1, %lld, 'failed', 1, 'h:1', 'over budget: relax.max_iter = "
              "5 reached (not retried: it fails the same way at every attempt; --retry-failed)');",
-             STORE_APPLICATION_ID, (long long)job_seed(1, 16, 0.25, 0),
-             (long long)job_seed(1, 16, 0.25, 1));
+             STORE_APPLICATION_ID, (long long)canon_seed(1, 16, 0.25, 0),
+             (long long)canon_seed(1, 16, 0.25, 1));
     assert_int_equal(sqlite3_exec(db, sql, NULL, NULL, NULL), SQLITE_OK);
     sqlite3_close(db);
 }

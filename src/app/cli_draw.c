@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "err.h"
 #include "job.h"
 #include "json_out.h"
 #include "names.h"
@@ -282,7 +283,7 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     double H_px = f.h + 16 * n_cap + 4;
     FILE *out = fopen(path, "w");
     if (!out) {
-        snprintf(err, errlen, "cannot write '%s'", path);
+        err_set(err, errlen, "cannot write '%s'", path);
         return -1;
     }
     fprintf(out,
@@ -307,7 +308,7 @@ static int write_svg(const char *path, const drawing *dw, char *err, size_t errl
     svg_caption(out, &f, cap, n_cap);
     fputs("</svg>\n", out);
     if (fclose(out) != 0) {
-        snprintf(err, errlen, "error writing '%s'", path);
+        err_set(err, errlen, "error writing '%s'", path);
         return -1;
     }
     return 0;
@@ -321,7 +322,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
     frame f = {.Lx = n->Lx, .Ly = n->Ly, .g = dw->p->gamma};
     FILE *out = fopen(path, "w");
     if (!out) {
-        snprintf(err, errlen, "cannot write '%s'", path);
+        err_set(err, errlen, "cannot write '%s'", path);
         return -1;
     }
     int *motor_end = calloc((size_t)n->n_nodes + 1, sizeof *motor_end);
@@ -330,7 +331,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
         free(motor_end);
         free(na);
         fclose(out);
-        snprintf(err, errlen, "out of memory");
+        err_set(err, errlen, "out of memory");
         return -1;
     }
     for (int m = 0; m < n->n_motors; m++)
@@ -365,7 +366,7 @@ static int write_xyz(const char *path, const drawing *dw, char *err, size_t errl
     free(motor_end);
     free(na);
     if (fclose(out) != 0) {
-        snprintf(err, errlen, "error writing '%s'", path);
+        err_set(err, errlen, "error writing '%s'", path);
         return -1;
     }
     return 0;
@@ -379,7 +380,7 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
     char err[1024];
     store *s = NULL;
     if (store_open(db, STORE_READONLY, &s, err, sizeof err)) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         return 1;
     }
     store_realization sr;
@@ -387,24 +388,22 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
     store_close(s);
     if (rc <= 0) {
         if (rc == 0 && rid >= 0)
-            fprintf(stderr, "motornet draw: %s: no realization with id %lld\n", db, rid);
+            cli_error("draw", "%s: no realization with id %lld", db, rid);
         else if (rc == 0)
-            fprintf(stderr, "motornet draw: %s: point %lld has no realization %d\n", db, pid, idx);
+            cli_error("draw", "%s: point %lld has no realization %d", db, pid, idx);
         else
-            fprintf(stderr, "motornet draw: %s: %s\n", db, err);
+            cli_error("draw", "%s: %s", db, err);
         return rc == 0 ? 2 : 1;
     }
     int found = job_point_find((const char *const *)sr.yaml, sr.n_yaml, sr.hash, sr.seed, p);
     if (!found)
-        fprintf(stderr,
-                "motornet draw: %s: realization %lld: its point %s is in none of the job files "
-                "of campaign '%s' as this motornet expands them\n",
-                db, sr.realization_id, sr.hash, sr.campaign);
+        cli_error("draw",
+                  "%s: realization %lld: its point %s is in none of the job files "
+                  "of campaign '%s' as this motornet expands them",
+                  db, sr.realization_id, sr.hash, sr.campaign);
     else
-        fprintf(
-            stderr,
-            "motornet draw: realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'\n",
-            sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
+        cli_error("draw", "realization %lld (point %lld, idx %d, seed %llu) of campaign '%s'",
+                  sr.realization_id, sr.point_id, sr.idx, (unsigned long long)sr.seed, sr.campaign);
     store_realization_free(&sr);
     return found ? 0 : 1;
 }
@@ -414,8 +413,7 @@ static int stored_params(const char *db, long long rid, long long pid, int idx, 
 static int from_store(const char *db, int rid, int pid, int idx, int field, realize_params *p)
 {
     if ((rid >= 0) == (pid >= 0 || idx >= 0) || (pid >= 0) != (idx >= 0)) {
-        fprintf(stderr,
-                "motornet draw: --db needs either --realization ID or --point ID --idx I\n");
+        cli_error("draw", "--db needs either --realization ID or --point ID --idx I");
         return 2;
     }
     int rc = stored_params(db, rid, pid, idx, p);
@@ -458,11 +456,13 @@ static char *png_beside(const char *svg)
     int made = svg_to_png(svg, png);
     if (made > 0)
         return png;
-    fprintf(stderr,
-            made < 0 ? "motornet draw: wrote no PNG: rsvg-convert is not installed (make deps "
-                       "installs librsvg2-bin); the SVG is %s\n"
-                     : "motornet draw: wrote no PNG: rsvg-convert failed; the SVG is %s\n",
-            svg);
+    if (made < 0)
+        cli_error("draw",
+                  "wrote no PNG: rsvg-convert is not installed (make deps installs "
+                  "librsvg2-bin); the SVG is %s",
+                  svg);
+    else
+        cli_error("draw", "wrote no PNG: rsvg-convert failed; the SVG is %s", svg);
     free(png);
     return NULL;
 }
@@ -472,19 +472,22 @@ static void print_summary(const char *out_path, const char *png, const char *xyz
                           const realize_result *r, int field, double arrow_scale)
 {
     fputc('{', stdout);
-    json_str(stdout, "svg", out_path);
-    json_str(stdout, "png", png);
-    json_str(stdout, "xyz", xyz_path);
-    printf("\"n_nodes\": %d, \"n_bonds\": %d, \"n_crosslinks\": %d, \"n_motors\": %d, ", n->n_nodes,
-           n->n_bonds, n->n_crosslinks, n->n_motors);
-    json_str(stdout, "motor_span", span_name(n->span));
+    json_str(stdout, "svg", out_path, 1);
+    json_str(stdout, "png", png, 1);
+    json_str(stdout, "xyz", xyz_path, 1);
+    json_int(stdout, "n_nodes", n->n_nodes, 1);
+    json_int(stdout, "n_bonds", n->n_bonds, 1);
+    json_int(stdout, "n_crosslinks", n->n_crosslinks, 1);
+    json_int(stdout, "n_motors", n->n_motors, 1);
+    json_str(stdout, "motor_span", span_name(n->span), 1);
     json_num(stdout, "motor_length_mean", r->motor_length_mean, 1);
     json_num(stdout, "folded_fraction", r->folded_fraction, 1);
     json_num(stdout, "G", r->G, 1);
     json_num(stdout, "G0", r->G0, 1);
     json_num(stdout, "Gamma", r->Gamma, 1);
     json_num(stdout, "arrow_scale", field ? arrow_scale : NAN, 1);
-    printf("\"converged\": %s}\n", r->converged ? "true" : "false");
+    json_bool(stdout, "converged", r->converged, 0);
+    fputs("}\n", stdout);
 }
 
 int cmd_draw(int argc, char **argv)
@@ -537,27 +540,27 @@ int cmd_draw(int argc, char **argv)
     if (rc)
         return rc;
     if (field && !(o.p.measure & MEASURE_NONAFFINE)) {
-        fprintf(stderr, "motornet draw: --field needs --measure to include nonaffine\n");
+        cli_error("draw", "--field needs --measure to include nonaffine");
         return 2;
     }
     if (arrow_scale < 0) {
-        fprintf(stderr, "motornet draw: --arrow-scale must be >= 0\n");
+        cli_error("draw", "--arrow-scale must be >= 0");
         return 2;
     }
     size_t len = strlen(out_path);
     if (len < 5 || strcmp(out_path + len - 4, ".svg")) {
-        fprintf(stderr, "motornet draw: --out must name a .svg file (got '%s')\n", out_path);
+        cli_error("draw", "--out must name a .svg file (got '%s')", out_path);
         return 2;
     }
     char err[256];
     realize_result r;
     if (realize_run(&o.p, &r, err, sizeof err) != 0) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         return 1;
     }
     net *n = net_build(&o.p.net, err, sizeof err);
     if (!n) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         realize_result_free(&r);
         return 1;
     }
@@ -571,7 +574,7 @@ int cmd_draw(int argc, char **argv)
     char *png = NULL;
     if (write_svg(out_path, &dw, err, sizeof err) != 0 ||
         (xyz_path && write_xyz(xyz_path, &dw, err, sizeof err) != 0)) {
-        fprintf(stderr, "motornet draw: %s\n", err);
+        cli_error("draw", "%s", err);
         rc = 1;
     } else if (!no_png) {
         png = png_beside(out_path);

@@ -15,12 +15,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "cli_opts.h"
 #include "clock.h"
+#include "err.h"
 #include "store.h"
 
 /* The points of the store whose adaptive rule calls for another batch (status's 'batch due'),
@@ -58,11 +58,11 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
 {
     struct stat a, b;
     if (stat(path, &a) != 0) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        err_set(err, errlen, "%s: %s", path, strerror(errno));
         return STORE_REFUSED;
     }
     if (stat(target, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
-        snprintf(err, errlen, "%s: is the target itself", path);
+        err_set(err, errlen, "%s: is the target itself", path);
         return STORE_REFUSED;
     }
     store *s = NULL;
@@ -70,10 +70,10 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
     if (rc)
         return rc;
     if (store_version(s) != store_n_migrations) {
-        snprintf(err, errlen,
-                 "%s: schema version %d, but this motornet writes version %d: merge "
-                 "shards written by the same motornet (refusing)",
-                 path, store_version(s), store_n_migrations);
+        err_set(err, errlen,
+                "%s: schema version %d, but this motornet writes version %d: merge "
+                "shards written by the same motornet (refusing)",
+                path, store_version(s), store_n_migrations);
         store_close(s);
         return STORE_REFUSED;
     }
@@ -92,17 +92,17 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
             if (store_campaigns_add(ref, c))
                 rc = STORE_ERROR;
         } else if (r->seed != c->seed) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: campaign '%s' has seed %lld "
-                     "there but %lld in %s (refusing)",
-                     path, c->name, c->seed, r->seed, target);
+            err_set(err, errlen,
+                    "%s: a shard of another campaign: campaign '%s' has seed %lld "
+                    "there but %lld in %s (refusing)",
+                    path, c->name, c->seed, r->seed, target);
             rc = STORE_REFUSED;
         } else if (!extend && strcmp(r->yaml_hash, c->yaml_hash) != 0) {
-            snprintf(err, errlen,
-                     "%s: a shard of another campaign: campaign '%s' has job hash %s "
-                     "there but %s in %s (refusing; --extend merges a grown grid of the same "
-                     "campaign)",
-                     path, c->name, c->yaml_hash, r->yaml_hash, target);
+            err_set(err, errlen,
+                    "%s: a shard of another campaign: campaign '%s' has job hash %s "
+                    "there but %s in %s (refusing; --extend merges a grown grid of the same "
+                    "campaign)",
+                    path, c->name, c->yaml_hash, r->yaml_hash, target);
             rc = STORE_REFUSED;
         }
     }
@@ -155,8 +155,8 @@ int cmd_merge(int argc, char **argv)
     if (access(target, F_OK) == 0) {
         if ((rc = store_open(target, STORE_READONLY, &s, err, sizeof err)) ||
             (rc = store_read_campaigns(s, target, &ref, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            cli_error("merge", "%s", err);
+            status = cli_store_status(rc);
             store_close(s);
             goto out_ref;
         }
@@ -165,8 +165,8 @@ int cmd_merge(int argc, char **argv)
     }
     for (int i = 1; i < n_pos; i++)
         if ((rc = check_shard(pos[i], target, &ref, extend, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\nnothing merged\n", err);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            cli_error("merge", "%s\nnothing merged", err);
+            status = cli_store_status(rc);
             goto out_ref;
         }
     /* 2. the merge, one shard at a time */
@@ -174,8 +174,8 @@ int cmd_merge(int argc, char **argv)
     if ((rc = store_open(target, rollback ? STORE_READWRITE_ROLLBACK : STORE_READWRITE, &s, err,
                          sizeof err)) ||
         (rc = store_lock(s, err, sizeof err))) {
-        fprintf(stderr, "motornet merge: %s\n", err);
-        status = rc == STORE_REFUSED ? 2 : 1;
+        cli_error("merge", "%s", err);
+        status = cli_store_status(rc);
         goto out_store;
     }
     double t_all = clock_now_s();
@@ -184,9 +184,9 @@ int cmd_merge(int argc, char **argv)
         store_merge_counts mc;
         double t0 = clock_now_s();
         if ((rc = store_merge_shard(s, pos[i], &mc, err, sizeof err))) {
-            fprintf(stderr, "motornet merge: %s\n%s%s is as it was before this shard\n", err,
-                    i > 1 ? "the shards before it are merged; " : "", target);
-            status = rc == STORE_REFUSED ? 2 : 1;
+            cli_error("merge", "%s\n%s%s is as it was before this shard", err,
+                      i > 1 ? "the shards before it are merged; " : "", target);
+            status = cli_store_status(rc);
             goto out_store;
         }
         missing = mc.missing;

@@ -1,12 +1,27 @@
-/* cli_opts.c - the one option parser of the subcommands (cli_opts.h). */
+/* cli_opts.c - the one option parser of the subcommands (cli_opts.h), and cli_error (cli.h),
+ * the prefix of their messages. */
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "cli_opts.h"
+#include "err.h"
 #include "yaml_check.h"
+
+void cli_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "motornet %s: ", cmd);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
 
 int opts_parse_double(const char *text, double *out)
 {
@@ -33,17 +48,20 @@ static int parse_value(const opt *o, const char *text)
         char *end;
         errno = 0;
         long c = strtol(text, &end, 10);
-        if (!*text || *end || errno || c < 1 || c > 100000)
+        if (*text < '0' || *text > '9' || *end || errno || c < 1 || c > 100000)
             return -1;
         *(int *)o->target = (int)c;
         return 0;
     }
     case OPT_U64: {
+        /* strtoull skips blanks, takes a sign (negating "-1" to 2^64 - 1) and saturates on
+         * overflow with errno: only digits, and no ERANGE */
         char *end;
-        if (!*text || *text == '-')
+        if (*text < '0' || *text > '9')
             return -1;
+        errno = 0;
         unsigned long long u = strtoull(text, &end, 10);
-        if (*end)
+        if (*end || errno)
             return -1;
         *(uint64_t *)o->target = u;
         return 0;
@@ -80,9 +98,9 @@ static void unknown_option(const opt *tab, int n, const char *a, size_t len, cha
     names[k] = NULL;
     const char *dym = yc_did_you_mean(name, names);
     if (dym)
-        snprintf(err, errlen, "unknown option '%s' (did you mean '%s'?)", name, dym);
+        err_set(err, errlen, "unknown option '%s' (did you mean '%s'?)", name, dym);
     else
-        snprintf(err, errlen, "unknown option '%s' (see --help)", name);
+        err_set(err, errlen, "unknown option '%s' (see --help)", name);
 }
 
 /* One option at argv[*i] (advancing *i past its value). Returns 0, or 2 with the message in
@@ -92,7 +110,7 @@ static int parse_one(const opt *o, const char *eq, int argc, char **argv, int *i
 {
     if (o->kind == OPT_FLAG) {
         if (eq) {
-            snprintf(err, errlen, "%s takes no value", o->name);
+            err_set(err, errlen, "%s takes no value", o->name);
             return 2;
         }
         *(int *)o->target = 1;
@@ -100,15 +118,15 @@ static int parse_one(const opt *o, const char *eq, int argc, char **argv, int *i
     }
     const char *val = eq ? eq + 1 : (*i + 1 < argc ? argv[++*i] : NULL);
     if (!val) {
-        snprintf(err, errlen, "%s needs a value", o->name);
+        err_set(err, errlen, "%s needs a value", o->name);
         return 2;
     }
     if (parse_value(o, val) == 0)
         return 0;
     if (o->kind == OPT_COUNT)
-        snprintf(err, errlen, "%s needs a positive integer, got '%s'", o->name, val);
+        err_set(err, errlen, "%s needs a positive integer, got '%s'", o->name, val);
     else
-        snprintf(err, errlen, "%s: not a valid value: '%s'", o->name, val);
+        err_set(err, errlen, "%s: not a valid value: '%s'", o->name, val);
     return 2;
 }
 
@@ -135,7 +153,7 @@ static int parse_args(const opt *tab, int n, int argc, char **argv, const char *
             return 2;
         }
         if (*n_pos >= max_pos) {
-            snprintf(err, errlen, "unexpected argument '%s' (see --help)", a);
+            err_set(err, errlen, "unexpected argument '%s' (see --help)", a);
             return 2;
         }
         pos[(*n_pos)++] = a;
@@ -149,7 +167,7 @@ int opts_parse_args(const char *cmd, const opt *tab, int n, int argc, char **arg
     char err[256];
     int rc = parse_args(tab, n, argc, argv, pos, max_pos, n_pos, err, sizeof err);
     if (rc == 2)
-        fprintf(stderr, "motornet %s: %s\n", cmd, err);
+        cli_error(cmd, "%s", err);
     return rc;
 }
 

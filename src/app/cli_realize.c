@@ -38,13 +38,13 @@ int cmd_realize(int argc, char **argv)
     char *json;
     int rc = realize_cmd_run(&c, &r, &json, err, sizeof err);
     if (rc) {
-        fprintf(stderr, "motornet realize: %s\n", err);
+        cli_error("realize", "%s", err);
         return rc;
     }
     if (export_path) {
         net *n = net_build(&c.o.p.net, err, sizeof err);
         if (!n || export_lammps(n, r.pos, c.o.p.gamma, export_path, err, sizeof err) != 0) {
-            fprintf(stderr, "motornet realize: --export-lammps: %s\n", err);
+            cli_error("realize", "--export-lammps: %s", err);
             rc = 1;
         }
         net_free(n);

@@ -31,7 +31,7 @@ int cmd_report(int argc, char **argv)
     char self[PATH_MAX];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (!path || n <= 0) {
-        fprintf(stderr, "motornet report: cannot find its own program or memory\n");
+        cli_error("report", "cannot find its own program or memory");
         free(path);
         return 1;
     }
@@ -39,7 +39,7 @@ int cmd_report(int argc, char **argv)
     snprintf(path, len, "%s%s%s", MOTORNET_PYDIR, old ? ":" : "", old ? old : "");
     /* the module draws pictures with this very program (motornet draw --db) */
     if (setenv("PYTHONPATH", path, 1) || setenv("MOTORNET", self, 1)) {
-        fprintf(stderr, "motornet report: %s\n", strerror(errno));
+        cli_error("report", "%s", strerror(errno));
         free(path);
         return 1;
     }
@@ -53,10 +53,10 @@ int cmd_report(int argc, char **argv)
     for (int i = 1; i < argc; i++)
         args[i + 2] = argv[i];
     execvp(python, args);
-    fprintf(stderr,
-            "motornet report: cannot run %s (%s): the report needs Python 3 with matplotlib "
-            "(make deps installs it; MOTORNET_PYTHON names another interpreter)\n",
-            python, strerror(errno));
+    cli_error("report",
+              "cannot run %s (%s): the report needs Python 3 with matplotlib (make deps installs "
+              "it; MOTORNET_PYTHON names another interpreter)",
+              python, strerror(errno));
     free(args);
     return 1;
 }

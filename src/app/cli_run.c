@@ -79,7 +79,7 @@ static int parse_run_opts(int argc, char **argv, run_opts *o)
         o->threads = omp_get_num_procs();
     char err[256];
     if (o->shard_s && shard_parse(o->shard_s, &o->shard, &o->nshards, err, sizeof err)) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         return 2;
     }
     return -1;
@@ -92,7 +92,7 @@ static void print_table(store *s, FILE *f)
     store_rows *q;
     char err[512];
     if (store_run_summary(s, &q, err, sizeof err)) {
-        fprintf(stderr, "motornet run: cannot summarize: %s\n", err);
+        cli_error("run", "cannot summarize: %s", err);
         return;
     }
     fputc('\n', f);
@@ -120,7 +120,10 @@ static int submit(store *s, const job *j, const run_opts *o, int64_t *ids, store
         (rc = store_run_begin(s, j, ids, err, sizeof err)) ||
         (o->nshards > 1 && (rc = store_run_shard(s, j, o->shard, o->nshards, err, sizeof err))) ||
         (rc = rs->grown = store_run_grow(s, err, sizeof err)) < 0) {
-        fprintf(stderr, "%s%s\n", rc == STORE_CONFLICT ? "" : "motornet run: ", err);
+        if (rc == STORE_CONFLICT) /* the message names the file and line of the conflict */
+            fprintf(stderr, "%s\n", err);
+        else
+            cli_error("run", "%s", err);
         return rc == STORE_CONFLICT ? 2 : 1;
     }
     store_run_retry_repeats(s, o->retry_failed);
@@ -226,15 +229,13 @@ static int print_outcome(const job *j, const run_opts *o, const run_state *st,
     char resume[1024];
     resume_hint(o, resume, sizeof resume);
     if (st->error) {
-        fprintf(stderr, "motornet run: stopped: %s\n", st->err);
+        cli_error("run", "stopped: %s", st->err);
         fprintf(stderr, "nothing written is lost; resume with: %s\n", resume);
         return 1;
     }
     if (stopped) {
-        fprintf(stderr,
-                "motornet run: interrupted with %lld of %lld done (exit status %d); resume "
-                "with: %s\n",
-                c->done, c->total, CLI_EXIT_INTERRUPTED, resume);
+        cli_error("run", "interrupted with %lld of %lld done (exit status %d); resume with: %s",
+                  c->done, c->total, CLI_EXIT_INTERRUPTED, resume);
         return CLI_EXIT_INTERRUPTED;
     }
     if (c->exhausted > 0 || c->done < c->total) {
@@ -267,7 +268,7 @@ static int run_submitted(store *s, const job *j, const run_opts *o, const store_
     snprintf(st.runner, sizeof st.runner, "%s:%ld", host, (long)getpid());
     store_counts c;
     if (store_run_counts(s, o->max_attempts, &c, err, sizeof err)) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         return 1;
     }
     st.pg.quiet = o->quiet;
@@ -318,16 +319,16 @@ int cmd_run(int argc, char **argv)
     }
     store *s = NULL;
     if ((rc = store_open(o.db, STORE_READWRITE, &s, err, sizeof err))) {
-        fprintf(stderr, "motornet run: %s\n", err);
+        cli_error("run", "%s", err);
         job_free(j);
-        return rc == STORE_REFUSED ? 2 : 1;
+        return cli_store_status(rc);
     }
     int status = 1;
     run_start rs = {0, 0};
     store_added add;
     int64_t *ids = malloc((size_t)j->n_points * sizeof *ids);
     if (!ids)
-        fprintf(stderr, "motornet run: out of memory\n");
+        cli_error("run", "out of memory");
     else if (!(status = submit(s, j, &o, ids, &add, &rs)))
         status = run_submitted(s, j, &o, &add, &rs);
     free(ids);

@@ -1,6 +1,6 @@
 /* job_axes.c - the grid axes of a job file (job_axes.h): each axis as a value, a list or a
- * logspace/linspace range, every value checked against MODEL.md's limits, repeats refused, and
- * the zip groups that vary axes together. */
+ * logspace/linspace range, every value checked by the core (net_params_check), repeats
+ * refused, and the zip groups that vary axes together. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,7 +20,8 @@ const char *const job_axis_keys[] = {"W",     "Q",     "kappa",      "rho_M", "f
 
 /* A value of axis a (or, for rel, a multiplier of a relative axis: >= 0, its product is
  * checked at the point, job_axes_value), quoted as written at at where it is a scalar. */
-static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t);
+static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t,
+                          const char *how);
 
 static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at, int rel)
 {
@@ -28,46 +29,54 @@ static int check_axis_value(yaml_ctx *c, int a, double v, yaml_node_t *at, int r
     if (rel) {
         if (!(v >= 0))
             return YC_FAIL(c, at, "%s: the multiple %s is out of range (>= 0)", job_axis_keys[a],
-                           job_format_double(v, t, sizeof t));
+                           canon_format_double(v, t, sizeof t));
         return 0;
     }
     if (at->type == YAML_SCALAR_NODE) /* quote the value as written */
         snprintf(t, sizeof t, "%s", yc_stext(at));
     else
-        job_format_double(v, t, sizeof t);
-    return check_value_as(c, a, v, at, t);
+        canon_format_double(v, t, sizeof t);
+    return check_value_as(c, a, v, at, t, NULL);
 }
 
-/* The range check of a value of axis a, written t in the message, reported at at. */
-static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t)
+/* The range check of value v of axis a, written t, reported at at: its range is the core's
+ * (net_params_check, on the defaults with v set), the job file's own limits on the grid's size
+ * (JOB_MAX_W, JOB_MAX_N_SUB) on top; how, where not NULL, says how v was computed (a relative
+ * axis's "M x AXIS V") after the core's message. */
+static int check_value_as(yaml_ctx *c, int a, double v, yaml_node_t *at, const char *t,
+                          const char *how)
 {
-    switch (a) {
+    net_params q;
+    net_params_default(&q);
+    switch (a) { /* the integer axes are integers within +-1e9 (axis_scalar) or a range's */
     case AX_W:
-        if (v < 8 || v > JOB_MAX_W || fmod(v, 2) != 0)
-            return YC_FAIL(c, at, "W: %s is out of range (W must be even, 8 <= W <= %d)", t,
-                           JOB_MAX_W);
+        if (v > JOB_MAX_W)
+            return YC_FAIL(c, at, "W: %s is out of range (W <= %d in a job file)", t, JOB_MAX_W);
+        q.W = (int)fmax(v, -1e9);
         break;
     case AX_Q:
-        if (!(v >= 0 && v < 1))
-            return YC_FAIL(c, at, "Q: %s is out of range (0 <= Q < 1)", t);
+        q.Q = v;
         break;
     case AX_KAPPA:
-        if (!(v >= 0))
-            return YC_FAIL(c, at, "kappa: %s is out of range (kappa >= 0)", t);
+        q.kappa = v;
         break;
     case AX_RHO:
-        if (!(v >= 0))
-            return YC_FAIL(c, at, "rho_M: %s is out of range (rho_M >= 0)", t);
+        q.rho_m = v;
         break;
     case AX_F0:
-        if (!(v >= 0 && v <= 1))
-            return YC_FAIL(c, at, "f0: %s is out of range (0 <= f0 <= 1, in units of mu)", t);
+        q.f0 = v;
         break;
     case AX_NSUB:
-        if (v < 1 || v > JOB_MAX_N_SUB)
-            return YC_FAIL(c, at, "n_sub: %s is out of range (1 <= n_sub <= %d)", t, JOB_MAX_N_SUB);
+        if (v > JOB_MAX_N_SUB)
+            return YC_FAIL(c, at, "n_sub: %s is out of range (n_sub <= %d in a job file)", t,
+                           JOB_MAX_N_SUB);
+        q.n_sub = (int)fmax(v, -1e9);
         break;
     }
+    char err[200];
+    if (net_params_check(&q, err, sizeof err))
+        return how ? YC_FAIL(c, at, "%s; %s = %s", err, axis_def[a].key, how)
+                   : YC_FAIL(c, at, "%s", err);
     return 0;
 }
 
@@ -194,7 +203,7 @@ static int range_values(yaml_ctx *c, int a, axis *ax, yaml_node_t *map, yaml_nod
         if (axis_def[a].kind == K_INT && v != floor(v)) {
             char tv[32];
             return YC_FAIL(c, map, "%s: %s gives %s, not an integer", key, rn,
-                           job_format_double(v, tv, sizeof tv));
+                           canon_format_double(v, tv, sizeof tv));
         }
         if (check_axis_value(c, a, v, map, rel))
             return -1;
@@ -421,7 +430,7 @@ static int check_relative(yaml_ctx *c, const axis *ax)
         for (int i = 0; i < ax[b].n; i++)
             if (!(ax[b].v[i] > 0)) {
                 char t[32];
-                job_format_double(ax[b].v[i], t, sizeof t);
+                canon_format_double(ax[b].v[i], t, sizeof t);
                 return ax[b].at[i]
                            ? YC_FAIL(c, ax[b].at[i],
                                      "%s: %s cannot scale %s (given in multiples of %s): "
@@ -442,9 +451,9 @@ int job_axes_value(yaml_ctx *c, const axis *ax, int a, const int *val, double *o
     if (b < 0)
         return *out = m, 0;
     *out = round15(m * ax[b].v[val[b]]);
-    char w[120];
-    snprintf(w, sizeof w, "%.6g x %s %.6g = %.6g", m, axis_def[b].key, ax[b].v[val[b]], *out);
-    return check_value_as(c, a, *out, ax[a].at[val[a]], w);
+    char t[32], w[120];
+    snprintf(w, sizeof w, "%.6g x %s %.6g", m, axis_def[b].key, ax[b].v[val[b]]);
+    return check_value_as(c, a, *out, ax[a].at[val[a]], canon_format_double(*out, t, sizeof t), w);
 }
 
 long long job_axes_dims(const axis *ax, int *dim_len, int *dim_first, int *nd)

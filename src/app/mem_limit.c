@@ -6,6 +6,9 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "cli.h"
+#include "err.h"
+
 double mem_available_bytes(void)
 {
     long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
@@ -35,10 +38,10 @@ int mem_check(const net_params *p, double limit_bytes, const char *why, const ch
     double est = net_memory_estimate(p);
     if (!(limit_bytes > 0) || est <= limit_bytes)
         return 0;
-    snprintf(err, errlen,
-             "W=%d n_sub=%d Q=%g needs an estimated %.3g GB per realization, over "
-             "the limit of %.3g GB (%s): %s",
-             p->W, p->n_sub, p->Q, est / 1e9, limit_bytes / 1e9, why, override);
+    err_set(err, errlen,
+            "W=%d n_sub=%d Q=%g needs an estimated %.3g GB per realization, over "
+            "the limit of %.3g GB (%s): %s",
+            p->W, p->n_sub, p->Q, est / 1e9, limit_bytes / 1e9, why, override);
     return -1;
 }
 
@@ -53,8 +56,7 @@ int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd
         char *end;
         gb = strtod(opt_gb, &end);
         if (end == opt_gb || *end || !(gb > 0) || !isfinite(gb)) {
-            fprintf(stderr, "motornet %s: --max-memory needs a number of GB > 0, got '%s'\n", cmd,
-                    opt_gb);
+            cli_error(cmd, "--max-memory needs a number of GB > 0, got '%s'", opt_gb);
             return -1;
         }
         snprintf(why, sizeof why, "--max-memory");
@@ -74,7 +76,7 @@ int mem_check_job(const job *j, const char *opt_gb, int threads, const char *cmd
                   "use fewer --threads, or raise the limit with --max-memory GB (max_memory: GB "
                   "in the job)",
                   err, sizeof err)) {
-        fprintf(stderr, "motornet %s: %s: %s\n", cmd, j->file, err);
+        cli_error(cmd, "%s: %s", j->file, err);
         return -1;
     }
     return 0;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "err.h"
 #include "names.h"
 #include "realize_opts.h"
@@ -141,7 +142,7 @@ int realize_opts_finish(realize_opts *o, const char *cmd, const char *default_me
 {
     char err[512];
     if (realize_opts_resolve(o, default_measure, err, sizeof err) != 0) {
-        fprintf(stderr, "motornet %s: %s\n", cmd, err);
+        cli_error(cmd, "%s", err);
         return 2;
     }
     return 0;

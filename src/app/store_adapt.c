@@ -146,7 +146,7 @@ static int add_rows(store *s, int i, int from, int to)
         sqlite3_reset(st);
         sqlite3_bind_int64(st, 1, s->run_ids[i]);
         sqlite3_bind_int(st, 2, k);
-        sqlite3_bind_int64(st, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        sqlite3_bind_int64(st, 3, (sqlite3_int64)canon_seed(j->seed, np->W, np->Q, k));
         if ((rc = sqlite3_step(st)) != SQLITE_DONE) {
             sqlite3_finalize(st);
             return -(rc ? rc : SQLITE_ERROR);

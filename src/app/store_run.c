@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "clock.h"
+#include "err.h"
 #include "shard.h"
 #include "store_impl.h"
 
@@ -51,7 +52,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
     s->run_index = malloc((size_t)j->n_points * sizeof *s->run_index);
     if (!pairs || !s->run_ids || !s->run_index) {
         free(pairs);
-        snprintf(err, errlen, "%s: out of memory", s->path);
+        err_set(err, errlen, "%s: out of memory", s->path);
         return STORE_ERROR;
     }
     for (int i = 0; i < j->n_points; i++)
@@ -61,7 +62,7 @@ int store_run_begin(store *s, const job *j, const int64_t *point_ids, char *err,
         s->run_ids[i] = pairs[2 * i], s->run_index[i] = (int)pairs[2 * i + 1];
     if (link_groups(s, j)) {
         free(pairs);
-        snprintf(err, errlen, "%s: out of memory", s->path);
+        err_set(err, errlen, "%s: out of memory", s->path);
         return STORE_ERROR;
     }
     s->n_run = j->n_points;
@@ -198,8 +199,8 @@ int store_claim(store *s, int max_attempts, const char *runner, store_task *t, c
             if (rc != SQLITE_DONE)
                 return store_sql_fail(s, rc, "claim", err, errlen);
             if (t->point_index < 0) {
-                snprintf(err, errlen, "%s: claimed point %lld is not in the run", s->path,
-                         (long long)t->point_id);
+                err_set(err, errlen, "%s: claimed point %lld is not in the run", s->path,
+                        (long long)t->point_id);
                 return STORE_ERROR;
             }
             return 1;
@@ -301,7 +302,7 @@ static void bind_result(store *s, const store_task *t, const realize_result *r)
     sqlite3_bind_int(st, 20, r->maxwell);
     sqlite3_bind_int(st, 21, r->evaluations);
     store_bind_real(st, 22, r->motor_length_mean); /* NAN (NULL) without motors */
-    for (int g = 0; g < 4; g++)
+    for (int g = 0; g < NET_LENGTH_GROUPS; g++)    /* columns folded_m1 .. folded_m4 */
         store_bind_real(st, 23 + g, r->folded_by_length[g]);
     if (isfinite(r->G))
         sqlite3_bind_int(st, 27, r->G < 0);
@@ -352,8 +353,8 @@ static int mark_done(store *s, const store_task *t, const realize_result *r, cha
         return store_sql_fail(s, rc, "write result", err, errlen);
     if (sqlite3_changes(s->db) != 1) {
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
-        snprintf(err, errlen, "%s: realization %lld is no longer running", s->path,
-                 (long long)t->realization_id);
+        err_set(err, errlen, "%s: realization %lld is no longer running", s->path,
+                (long long)t->realization_id);
         return STORE_ERROR;
     }
     return 0;

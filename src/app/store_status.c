@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "err.h"
 #include "store_impl.h"
 
 struct store_rows {
@@ -21,7 +22,7 @@ static int eval(store_rows *q, int64_t point_id, const job_rule *r, store_point_
     memset(ps, 0, sizeof *ps);
     if (!r->adaptive || store_point_eval(q->db, point_id, r, NULL, ps) == SQLITE_OK)
         return 0;
-    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
     return STORE_ERROR;
 }
 
@@ -30,12 +31,12 @@ static int rows_open(store *s, const char *sql, store_rows **out, char *err, siz
     *out = NULL;
     store_rows *q = calloc(1, sizeof *q);
     if (!q) {
-        snprintf(err, errlen, "out of memory");
+        err_set(err, errlen, "out of memory");
         return STORE_ERROR;
     }
     q->db = store_db(s);
     if (sqlite3_prepare_v2(q->db, sql, -1, &q->st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
         free(q);
         return STORE_ERROR;
     }
@@ -51,7 +52,7 @@ static int rows_step(store_rows *q, char *err, size_t errlen)
         return 1;
     if (rc == SQLITE_DONE)
         return 0;
-    snprintf(err, errlen, "%s", sqlite3_errmsg(q->db));
+    err_set(err, errlen, "%s", sqlite3_errmsg(q->db));
     return STORE_ERROR;
 }
 
@@ -90,22 +91,9 @@ int store_run_summary(store *s, store_rows **out, char *err, size_t errlen)
     return rc;
 }
 
-/* The columns of the rule of campaign c (a store older than campaign_rules: fixed). */
+/* The columns of the rule of campaign c (no row: a fixed count). Every store that is read has
+ * campaign_rules: store_open migrates an older one or refuses it. */
 #define RULE_COLS "cr.adaptive, cr.min, cr.max, cr.batch, cr.target, cr.quantity"
-#define RULE_NONE "NULL, NULL, NULL, NULL, NULL, NULL"
-
-/* 1 if the store has the adaptive rules' table (a store older than schema 4 has not). */
-static int has_rules_table(store *s)
-{
-    sqlite3_stmt *t;
-    int has = 0;
-    if (sqlite3_prepare_v2(store_db(s), "SELECT 1 FROM sqlite_schema WHERE name = 'campaign_rules'",
-                           -1, &t, NULL) == SQLITE_OK) {
-        has = sqlite3_step(t) == SQLITE_ROW;
-        sqlite3_finalize(t);
-    }
-    return has;
-}
 
 /* The rule in the six RULE_COLS columns from col on (all NULL: a fixed count). */
 static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
@@ -126,14 +114,12 @@ static void read_rule(sqlite3_stmt *st, int col, job_rule *u)
 
 int store_summary(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int rules = has_rules_table(s);
-    char sql[1400];
-    snprintf(sql, sizeof sql,
-             SUMMARY_COLS ", %s FROM point_summary ps %s WHERE ?1 IS NULL OR ps.campaign = ?1 "
-                          "ORDER BY ps.campaign_id, " PARAM_ORDER("ps.") ", ps.point_id",
-             rules ? RULE_COLS : RULE_NONE,
-             rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = ps.campaign_id" : "");
-    int rc = rows_open(s, sql, out, err, errlen);
+    int rc = rows_open(s,
+                       SUMMARY_COLS ", " RULE_COLS " FROM point_summary ps LEFT JOIN campaign_rules "
+                                    "cr ON cr.campaign_id = ps.campaign_id WHERE ?1 IS NULL OR "
+                                    "ps.campaign = ?1 ORDER BY ps.campaign_id, " PARAM_ORDER("ps.")
+                                    ", ps.point_id",
+                       out, err, errlen);
     if (rc == 0) {
         (*out)->per_row_rule = 1;
         if (campaign)
@@ -178,21 +164,18 @@ int store_run_summary_next(store_rows *q, store_point_row *r, char *err, size_t 
 
 int store_status(store *s, const char *campaign, store_rows **out, char *err, size_t errlen)
 {
-    int has_rules = has_rules_table(s);
-    char sql[1400];
-    snprintf(sql, sizeof sql,
-             "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
-             "p.motor, p.n_sub, "
-             "count(*), total(r.status = 'done'), "
-             "total(r.status = 'failed'), total(r.status = 'pending'), "
-             "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
-             "r.wall_s END), p.id, %s, total(r.status = 'done' AND s.shear_unstable = 1), "
-             "p.motor_span FROM campaigns c "
-             "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
-             "LEFT JOIN results s ON s.realization_id = r.id %s WHERE ?1 IS NULL OR c.name = "
-             "?1 GROUP BY p.id ORDER BY c.id, " PARAM_ORDER("p.") ", p.id",
-             has_rules ? RULE_COLS : RULE_NONE,
-             has_rules ? "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id" : "");
+    const char *sql =
+        "SELECT c.id, c.name, c.created, p.W, p.Q, p.kappa, p.rho_m, p.f0, "
+        "p.motor, p.n_sub, "
+        "count(*), total(r.status = 'done'), "
+        "total(r.status = 'failed'), total(r.status = 'pending'), "
+        "total(r.status = 'running'), avg(CASE WHEN r.status = 'done' THEN "
+        "r.wall_s END), p.id, " RULE_COLS ", total(r.status = 'done' AND s.shear_unstable = 1), "
+        "p.motor_span FROM campaigns c "
+        "JOIN points p ON p.campaign_id = c.id JOIN realizations r ON r.point_id = p.id "
+        "LEFT JOIN results s ON s.realization_id = r.id "
+        "LEFT JOIN campaign_rules cr ON cr.campaign_id = c.id WHERE ?1 IS NULL OR c.name = "
+        "?1 GROUP BY p.id ORDER BY c.id, " PARAM_ORDER("p.") ", p.id";
     int rc = rows_open(s, sql, out, err, errlen);
     if (rc == 0 && campaign)
         sqlite3_bind_text((*out)->st, 1, campaign, -1, SQLITE_STATIC);
@@ -238,7 +221,7 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
                            "c.id = p.campaign_id WHERE CASE WHEN ?1 >= 0 THEN r.id = ?1 ELSE "
                            "r.point_id = ?2 AND r.idx = ?3 END",
                            -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     sqlite3_bind_int64(st, 1, rid);
@@ -258,13 +241,13 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
     sqlite3_finalize(st);
     if (rc != SQLITE_ROW) {
         if (rc != SQLITE_DONE)
-            snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+            err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return rc == SQLITE_DONE ? 0 : STORE_ERROR;
     }
     if (sqlite3_prepare_v2(db,
                            "SELECT yaml FROM submissions WHERE campaign_id = ?1 ORDER BY id DESC",
                            -1, &st, NULL) != SQLITE_OK) {
-        snprintf(err, errlen, "%s", sqlite3_errmsg(db));
+        err_set(err, errlen, "%s", sqlite3_errmsg(db));
         return STORE_ERROR;
     }
     sqlite3_bind_int64(st, 1, cid);
@@ -283,7 +266,7 @@ int store_find_realization(store *s, long long rid, long long pid, int idx, stor
     }
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) {
-        snprintf(err, errlen, "reading the campaign's job files: %s", sqlite3_errstr(rc));
+        err_set(err, errlen, "reading the campaign's job files: %s", sqlite3_errstr(rc));
         store_realization_free(out);
         return STORE_ERROR;
     }

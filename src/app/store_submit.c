@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "canon.h"
+#include "err.h"
 #include "names.h"
 #include "store_impl.h"
 
@@ -41,11 +42,11 @@ static int find_campaign(store *s, const job *j, const char *code_version, store
         if (seed == j->seed)
             return 0;
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
-        snprintf(err, errlen,
-                 "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "
-                 "'%s' already in %s: give this job another name",
-                 j->file, j->seed_line ? j->seed_line : 1, j->seed_col ? j->seed_col : 1,
-                 (unsigned long long)j->seed, (unsigned long long)seed, j->name, s->path);
+        err_set(err, errlen,
+                "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "
+                "'%s' already in %s: give this job another name",
+                j->file, j->seed_line ? j->seed_line : 1, j->seed_col ? j->seed_col : 1,
+                (unsigned long long)j->seed, (unsigned long long)seed, j->name, s->path);
         return STORE_CONFLICT;
     }
     sqlite3_finalize(st);
@@ -85,7 +86,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
     sqlite3_bind_double(ins_p, 6, np->rho_m);
     sqlite3_bind_double(ins_p, 7, np->f0);
     sqlite3_bind_double(ins_p, 8, np->rho_m * np->f0);
-    store_bind_text(ins_p, 9, job_motor_name(np->motor));
+    store_bind_text(ins_p, 9, motor_name(np->motor));
     sqlite3_bind_int(ins_p, 10, np->n_sub);
     store_bind_text(ins_p, 11, pt->settings);
     store_bind_text(ins_p, 12, pt->canon);
@@ -107,7 +108,7 @@ static int add_point(store *s, const job *j, int i, store_added *a, sqlite3_stmt
         sqlite3_reset(ins_r);
         sqlite3_bind_int64(ins_r, 1, *pid);
         sqlite3_bind_int(ins_r, 2, k);
-        sqlite3_bind_int64(ins_r, 3, (sqlite3_int64)job_seed(j->seed, np->W, np->Q, k));
+        sqlite3_bind_int64(ins_r, 3, (sqlite3_int64)canon_seed(j->seed, np->W, np->Q, k));
         if ((rc = step_done(ins_r)))
             return rc;
         a->new_realizations += sqlite3_changes(s->db);
@@ -221,7 +222,7 @@ static int find_twins(store *s, const job *j, store_added *a)
         sqlite3_reset(st);
         store_bind_text(st, 1, j->name);
         sqlite3_bind_int(st, 2, np->W);
-        store_bind_text(st, 3, job_motor_name(np->motor));
+        store_bind_text(st, 3, motor_name(np->motor));
         sqlite3_bind_int(st, 4, np->n_sub);
         store_bind_text(st, 5, span_name(np->span));
         int found[4] = {0}, k = 0;
@@ -236,8 +237,8 @@ static int find_twins(store *s, const job *j, store_added *a)
                 double o = sqlite3_column_double(st, 1 + k);
                 const double mine[4] = {np->Q, np->kappa, np->rho_m, np->f0};
                 snprintf(near, sizeof near, "%s = %s is %.2g %% from the stored %s = %s", key[k],
-                         job_format_double(mine[k], v, sizeof v), 100 * fabs(o - mine[k]) / fabs(o),
-                         key[k], job_format_double(o, w, sizeof w));
+                         canon_format_double(mine[k], v, sizeof v), 100 * fabs(o - mine[k]) / fabs(o),
+                         key[k], canon_format_double(o, w, sizeof w));
             }
             found[r] = 1;
         }
@@ -315,7 +316,7 @@ int store_drop_campaign(store *s, const char *name, store_dropped *d, char *err,
 {
     memset(d, 0, sizeof *d);
     if (s->lock_fd < 0) {
-        snprintf(err, errlen, "%s: dropping a campaign needs the runner lock", s->path);
+        err_set(err, errlen, "%s: dropping a campaign needs the runner lock", s->path);
         return STORE_ERROR;
     }
     static const char *const sql[] = {

@@ -45,7 +45,7 @@ static void num(char *cell, int has, double x, int csv, int se)
     if (!has)
         snprintf(cell, CELL, "%s", csv ? "" : "-");
     else if (csv)
-        job_format_double(x, cell, CELL);
+        canon_format_double(x, cell, CELL);
     else
         snprintf(cell, CELL, se ? "%.2g" : "%.4g", x);
 }
@@ -56,10 +56,10 @@ static void fill(table_row *t, const store_point_row *r, int csv)
     snprintf(t->c[C_CAMPAIGN], CELL, "%s", r->campaign);
     snprintf(t->c[C_POINT], CELL, "%lld", r->point_id);
     snprintf(t->c[C_W], CELL, "%d", r->W);
-    job_format_double(r->Q, t->c[C_Q], CELL);
-    job_format_double(r->kappa, t->c[C_KAPPA], CELL);
-    job_format_double(r->rho_m, t->c[C_RHO_M], CELL);
-    job_format_double(r->f0, t->c[C_F0], CELL);
+    canon_format_double(r->Q, t->c[C_Q], CELL);
+    canon_format_double(r->kappa, t->c[C_KAPPA], CELL);
+    canon_format_double(r->rho_m, t->c[C_RHO_M], CELL);
+    canon_format_double(r->f0, t->c[C_F0], CELL);
     snprintf(t->c[C_MOTOR], CELL, "%s", r->motor);
     snprintf(t->c[C_SPAN], CELL, "%s", r->motor_span);
     snprintf(t->c[C_N_SUB], CELL, "%d", r->n_sub);
