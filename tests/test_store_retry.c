@@ -84,7 +84,9 @@ static void test_old_store_retries_on_same_point(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE id = 2 AND failure = "
                            "'repeats' AND error = 'over budget: relax.max_iter = 5 reached'"),
                      1);
-    job *same = load(JOB), *larger = load(JOB "relax: {max_iter: 20000}\n");
+    /* the old store's relaxer was newton, the default of its time */
+    job *same = load(JOB "relax: {method: newton}\n"),
+        *larger = load(JOB "relax: {method: newton, max_iter: 20000}\n");
     assert_int_equal(q1(s, "SELECT count(DISTINCT relax) FROM realizations"), 1);
     char sql[600];
     snprintf(sql, sizeof sql, "SELECT count(*) FROM realizations WHERE relax = '%s'",
@@ -132,7 +134,7 @@ static void test_failure_kinds(void **state)
     assert_int_equal(store_open(p, STORE_READWRITE, &s, err, sizeof err), 0);
     job *j = load("name: k\nW: 16\nf0: [0, 0.01, 0.02]\nrealizations: 1\n");
     job *other = load("name: k\nW: 16\nf0: [0, 0.01, 0.02]\nrealizations: 1\n"
-                      "relax: {method: trust}\n");
+                      "relax: {method: newton}\n"); /* not the default trust */
     int64_t ids[3];
     store_added a;
     store_counts c;

@@ -170,19 +170,31 @@ def test_the_call_releases_the_gil():
     (measured: 1.4e7 against 5.4e4 at W = 24; either is counted over the same call)."""
     import ctypes
     import threading
+    import time
 
     from motornet import _lib
 
     def count_during(call):
-        done, n = threading.Event(), 0
-        t = threading.Thread(target=lambda: (call(), done.set()))
+        """Iterations of this thread's loop inside the call's time window. While the call
+        holds the GIL this thread runs there only in the switch intervals around it (a few
+        ms); while the call has released it, all along the call (a second at W = 24)."""
+        window, stamps = [], []
+        done = threading.Event()
+
+        def worker():
+            window.append(time.perf_counter())
+            call()
+            window.append(time.perf_counter())
+            done.set()
+
+        t = threading.Thread(target=worker)
         t.start()
         while not done.is_set():
-            n += 1
+            stamps.append(time.perf_counter())
         t.join()
-        return n
+        return sum(1 for x in stamps if window[0] < x < window[1])
 
-    args = [a.encode() for a in motornet.options(W=16, seed=1, rho_m=0.061, f0=0.02)]
+    args = [a.encode() for a in motornet.options(W=24, seed=1, rho_m=0.061, f0=0.02)]
     lib = ctypes.PyDLL(_lib.paths()[0])
 
     def held():
@@ -191,5 +203,5 @@ def test_the_call_releases_the_gil():
         assert lib.mn_realize(len(args), argv, ctypes.byref(out), err, 512) == 0
         lib.mn_result_free(out)
 
-    released = count_during(lambda: motornet.realize(W=16, seed=1, rho_m=0.061, f0=0.02))
-    assert released > 10 * count_during(held)
+    released = count_during(lambda: motornet.realize(W=24, seed=1, rho_m=0.061, f0=0.02))
+    assert released > 20 * count_during(held)
