@@ -94,6 +94,9 @@ for i in 1 2 3 4; do # what each shard copied back
     d=0 # (sqlite3 would create a missing file)
     [ -f "$T/camp/shard_$i.db" ] && d=$(q "$T/camp/shard_$i.db" "SELECT count(*) FROM realizations WHERE status = 'done'")
     eval "d1_$i=$d"
+    st=none # the task's exit status, written when it copied back for the last time
+    [ -f "$T/camp/logs/shard_$i.status" ] && st=$(cat "$T/camp/logs/shard_$i.status")
+    eval "st1_$i=$st"
 done
 
 # 2. resubmit into the same directory: the incomplete shards' tasks resume
@@ -102,7 +105,21 @@ id2=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
 jobs_all="$id1 $id2"
 wait_queue "$id2" 240 || bad "job $id2 not finished after 240 s"
 resumed=$(grep -l "resuming from" "$T"/camp/logs/shard_*.out | wc -l)
-[ "$resumed" -ge 1 ] && ok "$resumed tasks resumed from their copied-back shard" || bad "no task resumed"
+# the shards cut mid-way by the cancel (some done, not all of their share) must resume; on an
+# idle machine every task that ran may have finished its whole shard first (complete shards
+# are not resubmitted), and then there is nothing to resume, which is said, not failed
+partial=0
+for i in 1 2 3 4; do
+    eval "d=\$d1_$i st=\$st1_$i"
+    [ "$d" -gt 0 ] && [ "$st" != 0 ] && partial=$((partial + 1))
+done
+if [ "$resumed" -ge "$partial" ] && [ "$resumed" -ge 1 ]; then
+    ok "$resumed tasks resumed from their copied-back shard ($partial cut mid-shard)"
+elif [ "$partial" = 0 ]; then
+    echo "note: no shard was cut mid-way by the cancel (each that ran finished): nothing to resume"
+else
+    bad "$resumed tasks resumed, $partial shards were cut mid-way"
+fi
 # what a resumed task found done (motornet run: "D done, R to run", the last such line of its
 # log) is at least what its shard had copied back
 short=0
