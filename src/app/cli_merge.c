@@ -110,6 +110,24 @@ static int check_shard(const char *path, const char *target, store_campaigns *re
     return rc;
 }
 
+/* The closing line of a merge: how many shards, and what is left to run in the target. */
+static void print_merged(store *s, int n_shards, const char *target, long long missing,
+                         double seconds)
+{
+    fprintf(stderr, "merged %d shards into %s in %.3f s; ", n_shards, target, seconds);
+    long long due = batches_due(s);
+    if (missing)
+        fprintf(stderr, "%lld realizations are not done (motornet status --db %s)\n", missing,
+                target);
+    else if (due)
+        fprintf(stderr,
+                "every realization so far is done, but %lld points of an adaptive rule are "
+                "due another batch: the next run of each shard adds it (docs/CLUSTER.md)\n",
+                due);
+    else
+        fprintf(stderr, "every realization is done\n");
+}
+
 int cmd_merge(int argc, char **argv)
 {
     int quiet = 0, extend = 0, rollback = 0, n_pos = 0;
@@ -196,21 +214,8 @@ int cmd_merge(int argc, char **argv)
                     "curve rows) in %.3f s\n",
                     pos[i], mc.results, mc.new_real, mc.updated, mc.curves, clock_now_s() - t0);
     }
-    if (!quiet) {
-        fprintf(stderr, "merged %d shards into %s in %.3f s; ", n_pos - 1, target,
-                clock_now_s() - t_all);
-        long long due = batches_due(s);
-        if (missing)
-            fprintf(stderr, "%lld realizations are not done (motornet status --db %s)\n", missing,
-                    target);
-        else if (due)
-            fprintf(stderr,
-                    "every realization so far is done, but %lld points of an adaptive rule are "
-                    "due another batch: the next run of each shard adds it (docs/CLUSTER.md)\n",
-                    due);
-        else
-            fprintf(stderr, "every realization is done\n");
-    }
+    if (!quiet)
+        print_merged(s, n_pos - 1, target, missing, clock_now_s() - t_all);
     status = 0;
 out_store:
     store_close(s);

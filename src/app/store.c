@@ -171,6 +171,27 @@ static int migrate(store *s, char *err, size_t errlen)
     return 0;
 }
 
+/* The journal of a store opened for writing: WAL, or a rollback journal for
+ * STORE_READWRITE_ROLLBACK. 0, or -1 after the message. */
+static int set_journal(store *s, int mode, char *err, size_t errlen)
+{
+    char mode_s[16] = "";
+    const char *journal = mode == STORE_READWRITE_ROLLBACK ? "delete" : "wal";
+    sqlite3_stmt *st;
+    char pragma[64];
+    snprintf(pragma, sizeof pragma, "PRAGMA journal_mode = %s", journal);
+    if (sqlite3_prepare_v2(s->db, pragma, -1, &st, NULL) == SQLITE_OK) {
+        if (sqlite3_step(st) == SQLITE_ROW)
+            snprintf(mode_s, sizeof mode_s, "%s", (const char *)sqlite3_column_text(st, 0));
+        sqlite3_finalize(st);
+    }
+    if (strcmp(mode_s, journal) == 0)
+        return 0;
+    err_set(err, errlen, "%s: cannot switch to %s mode: %s", s->path,
+            mode == STORE_READWRITE_ROLLBACK ? "rollback-journal" : "WAL", sqlite3_errmsg(s->db));
+    return -1;
+}
+
 int store_open(const char *path, int mode, store **out, char *err, size_t errlen)
 {
     *out = NULL;
@@ -245,20 +266,7 @@ int store_open(const char *path, int mode, store **out, char *err, size_t errlen
         }
         return *out = s, 0;
     }
-    char mode_s[16] = "";
-    const char *journal = mode == STORE_READWRITE_ROLLBACK ? "delete" : "wal";
-    sqlite3_stmt *st;
-    char pragma[64];
-    snprintf(pragma, sizeof pragma, "PRAGMA journal_mode = %s", journal);
-    if (sqlite3_prepare_v2(s->db, pragma, -1, &st, NULL) == SQLITE_OK) {
-        if (sqlite3_step(st) == SQLITE_ROW)
-            snprintf(mode_s, sizeof mode_s, "%s", (const char *)sqlite3_column_text(st, 0));
-        sqlite3_finalize(st);
-    }
-    if (strcmp(mode_s, journal) != 0) {
-        err_set(err, errlen, "%s: cannot switch to %s mode: %s", path,
-                mode == STORE_READWRITE_ROLLBACK ? "rollback-journal" : "WAL",
-                sqlite3_errmsg(s->db));
+    if (set_journal(s, mode, err, errlen)) {
         store_close(s);
         return STORE_ERROR;
     }

@@ -80,11 +80,11 @@ def _pictures(c, db, outdir, slug, motornet, max_w, max_pictures, progress):
     """{point_id: (svg, png)}: the first done realization of each point up to W = max_w, of
     at most max_pictures points."""
     pics = {}
-    todo = [p for p in c["points"] if p["W"] <= max_w and p["point_id"] in c["first_done"]]
-    if len(todo) > max_pictures:  # evenly over the sorted points, the first and last among them
-        todo = [todo[round(k * (len(todo) - 1) / (max_pictures - 1))] for k in range(max_pictures)]
+    drawn = [p for p in c["points"] if p["W"] <= max_w and p["point_id"] in c["first_done"]]
+    if len(drawn) > max_pictures:  # evenly over the sorted points, the first and last among them
+        drawn = [drawn[round(k * (len(drawn) - 1) / (max_pictures - 1))] for k in range(max_pictures)]
     field = "nonaffine" in c["measure"]
-    for i, p in enumerate(todo):
+    for i, p in enumerate(drawn):
         rid = c["first_done"][p["point_id"]]
         svg = "%s/p%d.svg" % (slug, p["point_id"])
         cmd = [motornet, "draw", "--db", db, "--realization", str(rid),
@@ -94,7 +94,7 @@ def _pictures(c, db, outdir, slug, motornet, max_w, max_pictures, progress):
             raise RuntimeError("%s: %s" % (" ".join(cmd), out.stderr.strip()))
         pics[p["point_id"]] = (svg, _thumbnail(outdir, svg))
         if (i + 1) % 10 == 0:
-            progress.say("%s: %d of %d pictures" % (c["name"], i + 1, len(todo)))
+            progress.say("%s: %d of %d pictures" % (c["name"], i + 1, len(drawn)))
     return pics
 
 

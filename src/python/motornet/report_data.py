@@ -81,7 +81,7 @@ def _points(con, cid):
              (SELECT count(*) FROM realizations r WHERE r.point_id = s.point_id
                 AND r.status = 'failed') AS failed,
              (SELECT count(*) FROM realizations r WHERE r.point_id = s.point_id
-                AND r.status IN ('pending', 'running')) AS todo,
+                AND r.status IN ('pending', 'running')) AS to_run,
              (SELECT count(*) FROM realizations r WHERE r.point_id = s.point_id) AS total,
              (SELECT avg(x.folded_fraction) FROM realizations r JOIN results x
                 ON x.realization_id = r.id WHERE r.point_id = s.point_id

@@ -108,7 +108,7 @@ def _point_rows(c):
     for p in c["points"]:
         r = ['<a href="#p%d">%d</a>' % (p["point_id"], p["point_id"])]
         r += [esc(num(p[n], 6)) for n, _ in rd.PARAMS]
-        r += [str(p["n"]), str(p["n_unstable"]), str(p["failed"]), str(p["todo"]),
+        r += [str(p["n"]), str(p["n_unstable"]), str(p["failed"]), str(p["to_run"]),
               esc(p["state"] or "-"), esc(num(_float(p["rel_se"]), 3))]
         for q in shown:
             r += [esc(num(p.get(q))), esc(num(p.get(q + "_se"), 2))]
