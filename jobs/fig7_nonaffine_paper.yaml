@@ -1,5 +1,6 @@
-# fig7_nonaffine_paper.yaml - jobs/fig7_nonaffine.yaml at the paper's size (issue 12): W = 64,
-# 8 done realizations a point, dipole motors (the default model), motor_span: segment (the default).
+# fig7_nonaffine_paper.yaml - jobs/fig7_nonaffine.yaml at the paper's size: W = 64, 32 done
+# realizations a point (claim 13's robust statistics rest on 32 networks), dipole motors (the
+# default model), motor_span: segment.
 # The fast preset of docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer: 2-5x faster
 # than newton on these folding networks at W = 64 (docs/PERFORMANCE.md). `make figures
 # SCALE=paper` runs it into docs/data/figures.db; docs/REPRODUCTION.md reads it.
@@ -11,9 +12,11 @@ rho_M: [0, 0.061]
 f0: [0, 0.01]
 zip: [[rho_M, f0]]
 motor: dipole
-# 8 done a point: a failed realization (a cap, a stall) is replaced by the next seed; at most
-# 12 seeds, so a point where more than 4 fail ends short (motornet status shows it)
-realizations: {min: 8, max: 12, batch: 1}
+motor_span: segment
+# 32 done a point, run in batches of 4: a failed realization (a cap, a stall) is replaced by the
+# next seed; at most 40 seeds, so a point where more than 8 fail ends short (motornet status
+# shows it)
+realizations: {min: 32, max: 40, batch: 4}
 seed: 1
 measure: [linear, nonaffine]
 preset: fast
