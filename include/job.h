@@ -72,6 +72,7 @@ typedef struct {
     char *yaml; /* the file's text, NUL-terminated */
     size_t yaml_len;
     char yaml_hash[17]; /* FNV-1a 64 of the text */
+    int span_named;     /* the file names motor_span (else its points take the default span) */
 } job;
 
 /* Reads, checks and expands the job file at path. force lifts the JOB_MAX_REALIZATIONS limit.
@@ -87,10 +88,17 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
 
 void job_free(job *j);
 
+/* 1 when the job has motors and names no motor_span, so that its points take the default
+ * span, strand (docs/CAMPAIGNS.md, "The default motor span"); a job without motors keeps
+ * segment. run refuses such a job on a campaign with segment points, validate says it. */
+int job_span_defaulted(const job *j);
+
 /* The parameters of a stored realization: those of the point with this hash in the first of
  * the n_yaml job texts (a campaign's submissions, the latest first) whose expansion holds it,
  * with its seed, into *p. 1 if found; 0 if none holds it (a text this build no longer reads
- * holds none). `motornet draw --db` and the library (api.c) rebuild stored realizations so. */
+ * holds none; a text naming no motor_span is read with the default span and with segment, the
+ * default its older points were made with). `motornet draw --db` and the library (api.c)
+ * rebuild stored realizations so. */
 int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64_t seed,
                    realize_params *p);
 

@@ -36,14 +36,14 @@ typedef struct {
     double rho_m;      /* motors per unit area */
     double f0;         /* force per motor (mu), 0 <= f0 <= 1 */
     motor_model motor; /* dipole (default) or restlength */
-    motor_span span;   /* segment (default) or strand */
+    motor_span span;   /* strand (default) or segment */
     int n_sub;         /* bonds per lattice segment, >= 1 (paper: 2) */
     double motor_eps;  /* regularization of |r_ij| for dipole motors (1e-4) */
     uint64_t seed;     /* seeds the realization's single RNG stream */
 } net_params;
 
 /* Fills p with the defaults of docs/MODEL.md (W = 16, Q = 0.25, kappa = 1e-3, no motors,
- * dipole, segment span, n_sub = 2, eps = 1e-4, seed = 1). */
+ * dipole, strand span, n_sub = 2, eps = 1e-4, seed = 1). */
 void net_params_default(net_params *p);
 
 /* Checks p against the model's limits; on failure returns -1 and writes a message naming the

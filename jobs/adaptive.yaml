@@ -13,6 +13,7 @@ kappa: 1e-3
 rho_M: 0.061
 f0: [0, 0.004, 0.02]
 motor: dipole
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: {min: 2, max: 12, target: 0.2, of: G_G0}
 seed: 1
 measure: [linear]

@@ -41,12 +41,13 @@ f0: [0, 0.01]
 # Motor model: dipole (the paper's Eq. 2, default) or restlength (shortened rest lengths).
 motor: dipole
 
-# Motor span: which two crosslinks a motor joins. segment (default): the two ends of one
-# lattice segment, a span of exactly l0; strand: two consecutive crosslinks of one filament,
-# m >= 1 segments apart (MODEL.md "Motor span", docs/MODEL_CHOICES.md). [segment, strand]
-# compares the two on the same networks; summary, status and point_summary show it in the
-# column motor_span.
-motor_span: segment
+# Motor span: which two crosslinks a motor joins. strand (default for a job with motors): two
+# consecutive crosslinks of one filament, m >= 1 segments apart; segment: the two ends of one
+# lattice segment, a span of exactly l0 (MODEL.md "Motor span", docs/MODEL_CHOICES.md; a job
+# without motors keeps segment). [segment, strand] compares the two on the same networks;
+# summary, status and point_summary show it in the column motor_span. A campaign made with
+# segment before strand was the default names `motor_span: segment` (docs/CAMPAIGNS.md).
+motor_span: strand
 
 # Bonds per lattice segment, 1 <= n_sub <= 64 (default 2, the paper's one mid-node).
 n_sub: 2

@@ -12,6 +12,7 @@ kappa: 1e-3
 rho_M: [0.01, 0.03, 0.061, 0.12]
 f0: {logspace: [1e-3, 1e-1, 7]}
 motor: [dipole, restlength]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 4
 seed: 1
 measure: [linear]

@@ -7,6 +7,7 @@ kappa: 1e-3
 rho_M: [0.03, 0.061]
 f0: [0.003, 0.02]
 motor: [dipole, restlength]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 1
 seed: 1
 measure: [linear]

@@ -9,6 +9,7 @@ kappa: 1e-3
 rho_M: 0.061
 f0: [0.005, 0.01, 0.02, 0.05]
 motor: dipole
+motor_span: segment   # named: a job with motors that names none spans strands
 n_sub: [2, 4, 8]
 realizations: 2
 seed: 1

@@ -8,6 +8,7 @@ kappa: 1e-3
 rho_M: 0.061
 f0: [0.01, 0.0215443469003188, 0.0464158883361278, 0.1]
 motor: dipole
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 2
 seed: 1
 measure: [linear]

@@ -10,6 +10,7 @@ kappa: [1e-4, 1e-3, 1e-2, 1e-1]
 rho_M: 0.061
 f0: {logspace: [1e-4, 1, 9]}
 motor: [dipole, restlength]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 2
 seed: 1
 measure: [linear]

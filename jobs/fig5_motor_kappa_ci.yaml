@@ -8,6 +8,7 @@ kappa: [1e-4, 1e-3]
 rho_M: 0.061
 f0: [0.003, 0.02]
 motor: [dipole, restlength]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 2
 seed: 1
 measure: [linear]

@@ -10,6 +10,7 @@ rho_M: [0, 0.061]
 f0: [0, 0.01]
 zip: [[rho_M, f0]]
 motor: [dipole, restlength]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 4
 seed: 1
 measure: [linear, nonaffine]

@@ -8,6 +8,7 @@ rho_M: [0, 0.061]
 f0: [0, 0.02]
 zip: [[rho_M, f0]]
 motor: dipole
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 2
 seed: 1
 measure: [linear, nonaffine]

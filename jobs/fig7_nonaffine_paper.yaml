@@ -12,7 +12,7 @@ rho_M: [0, 0.061]
 f0: [0, 0.01]
 zip: [[rho_M, f0]]
 motor: dipole
-motor_span: segment
+motor_span: segment   # named: a job with motors that names none spans strands
 # 32 done a point, run in batches of 4: a failed realization (a cap, a stall) is replaced by the
 # next seed; at most 40 seeds, so a point where more than 8 fail ends short (motornet status
 # shows it)

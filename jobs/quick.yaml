@@ -11,6 +11,7 @@ Q: 0.25
 kappa: 1e-3
 rho_M: 0.061
 f0: [0, 0.004, 0.008, 0.012, 0.016, 0.02, 0.03]
+motor_span: segment   # named: a job with motors that names none spans strands
 realizations: 8
 seed: 1
 measure: [linear]

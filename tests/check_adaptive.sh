@@ -242,7 +242,7 @@ rse_table "$T/ad.db" 4 1 >"$T/rsed.txt"
 # strand point grows to 8; grouped both get idx 0 .. 7, the same on 1 and 2 threads and after
 # SIGKILLs and a resume.
 sed -e 's/^name: adaptive/name: grouped/' -e 's/^f0: .*/f0: 0.004/' -e 's/max: 12/max: 8/' \
-    "$T/a.yaml" >"$T/g0.yaml"
+    -e '/^motor_span:/d' "$T/a.yaml" >"$T/g0.yaml"
 echo 'motor_span: [segment, strand]' >>"$T/g0.yaml"
 sed 's/of: G_G0}/of: G_G0, group: [motor_span]}/' "$T/g0.yaml" >"$T/g.yaml"
 spans() { q "$1" "SELECT group_concat(motor_span || ':' || ids, ' ') FROM (SELECT p.motor_span,

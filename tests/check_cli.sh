@@ -16,6 +16,7 @@ Q: 0.25
 kappa: 1e-3
 rho_M: [0.2, 5, 9]
 f0: 0.01
+motor_span: segment
 realizations: 2
 measure: [linear]
 YAML

@@ -1,22 +1,30 @@
 #!/bin/sh
-# check_span.sh - the motor span axis at the CLI: `--motor-span segment` (and the default)
-# reproduce, key by key and to the last bit, the JSON that motornet printed before the span
-# existed (tests/golden/span_segment/N.json, written by commit 667e59e (main + structure, before the span) from the arguments on
+# check_span.sh - the motor span axis at the CLI: `--motor-span segment` reproduces, key by
+# key and to the last bit, the JSON that motornet printed before the span existed (tests/golden/span_segment/N.json, written by commit 667e59e (main + structure, before the span) from the arguments on
 # line N of args.txt: both motor models, n_sub 2..4, ramps, sheared states); bad spans fail.
 # The minimum-norm linear response (branch nullmodes: zero modes projected out of H^+ E_ug)
 # rewrote them: G, G0, sigma_c and the curve's K moved by 3e-11 to 2.4e-7 relative (set 5's
 # G by 5.4e-5), Gamma and the field of set 1 by 25 %; every other key is still 667e59e's.
 # The arguments name newton, the relaxer these files were written with (trust is the
-# default since; a default does not rewrite what a named method prints).
+# default since; a default does not rewrite what a named method prints). The default span is
+# strand: realize without --motor-span prints what --motor-span strand prints; a job with
+# motors that names no motor_span gets a notice from validate, and run refuses it on a
+# campaign made with segment points (exit 2, the store's bytes unchanged).
 check_name=span
 . tests/lib.sh
 G=tests/golden/span_segment
 i=0
 while read -r args; do
     i=$((i + 1))
-    for span in default segment; do
-        extra=""
-        [ $span = segment ] && extra="--motor-span segment"
+    for span in default strand; do # the default is strand's JSON (but wall_s)
+        # shellcheck disable=SC2086
+        "$M" realize $args $([ $span = strand ] && echo --motor-span strand) |
+            sed 's/"wall_s": [^,}]*//' >"$T/$i.$span.txt"
+    done
+    cmp -s "$T/$i.default.txt" "$T/$i.strand.txt" && grep -q '"motor_span": "strand"' "$T/$i.default.txt" &&
+        ok "set $i (default): the JSON of --motor-span strand" || bad "set $i: the default is not strand's JSON"
+    for span in segment; do
+        extra="--motor-span segment"
         # shellcheck disable=SC2086
         if ! "$M" realize $args $extra >"$T/$i.$span.json" 2>"$T/err"; then
             bad "realize $args $extra: $(cat "$T/err")"
@@ -89,6 +97,32 @@ if "$M" run "$T/span.yaml" --db "$T/span.db" --quiet >"$T/run.out" 2>&1; then
 else
     bad "run: $(cat "$T/run.out")"
 fi
+
+# The default span and the stores made with segment: a job with motors that names no span gets
+# validate's notice (a job naming it, or without motors, none); on a campaign of segment points
+# run refuses it, naming the file and the key that keeps the campaign, and writes nothing.
+mkdir -p "$T/d"
+printf 'name: old\nW: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: [0, 0.01]\nrealizations: 1\n' >"$T/d/unnamed.yaml"
+{ cat "$T/d/unnamed.yaml"; echo "motor_span: segment"; } >"$T/d/segment.yaml"
+"$M" validate "$T/d/unnamed.yaml" >"$T/d/val.out" 2>&1
+grep -q "^notice: $T/d/unnamed.yaml names no motor_span, so its motors span strands (motor_span: strand, the default); 'motor_span: segment' chooses" "$T/d/val.out" &&
+    ok "validate: notice on a job with motors without motor_span" || bad "validate notice: $(cat "$T/d/val.out")"
+"$M" validate "$T/d/segment.yaml" >"$T/d/val2.out" 2>&1
+printf 'W: 16\nf0: 0\nrealizations: 1\n' >"$T/d/passive.yaml"
+"$M" validate "$T/d/passive.yaml" >>"$T/d/val2.out" 2>&1
+grep -q notice "$T/d/val2.out" && bad "notice on a job naming its span or without motors: $(cat "$T/d/val2.out")" ||
+    ok "validate: no notice on a job naming motor_span or without motors"
+"$M" run "$T/d/segment.yaml" --db "$T/d/old.db" --quiet 2>"$T/d/err" || bad "run segment.yaml: $(cat "$T/d/err")"
+cp "$T/d/old.db" "$T/d/before.db"
+"$M" run "$T/d/unnamed.yaml" --db "$T/d/old.db" >"$T/d/run.out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && cmp -s "$T/d/old.db" "$T/d/before.db" &&
+    grep -q "$T/d/unnamed.yaml: names no motor_span, so its motors span strands (the default), but the campaign 'old' in $T/d/old.db has 2 points with motor_span segment (the default before): add 'motor_span: segment' to $T/d/unnamed.yaml to keep the campaign" "$T/d/run.out" &&
+    ok "run refuses a job without motor_span on a segment campaign (exit 2, the store unchanged)" ||
+    bad "run without motor_span on a segment campaign: exit $rc: $(cat "$T/d/run.out")"
+"$M" run "$T/d/segment.yaml" --db "$T/d/old.db" >"$T/d/rerun.out" 2>&1 &&
+    grep -q "0 new points, 0 new realizations" "$T/d/rerun.out" &&
+    ok "with motor_span: segment the campaign is the same" || bad "rerun segment.yaml: $(cat "$T/d/rerun.out")"
 
 if "$M" realize --motor-span rope >/dev/null 2>"$T/err"; then
     bad "--motor-span rope accepted"

@@ -32,6 +32,7 @@ static inline net_params params(int W, double Q, int n_sub, uint64_t seed)
     p.Q = Q;
     p.n_sub = n_sub;
     p.seed = seed;
+    p.span = MOTOR_SPAN_SEGMENT; /* the candidates these checks count; strand tests set it */
     return p;
 }
 

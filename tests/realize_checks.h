@@ -21,6 +21,8 @@ static inline realize_params params(int W, double Q, double kappa, uint64_t seed
     p.net.Q = Q;
     p.net.kappa = kappa;
     p.net.seed = seed;
+    p.net.span = MOTOR_SPAN_SEGMENT; /* the motors these checks were measured with; strand
+                                        checks set their span */
     /* The tolerances asserted below (G_fd vs G to 1e-5, methods agreeing to 1e-6, G >= 0 of
      * near-floppy networks) are those of ftol 1e-10, the `accurate` preset; the default 1e-9
      * is set for the force floor of folded dipoles (docs/ACCURACY.md). */

@@ -262,16 +262,18 @@ static void test_canonical_hash_stable(void **state)
     job_free(b);
 }
 
-/* The motor span axis: a list varies it like motor; a point without it (the default segment)
- * keeps the canonical text it had before the span existed, a strand point hashes differently
- * and names its span. Pinned: the hashes of schema version 7 (without the relaxer budget; a
- * store's older hashes 8eecc8f5cae4c9bf and 7a8fd90c2dc27d0c migrate to these, test_store). */
+/* The motor span axis: a list varies it like motor; a segment point keeps the canonical text
+ * it had before the span existed, a strand point hashes differently and names its span.
+ * Pinned: the hashes of schema version 7 (without the relaxer budget; a store's older hashes
+ * 8eecc8f5cae4c9bf and 7a8fd90c2dc27d0c migrate to these, test_store). A job with motors that
+ * names no span takes strand (job_span_defaulted), one without motors segment, and a stored
+ * text without it still finds the segment points it made when segment was the default. */
 static void test_motor_span_axis(void **state)
 {
     (void)state;
     /* relax.method newton: the relaxer of that store (the default then) */
     job *a = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
-                  "relax: {method: newton}\n");
+                  "motor_span: segment\nrelax: {method: newton}\n");
     job *b = load("W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
                   "motor_span: [segment, strand]\nrelax: {method: newton}\n");
     assert_int_equal(a->n_points, 2);
@@ -293,9 +295,30 @@ static void test_motor_span_axis(void **state)
     assert_int_equal(a->points[0].p.net.span, MOTOR_SPAN_SEGMENT);
     job *c = load("motor_span: strand\n");
     assert_int_equal(c->points[0].p.net.span, MOTOR_SPAN_STRAND);
+    const char *unnamed = "W: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nmotor: [dipole, restlength]\n"
+                          "relax: {method: newton}\n";
+    job *d = load(unnamed);
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(d->points[i].p.net.span, MOTOR_SPAN_STRAND);
+        assert_string_equal(d->points[i].hash, b->points[2 * i + 1].hash);
+    }
+    job *e = load("W: 16\nrho_M: 0\nf0: [0, 0.01]\n");
+    assert_int_equal(e->points[0].p.net.span, MOTOR_SPAN_SEGMENT);
+    assert_int_equal(job_span_defaulted(d), 1);
+    assert_int_equal(job_span_defaulted(a), 0);
+    assert_int_equal(job_span_defaulted(c), 0);
+    assert_int_equal(job_span_defaulted(e), 0);
+    realize_params p;
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(job_point_find(&unnamed, 1, b->points[i].hash, 5, &p), 1);
+        assert_int_equal(p.net.span, b->points[i].p.net.span);
+        assert_true(p.net.seed == 5);
+    }
     job_free(a);
     job_free(b);
     job_free(c);
+    job_free(d);
+    job_free(e);
 }
 
 static void test_hash_functions_pinned(void **state)

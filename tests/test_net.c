@@ -467,6 +467,7 @@ static void test_bad_params(void **state)
     assert_rel(p.rho_m, 0, 0);
     assert_rel(p.f0, 0, 0);
     assert_int_equal(p.motor, MOTOR_DIPOLE);
+    assert_int_equal(p.span, MOTOR_SPAN_STRAND);
     assert_int_equal(p.n_sub, 2);
     assert_rel(p.motor_eps, 1e-4, 0);
     assert_true(p.seed == 1);

@@ -28,6 +28,7 @@ static realize_params params(const char *method, int max_iter)
     p.net.kappa = 1e-3;
     p.net.rho_m = 0.061;
     p.net.f0 = 0.01;
+    p.net.span = MOTOR_SPAN_SEGMENT; /* the case measured (CAP) */
     p.net.seed = 1;
     p.measure = 0; /* the prestressed state only: one relaxation */
     snprintf(p.method, sizeof p.method, "%s", method);

@@ -19,7 +19,10 @@
 #define OLD_SETTINGS                                                                               \
     "{\"measure\":\"linear\",\"perturb\":0.001,\"relax\":{\"method\":\"newton\",\"ftol\":1e-09,"   \
     "\"max_iter\":0,\"max_seconds\":0},\"motor_eps\":0.0001}"
-#define JOB "name: old\nseed: 1\nW: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nrealizations: 2\n"
+/* the job as written for that store (its points are segment points, the default then), and
+ * as it keeps them now that a job with motors that names no span means strand */
+#define JOB_UNNAMED "name: old\nseed: 1\nW: 16\nkappa: 1e-3\nrho_M: 0.061\nf0: 0.01\nrealizations: 2\n"
+#define JOB JOB_UNNAMED "motor_span: segment\n"
 
 /* A version-6 store of campaign 'old' (JOB): idx 0 done, idx 1 failed on the iteration cap
  * with the error text of that version. */
@@ -92,6 +95,18 @@ static void test_old_store_retries_on_same_point(void **state)
     snprintf(sql, sizeof sql, "SELECT count(*) FROM realizations WHERE relax = '%s'",
              same->points[0].relax);
     assert_int_equal(q1(s, sql), 2);
+
+    /* without motor_span it would make strand points beside the segment ones: refused, unchanged */
+    job *unnamed = load(JOB_UNNAMED "relax: {method: newton}\n");
+    store_added a;
+    int64_t id = 0;
+    assert_int_equal(store_add_campaign(s, unnamed, "test", &a, &id, err, sizeof err),
+                     STORE_CONFLICT);
+    assert_non_null(strstr(err, "has 1 point with motor_span segment"));
+    assert_non_null(strstr(err, "add 'motor_span: segment' to t.yaml to keep the campaign"));
+    assert_int_equal(q1(s, "SELECT count(*) FROM points"), 1);
+    assert_int_equal(q1(s, "SELECT count(*) FROM submissions"), 0);
+    job_free(unnamed);
 
     store_counts c;
     store_task t;

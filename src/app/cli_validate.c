@@ -169,6 +169,11 @@ static int report(const job *j, const char *path, int threads, int nshards, cons
     hms(cpu, c1, sizeof c1);
     hms(cpu / threads, c2, sizeof c2);
     printf("%s: ok\ncampaign '%s', seed %llu\n", path, j->name, (unsigned long long)j->seed);
+    if (job_span_defaulted(j)) /* docs/CAMPAIGNS.md, "The default motor span" */
+        printf("notice: %s names no motor_span, so its motors span strands (motor_span: strand, "
+               "the default); 'motor_span: segment' chooses the segment span, and keeps a "
+               "campaign made with it before\n",
+               path);
     if (j->rule.adaptive) {
         char c0[32], c3[32];
         double lo = cpu * j->rule.min / j->rule.max;

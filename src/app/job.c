@@ -489,8 +489,24 @@ static int expand(yaml_ctx *c, yaml_node_t *root, const axis *ax, const realize_
     return rc;
 }
 
+/* The span of a job that names no motor_span (docs/CAMPAIGNS.md, "The default motor span"):
+ * the default (strand) for a job with motors; segment for a job without (the span does
+ * nothing there, and passive points keep the hashes they always had) and, with old_default,
+ * for every job: the default of the stores made before strand was (job_point_find). */
+static void span_default(axis *ax, int old_default, job *j)
+{
+    j->span_named = ax[AX_SPAN].node != NULL;
+    if (j->span_named)
+        return;
+    int motors = 0;
+    for (int i = 0; i < ax[AX_RHO].n; i++)
+        motors |= ax[AX_RHO].v[i] != 0;
+    if (old_default || !motors)
+        ax[AX_SPAN].v[0] = MOTOR_SPAN_SEGMENT;
+}
+
 /* The whole document: top-level keys, axes, campaign keys, shared settings, the grid. */
-static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
+static int walk(yaml_ctx *c, yaml_node_t *root, int force, int old_default, job *j)
 {
     if (!root)
         return yc_fail_at(c, 1, 1, "the job file is empty");
@@ -508,6 +524,8 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
     base.net.seed = 0;
     /* every part checked, so that one pass reports the errors of all of them */
     rc |= job_axes_read(c, root, &base, ax);
+    if (!rc)
+        span_default(ax, old_default, j);
     rc |= walk_campaign(c, root, j);
     rc |= walk_settings(c, root, &base, j);
     if (!rc)
@@ -518,8 +536,8 @@ static int walk(yaml_ctx *c, yaml_node_t *root, int force, job *j)
     return rc;
 }
 
-int job_load_text(const char *text, size_t len, const char *fname, int force, job **out, char *err,
-                  size_t errlen)
+static int load_text(const char *text, size_t len, const char *fname, int force, int old_default,
+                     job **out, char *err, size_t errlen)
 {
     yaml_ctx c = {NULL, fname, err, errlen, 0};
     yaml_parser_t ps;
@@ -548,7 +566,7 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
         return -1;
     }
     c.doc = &doc;
-    int rc = walk(&c, yaml_document_get_root_node(&doc), force, j);
+    int rc = walk(&c, yaml_document_get_root_node(&doc), force, old_default, j);
     yaml_document_delete(&doc);
     yaml_parser_delete(&ps);
     if (rc == 0) {
@@ -568,6 +586,20 @@ int job_load_text(const char *text, size_t len, const char *fname, int force, jo
         return -1;
     }
     *out = j;
+    return 0;
+}
+
+int job_load_text(const char *text, size_t len, const char *fname, int force, job **out, char *err,
+                  size_t errlen)
+{
+    return load_text(text, len, fname, force, 0, out, err, errlen);
+}
+
+int job_span_defaulted(const job *j)
+{
+    for (int i = 0; !j->span_named && i < j->n_points; i++)
+        if (j->points[i].p.net.rho_m > 0)
+            return 1;
     return 0;
 }
 
@@ -623,10 +655,13 @@ int job_point_find(const char *const *yaml, int n_yaml, const char *hash, uint64
                    realize_params *p)
 {
     int found = 0;
-    for (int k = 0; k < n_yaml && !found; k++) {
+    /* a text without motor_span made segment points before strand was the default: a point's
+     * hash names its span, so trying both defaults finds the one it was made with */
+    for (int k = 0; k < 2 * n_yaml && !found; k++) {
         job *j = NULL;
         char err[1024];
-        if (job_load_text(yaml[k], strlen(yaml[k]), "stored job", 1, &j, err, sizeof err))
+        const char *t = yaml[k / 2];
+        if (load_text(t, strlen(t), "stored job", 1, k % 2, &j, err, sizeof err))
             continue; /* a job file this build no longer reads: try the older ones */
         for (int i = 0; i < j->n_points && !found; i++)
             if (!strcmp(j->points[i].hash, hash)) {

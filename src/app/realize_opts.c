@@ -60,7 +60,7 @@ void realize_opts_init(realize_opts *o)
     realize_params_default(&o->p);
     snprintf(o->default_method, sizeof o->default_method, "%s", o->p.method);
     o->motor = motor_name(MOTOR_DIPOLE);
-    o->motor_span = span_name(MOTOR_SPAN_SEGMENT);
+    o->motor_span = span_name(MOTOR_SPAN_STRAND);
     o->method = o->default_method;
 }
 

@@ -23,8 +23,40 @@ static int step_done(sqlite3_stmt *st)
     return rc == SQLITE_DONE ? 0 : rc ? rc : SQLITE_ERROR;
 }
 
+/* A job that names no motor_span takes the default span, strand (job_span_defaulted): on a
+ * campaign that already has segment points (made when segment was the default) it would make
+ * a campaign of other points. STORE_CONFLICT (rolled back, message in err) then, else 0 or a
+ * SQLite code. */
+static int check_span(store *s, const job *j, int64_t campaign_id, char *err, size_t errlen)
+{
+    if (!job_span_defaulted(j))
+        return 0;
+    sqlite3_stmt *st = NULL;
+    int rc = prepare(s, &st, "SELECT count(*) FROM points WHERE campaign_id = ?1 AND "
+                             "motor_span = 'segment'");
+    if (rc)
+        return rc;
+    sqlite3_bind_int64(st, 1, campaign_id);
+    rc = sqlite3_step(st);
+    long long n = rc == SQLITE_ROW ? sqlite3_column_int64(st, 0) : 0;
+    sqlite3_finalize(st);
+    if (rc != SQLITE_ROW)
+        return rc ? rc : SQLITE_ERROR;
+    if (n == 0)
+        return 0;
+    sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
+    err_set(err, errlen,
+            "%s: names no motor_span, so its motors span strands (the default), but the campaign "
+            "'%s' in %s has %lld point%s with motor_span segment (the default before): add "
+            "'motor_span: segment' to %s to keep the campaign, or 'motor_span: strand' for "
+            "strand points beside them; nothing was run",
+            j->file, j->name, s->path, n, n == 1 ? "" : "s", j->file);
+    return STORE_CONFLICT;
+}
+
 /* The campaign of the job's name: found (its job hash into old_hash) or inserted. Returns 0,
- * STORE_CONFLICT (rolled back, message in err) for another seed, or a SQLite code. */
+ * STORE_CONFLICT (rolled back, message in err) for another seed or a span the campaign does
+ * not have (check_span), or a SQLite code. */
 static int find_campaign(store *s, const job *j, const char *code_version, store_added *a,
                          char old_hash[17], char *err, size_t errlen)
 {
@@ -40,7 +72,7 @@ static int find_campaign(store *s, const job *j, const char *code_version, store
         snprintf(old_hash, 17, "%s", (const char *)sqlite3_column_text(st, 2));
         sqlite3_finalize(st);
         if (seed == j->seed)
-            return 0;
+            return check_span(s, j, a->campaign_id, err, errlen);
         sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
         err_set(err, errlen,
                 "%s:%d:%d: seed %llu differs from the seed %llu of the campaign "

@@ -27,7 +27,7 @@ void net_params_default(net_params *p)
     p->rho_m = 0.0;
     p->f0 = 0.0;
     p->motor = MOTOR_DIPOLE;
-    p->span = MOTOR_SPAN_SEGMENT;
+    p->span = MOTOR_SPAN_STRAND;
     p->n_sub = 2;
     p->motor_eps = 1e-4;
     p->seed = 1;
