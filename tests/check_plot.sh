@@ -21,6 +21,7 @@ name: scan
 W: 8
 kappa: [1e-4, 1e-3, 1e-2]
 rho_M: 0.1
+motor_span: segment
 f0: [0, 0.005, 0.02]
 realizations: 3
 YAML
@@ -28,6 +29,7 @@ cat >"$T/one.yaml" <<'YAML'
 name: one
 W: 8
 rho_M: 0.1
+motor_span: segment
 f0: [0, 0.02]
 YAML
 for j in scan one; do
@@ -133,6 +135,7 @@ name: grid
 W: 8
 kappa: {logspace: [1e-4, 1e-1, 20]}
 rho_M: [0.1, 0.2]
+motor_span: segment
 f0: [0, 0.02]
 realizations: 1
 YAML

@@ -129,7 +129,7 @@ fi
 # Fallback: trust capped at 100 iterations (it needs 160 on this network) stops max_iter; newton
 # goes on from there and converges, and the JSON says so; with --fallback none it stops, and
 # without a fallback the key is absent (the output of such runs is what it was before).
-FB="--W 16 --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 --method trust --max-iter 100 --measure none"
+FB="--W 16 --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 --motor-span segment --method trust --max-iter 100 --measure none"
 # shellcheck disable=SC2086
 $M realize $FB >"$T/fb.json" && $M realize $FB --fallback none >"$T/fbn.json" &&
     fb=$(python3 -c 'import json, sys

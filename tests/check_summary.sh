@@ -19,6 +19,7 @@ W: 16
 Q: 0.25
 kappa: 1e-3
 rho_M: 0.061
+motor_span: segment
 f0: [0.02]
 realizations: 5
 seed: 1
@@ -78,6 +79,7 @@ W: 8
 Q: 0.25
 kappa: 1e-3
 rho_M: [0, 0.2]
+motor_span: segment
 f0: 0.02
 realizations: 2
 seed: 3
@@ -102,6 +104,7 @@ W: 8
 Q: 0.25
 kappa: 1e-3
 rho_M: 0.2
+motor_span: segment
 f0: [0, 0.00234035, 0.1]
 realizations: 1
 seed: 1

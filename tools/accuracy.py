@@ -20,7 +20,8 @@ import sys
 
 MOTORNET = "./build/motornet"
 PASSIVE = dict(name="passive W=32", W=32, extra=[])
-DIPOLE = dict(name="dipole W=16", W=16, extra=["--rho-m", "0.061", "--f0", "0.01", "--motor", "dipole"])
+DIPOLE = dict(name="dipole W=16", W=16,
+              extra=["--rho-m", "0.061", "--f0", "0.01", "--motor", "dipole", "--motor-span", "segment"])
 FTOLS = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12]
 W_SEEDS = {16: 8, 24: 8, 32: 6, 48: 4, 64: 3, 96: 2, 128: 1}
 

@@ -95,7 +95,7 @@ if ! skip lammps; then
             # the prestressed dipole state of realize (gamma = 0, perturbed,
             # unrelaxed), the start of bench_active.sh's dipole f0 = 0.01 row; its ftol
             build/motornet realize --W $W --Q 0.25 --kappa 1e-3 --seed 1 --rho-m 0.061 --f0 0.01 \
-                --no-relax --export-lammps $OUT/lammps_$c/state.data --json > /dev/null
+                --motor-span segment --no-relax --export-lammps $OUT/lammps_$c/state.data --json > /dev/null
             FTOL=1e-9
         else
             $OUT/bench_relax $c $W export $OUT/lammps_$c/state.data

@@ -59,7 +59,7 @@ for w in $WS; do
         if has passive; then row passive $w 0 $m 1 | tee -a $OUT/active.tsv; fi
         if has dipole; then
             for f in $F0S; do
-                row dipole $w $f $m 1 --rho-m 0.061 --f0 $f | tee -a $OUT/active.tsv
+                row dipole $w $f $m 1 --rho-m 0.061 --f0 $f --motor-span segment | tee -a $OUT/active.tsv
             done
         fi
         if has strand; then
@@ -75,7 +75,7 @@ done
 for w in $BIG; do
     for m in $METHODS; do
         row passive $w 0 $m 1 | tee -a $OUT/active.tsv
-        row dipole $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 | tee -a $OUT/active.tsv
+        row dipole $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 --motor-span segment | tee -a $OUT/active.tsv
     done
 done
 # The physics check: the same ensemble from each method (another minimum per realization is

@@ -88,6 +88,7 @@ int main(int argc, char **argv)
     p.rho_m = 0.061;
     p.f0 = 0.01;
     p.motor = MOTOR_DIPOLE;
+    p.span = MOTOR_SPAN_SEGMENT; /* the case these timings are kept for */
     p.seed = 1;
     char err[256];
     net *n = net_build(&p, err, sizeof err);

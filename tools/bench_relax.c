@@ -64,6 +64,7 @@ static int set_case(net_params *p, const char *c)
         return 0;
     p->rho_m = 0.061;
     p->f0 = 0.01;
+    p->span = MOTOR_SPAN_SEGMENT; /* the case these timings are kept for */
     if (!strcmp(c, "restlength"))
         p->motor = MOTOR_RESTLENGTH;
     else if (!strcmp(c, "dipole"))

@@ -67,7 +67,8 @@ active=$(fig7_id "p.rho_m > 0")
 # shellcheck disable=SC2086
 "$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale "$SCALE" --dump \
     --field "$OUT/fig7a_passive.xyz" "$OUT/fig7b_motors.xyz"
-# the motor-span runner-up, where its campaigns exist (W = 32 and the paper's size)
+# the strand span (the default; the campaigns above without a suffix name segment), where its
+# campaigns exist (W = 32 and the paper's size)
 [ "$SCALE" != ci ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT/strand" --scale "$SCALE" \
     --span strand --dump --only 4,5,6,7
 # the finite size of the headline points (W = 32, 64, 96), at the paper's size only

@@ -264,8 +264,8 @@ int main(int argc, char **argv)
     p.seed = strtoull(arg(argc, argv, "seed", "1"), NULL, 10);
     p.motor =
         strcmp(arg(argc, argv, "motor", "dipole"), "restlength") ? MOTOR_DIPOLE : MOTOR_RESTLENGTH;
-    if (!strcmp(arg(argc, argv, "span", "segment"), "strand"))
-        p.span = MOTOR_SPAN_STRAND;
+    p.span = strcmp(arg(argc, argv, "span", "segment"), "strand") ? MOTOR_SPAN_SEGMENT
+                                                                   : MOTOR_SPAN_STRAND;
     if (p.f0 == 0)
         p.rho_m = 0;
     double ftol = atof(arg(argc, argv, "ftol", "1e-9"));
