@@ -39,7 +39,7 @@ done
 # settings (nonaffine measured: twin points), in p3 a point at kappa 1e-3 and rho_M 0.2
 cp "$T/scan.yaml" "$T/scan2.yaml"
 printf 'measure: [linear, nonaffine]\n' >>"$T/scan2.yaml"
-printf 'name: scan\nW: 8\nkappa: 1e-3\nrho_M: 0.2\nf0: 0.005\n' >"$T/scan3.yaml"
+printf 'name: scan\nW: 8\nkappa: 1e-3\nrho_M: 0.2\nf0: 0.005\nmotor_span: segment\n' >"$T/scan3.yaml"
 q "$T/p.db" ".backup '$T/p2.db'" && q "$T/p.db" ".backup '$T/p3.db'"
 "$M" run "$T/scan2.yaml" --db "$T/p2.db" --quiet >"$T/run2.log" 2>&1 || { bad "run scan2"; cat "$T/run2.log"; }
 "$M" run "$T/scan3.yaml" --db "$T/p3.db" --quiet >"$T/run3.log" 2>&1 || { bad "run scan3"; cat "$T/run3.log"; }
