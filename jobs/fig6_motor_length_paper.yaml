@@ -1,6 +1,6 @@
 # fig6_motor_length_paper.yaml - jobs/fig6_motor_length.yaml at the paper's size (issue 12): W
 # = 64, 8 done realizations a point, dipole motors (the default model), motor_span: segment
-# (named in the file). The fast preset of docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer:
+# (named). The fast preset of docs/ACCURACY.md (ftol 1e-8, no G_fd) with the trust relaxer:
 # 2-5x faster than newton on these folding networks at W = 64 (docs/PERFORMANCE.md). `make
 # figures SCALE=paper` runs it into docs/data/figures.db; docs/REPRODUCTION.md reads it.
 name: fig6_motor_length_paper
