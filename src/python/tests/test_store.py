@@ -107,7 +107,7 @@ def test_read_only(quick_store):
     before = os.stat(quick_store[0]).st_mtime_ns
     with motornet.Store(quick_store[0]) as s:
         with pytest.raises(sqlite3.OperationalError, match="readonly"):
-            s._db.execute("DELETE FROM results")
+            s._reader.db.execute("DELETE FROM results")
     assert os.stat(quick_store[0]).st_mtime_ns == before
 
 
