@@ -1,4 +1,4 @@
-# adaptive.yaml - adaptive sampling (docs/CAMPAIGNS.md): realizations go where the noise is.
+# adaptive.yaml - adaptive sampling (docs/ADAPTIVE.md): realizations go where the noise is.
 # Three points of jobs/quick.yaml: passive (f0 = 0: G/G0 is exactly 1), below the dipole
 # threshold (0.004: G/G0 = 0.98 +- 0.002) and above it (0.02: G/G0 from 1.3 to 26 in 24
 # realizations, one of them unstable). Every point starts with 2 realizations and gets 2 more

@@ -57,7 +57,7 @@ zip: [[rho_M, f0]]
 
 # Realizations per point (default 1), 1 <= realizations <= 1000000. Realization i of every
 # point with the same W and Q runs on the same network (common random numbers). A rule instead
-# of a count (docs/CAMPAIGNS.md, "Adaptive sampling"): {min: 4, max: 32, target: 0.1, of: G_G0}
+# of a count (docs/ADAPTIVE.md): {min: 4, max: 32, target: 0.1, of: G_G0}
 # samples until the mean's relative standard error is 10 %; {min: 4, max: 6} until 4 are
 # done, replacing a failed realization by the next seed (at most 6 seeds). A rule's
 # `group: [motor_span]` (any axes) grows the points that differ only in those axes together:

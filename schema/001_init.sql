@@ -1,7 +1,7 @@
 -- motornet results store, schema version 1: campaigns, their grid points, the realizations
 -- of each point with their run state, one row of results per done realization, the strain
 -- ramps, and the per-point summary. Applied by the program (src/app/store.c) inside one
--- transaction that also sets PRAGMA user_version = 1; docs/CAMPAIGNS.md describes it.
+-- transaction that also sets PRAGMA user_version = 1; docs/STORE.md describes it.
 
 -- A campaign is a named job; resubmitting its job file adds only what is new.
 CREATE TABLE campaigns (

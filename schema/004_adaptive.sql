@@ -1,5 +1,5 @@
 -- motornet results store, schema version 4: the realizations rule of each campaign, as last
--- submitted: a fixed count, or an adaptive rule (docs/CAMPAIGNS.md, "Adaptive sampling").
+-- submitted: a fixed count, or an adaptive rule (docs/ADAPTIVE.md).
 -- A campaign of an older store has no row here: it is a fixed count.
 
 CREATE TABLE campaign_rules (

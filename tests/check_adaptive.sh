@@ -1,5 +1,5 @@
 #!/bin/sh
-# check_adaptive.sh - adaptive sampling end to end (docs/CAMPAIGNS.md), with $MOTORNET: on
+# check_adaptive.sh - adaptive sampling end to end (docs/ADAPTIVE.md), with $MOTORNET: on
 # jobs/adaptive.yaml, a W = 16 grid with f0 = 0 (passive: G/G0 exactly 1), 0.004 (below the
 # dipole threshold: quiet) and 0.02 (above it: noisy) under {min: 2, max: 12, target: 0.2, of:
 # G_G0}, the passive and the quiet point stop at min and the noisy one grows; an SQL query of

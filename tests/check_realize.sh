@@ -106,22 +106,22 @@ if missing:
     sys.exit(1)
 EOF
 }
-ISSUE2="W Q kappa rho_m f0 motor motor_eps seed gamma area n_nodes n_bonds n_bend n_crosslinks
+STATE_KEYS="W Q kappa rho_m f0 motor motor_eps seed gamma area n_nodes n_bonds n_bend n_crosslinks
 n_motors energy energy_stretch energy_bend energy_motor sigma folded_fraction"
-ISSUE3="G G_fd G0 G_aff Gamma iterations evaluations max_force converged stop_reason wall_s"
+RELAXED_KEYS="G G_fd G0 G_aff Gamma iterations evaluations max_force converged stop_reason wall_s"
 
 # shellcheck disable=SC2086
 if $M realize --W 16 --Q 0.25 --kappa 1e-3 --seed 3 --rho-m 0.061 --f0 0.01 --no-relax \
-    --json >"$T/nr.json" 2>"$T/nr.err" && msg=$(keys "$T/nr.json" $ISSUE2); then
-    ok "--no-relax: all keys of issue 2 item 4"
+    --json >"$T/nr.json" 2>"$T/nr.err" && msg=$(keys "$T/nr.json" $STATE_KEYS); then
+    ok "--no-relax: every key of the unrelaxed state"
 else
     bad "--no-relax: $msg $(cat "$T/nr.err")"
 fi
 # shellcheck disable=SC2086
 if $M realize --W 10 --Q 0.25 --kappa 1e-3 --seed 3 --measure linear,nonaffine \
     --ramp 0.01:0.1:3:lin --json >"$T/r.json" 2>"$T/r.err" &&
-    msg=$(keys "$T/r.json" $ISSUE2 $ISSUE3 curve sigma_c); then
-    ok "relaxed with a ramp: all keys of issues 2 and 3"
+    msg=$(keys "$T/r.json" $STATE_KEYS $RELAXED_KEYS curve sigma_c); then
+    ok "relaxed with a ramp: every key of the state and of the measurements"
 else
     bad "relaxed with a ramp: $msg $(cat "$T/r.err")"
 fi

@@ -9,7 +9,7 @@
 # compares printed output with a query's (check_figures.sh). Anything else, a bare ```
 # included, goes to DIR/errors as "FILE:LINE: ..." so that a command can not hide from the
 # check in an unmarked block.
-# Indented code blocks (a formula in CAMPAIGNS.md) are not commands and are ignored.
+# Indented code blocks (a formula in CAMPAIGNS.md or ADAPTIVE.md) are not commands and are ignored.
 FNR == 1 {
     if (inb) printf "%s: a fence is not closed\n", prev > (out "/errors")
     inb = 0; prev = FILENAME; name = FILENAME; gsub("/", "_", name)

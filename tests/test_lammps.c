@@ -1,4 +1,4 @@
-/* test_lammps.c - the peer test (issue 2): export networks with export_lammps, evaluate them
+/* test_lammps.c - the peer test: export networks with export_lammps, evaluate them
  * with LAMMPS (`lmp`, Debian package lammps, `run 0`) and compare LAMMPS's potential energy
  * and xy pressure with motornet's energy and stress: pe = E, -pxy = sigma (2D: LAMMPS divides
  * the virial by the area Lx Ly), relative difference <= 1e-9. Without lmp the test fails

@@ -7,7 +7,7 @@
 # and the sum of the realizations' wall times, and the worst and median relative standard
 # error of the mean of G/G0 over the stable (G >= 0) realizations of each point; then the
 # points one by one. MOTORNET chooses the binary (default build/motornet). Run from the
-# repository root; docs/CAMPAIGNS.md has the numbers.
+# repository root; docs/ADAPTIVE.md has the numbers.
 set -eu
 M=${MOTORNET:-build/motornet}
 W=${1:-16}

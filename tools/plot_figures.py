@@ -2,7 +2,7 @@
 """plot_figures.py - the paper's Figs. 2-7 from a motornet SQLite store, as PNG and SVG.
 
 Reads only the database (tables points/realizations/results/curves, views point_summary and
-curve_summary; docs/CAMPAIGNS.md), never runs the simulation. Figure N reads the campaign(s)
+curve_summary; docs/STORE.md), never runs the simulation. Figure N reads the campaign(s)
 of jobs/figN_*.yaml by name (--scale ci or --ci: the *_ci companions; --scale paper: the
 *_paper jobs at W = 64). With --dump every plotted series
 is also written as DIR/figN.json, so a test can compare a plotted value with a direct query.

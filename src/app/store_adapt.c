@@ -1,4 +1,4 @@
-/* store_adapt.c - adaptive sampling in the store (store.h, docs/CAMPAIGNS.md): the state of a
+/* store_adapt.c - adaptive sampling in the store (store.h, docs/ADAPTIVE.md): the state of a
  * point under its campaign's rule, and the growth of a point by one batch. A point's rows are
  * always idx 0 .. n - 1. Once all of them are finished (done or failed), the next batch
  * [n, min(n + batch, max)) is added iff n < max, fewer than min of them are done (a failure
