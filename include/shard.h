@@ -38,18 +38,18 @@ static inline int shard_residue(const char *hash, int shard, int nshards)
  * Returns 0, or -1 with a message in err. */
 int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t errlen);
 
-/* A rough cost model of one realization in CPU seconds (measured with the default relaxer:
- * 0.084 s for a passive W = 16, n_sub = 2 network, growing as nodes^1.5, x5.7 with motors
- * above the buckling load of a segment, x1.5 with strand motors; a ramp adds 0.65 of the
- * passive cost per step, 3x that with those motors; x1.2 with the non-affinity). The first
- * two were measured side by side on the 2-core EPYC (loaded): 16 realizations each of W = 16,
- * kappa = 1e-3, rho_M = 0.061 at f0 = 0 and f0 = 0.02, `/usr/bin/time motornet run JOB
- * --threads 1`: 1.34 and 7.67 CPU s (user + sys). The strand factor likewise: 4 realizations
- * each of W = 24, rho_M = 0.061, kappa = 1e-3 and 1e-2, f0 = 20 kappa (preset fast), segment
- * 4.36 and strand 6.70 CPU s (1.54x). The ramp's, as the CPU s of 8 seeds of `motornet
- * realize --W 16 --measure linear[,ramp --ramp 1e-3:1:20:log]`: passive 0.45 -> 6.28, f0 =
- * 0.02 5.37 -> 23.6, i.e. 0.65 and 2.0 passive realizations per step, not a whole relaxation
- * each. */
+/* A rough cost model of one realization in CPU seconds with the default relaxer (trust):
+ * 0.0375 s for a passive W = 16, n_sub = 2 network, growing as nodes^1.5, x7 with motors above
+ * the buckling load of a segment, x2.5 with strand motors; a ramp adds 1.15 of the passive
+ * cost per step, 1.2 times that with those motors; x1.1 with the non-affinity. Measured by
+ * `nice -n 19 sh tools/cost_calibrate.sh` (CPU s of `motornet run JOB --threads 1`, Q = 0.25,
+ * kappa = 1e-3, rho_M = 0.061, f0 = 0.02 for the motors, trust and newton side by side, the
+ * 2-core EPYC at load 10-14; build/bench/cost.tsv): passive 0.0375, 0.095, 0.299, 1.09 s per
+ * realization at W = 16, 24, 32, 48 (nodes^1.5 within 1.35x); dipole motors 15.0x, 5.5x,
+ * 5.4x of those (7x pooled: the W = 16 mean carries a seed that takes 5000 iterations);
+ * strand over segment 0.94x, 2.4x, 3.6x (2.5x pooled); 20 ramp steps add 0.86 s passive,
+ * 1.01 s with dipoles at W = 16; the non-affinity 1.1x. newton costs as much passive and
+ * 1.06-3.3x more with motors (the accurate preset's estimate is low by that). */
 double shard_cost_estimate(const realize_params *p);
 
 /* Estimated CPU seconds of each of nshards shards of j into cost[0 .. nshards - 1]; returns

@@ -60,20 +60,20 @@ double shard_cost_estimate(const realize_params *p)
     const double pi = 3.14159265358979323846;
     double nodes = (double)p->net.W * p->net.W * (0.5 + 0.75 * p->net.n_sub);
     double ref = 16.0 * 16 * (0.5 + 0.75 * 2);
-    double base = 0.084 * pow(nodes / ref, 1.5), t = base;
+    double base = 0.0375 * pow(nodes / ref, 1.5), t = base;
     double ns = p->net.n_sub, sn = sin(pi / (2 * ns));
     double f_buckle = 4 * p->net.kappa * ns * ns * sn * sn;
     int active = p->net.rho_m > 0 && p->net.f0 > f_buckle;
     if (active)
-        t *= 5.7;
+        t *= 7;
     if (p->net.span == MOTOR_SPAN_STRAND && p->net.rho_m > 0)
-        t *= 1.5;
-    /* a ramp step relaxes from the previous step's state: a fraction of a relaxation from
-     * the perturbed network, not a whole one */
+        t *= 2.5;
+    /* a ramp step relaxes from the previous step's state, at the cost of about one passive
+     * relaxation, a little more with motors */
     if (p->measure & MEASURE_RAMP)
-        t += p->ramp_steps * 0.65 * base * (active ? 3 : 1);
+        t += p->ramp_steps * 1.15 * base * (active ? 1.2 : 1);
     if (p->measure & MEASURE_NONAFFINE)
-        t *= 1.2;
+        t *= 1.1;
     return t;
 }
 
