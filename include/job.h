@@ -39,12 +39,13 @@ enum { JOB_OF_G, JOB_OF_G_G0, JOB_OF_GAMMA, JOB_OF_SIGMA_C, JOB_N_OF };
 /* "G", "G_G0", "Gamma", "sigma_c": indexed by JOB_OF_*, NULL-terminated. */
 extern const char *const job_of_names[];
 
-/* How many realizations a point gets (key realizations, docs/CAMPAIGNS.md). Fixed (an
- * integer N): min = max = batch = N. Adaptive (a mapping): min rows per point at submission,
- * then batches of batch more, up to max, while fewer than min of them are done (failures are
- * replaced) or the relative standard error of the mean of `of` over the point's stable
- * (G >= 0), done realizations exceeds target (or fewer than 2 values are usable); a rule
- * without target (INFINITY) only tops points up to min done (store_adapt.c decides). */
+/* How many realizations a point gets (key realizations, docs/CAMPAIGNS.md; a rule:
+ * docs/ADAPTIVE.md). Fixed (an integer N): min = max = batch = N. Adaptive (a mapping): min rows
+ * per point at submission, then batches of batch more, up to max, while fewer than min of them
+ * are done (failures are replaced) or the relative standard error of the mean of `of` over the
+ * point's stable (G >= 0), done realizations exceeds target (or fewer than 2 values are
+ * usable); a rule without target (INFINITY) only tops points up to min done (store_adapt.c
+ * decides). */
 typedef struct {
     int adaptive;
     int min, max, batch;
