@@ -43,7 +43,7 @@ int shard_parse(const char *text, int *shard, int *nshards, char *err, size_t er
  * the buckling load of a segment, x2.5 with strand motors; a ramp adds 1.15 of the passive
  * cost per step, 1.2 times that with those motors; x1.1 with the non-affinity. Measured by
  * `nice -n 19 sh tools/cost_calibrate.sh` (CPU s of `motornet run JOB --threads 1`, Q = 0.25,
- * kappa = 1e-3, rho_M = 0.061, f0 = 0.02 for the motors, trust and newton side by side, the
+ * kappa = 1e-3, rho_M = 0.061, f0 = 0.02, the span named, trust and newton side by side, the
  * 2-core EPYC at load 10-14; build/bench/cost.tsv): passive 0.0375, 0.095, 0.299, 1.09 s per
  * realization at W = 16, 24, 32, 48 (nodes^1.5 within 1.35x); dipole motors 15.0x, 5.5x,
  * 5.4x of those (7x pooled: the W = 16 mean carries a seed that takes 5000 iterations);

@@ -257,14 +257,14 @@ static void test_cost_measured(void **state)
         {"W: 24\nkappa: 1e-3\nf0: 0\nrealizations: 1\n", 0.095},
         {"W: 32\nkappa: 1e-3\nf0: 0\nrealizations: 1\n", 0.2988},
         {"W: 48\nkappa: 1e-3\nf0: 0\nrealizations: 1\n", 1.0925},
-        {"W: 16\n" MOTORS, 0.5613},
-        {"W: 24\n" MOTORS, 0.5188},
-        {"W: 32\n" MOTORS, 1.6125},
+        {"W: 16\nmotor_span: segment\n" MOTORS, 0.5613},
+        {"W: 24\nmotor_span: segment\n" MOTORS, 0.5188},
+        {"W: 32\nmotor_span: segment\n" MOTORS, 1.6125},
         {"W: 16\nmotor_span: strand\n" MOTORS, 0.5294},
         {"W: 24\nmotor_span: strand\n" MOTORS, 1.2512},
         {"W: 32\nmotor_span: strand\n" MOTORS, 5.7962},
         {"W: 16\nkappa: 1e-3\nf0: 0\nrealizations: 1\n" RAMP, 0.8969},
-        {"W: 16\n" MOTORS RAMP, 1.5687},
+        {"W: 16\nmotor_span: segment\n" MOTORS RAMP, 1.5687},
         {"W: 16\nkappa: 1e-3\nf0: 0\nrealizations: 1\nmeasure: [linear, nonaffine]\n", 0.0413},
     };
 #undef MOTORS
@@ -282,9 +282,12 @@ static void test_cost_measured(void **state)
 static void test_balance(void **state)
 {
     (void)state;
-    /* W, motors above and below the buckling load, ramps: costs over three decades */
+    /* W, motors above and below the buckling load, ramps: costs over three decades (the span
+     * named, so that the costs and hashes are those of docs/CLUSTER.md's table whatever the
+     * default span) */
     job *j = load("W: [8, 16, 32]\nkappa: {logspace: [1e-4, 1e-1, 7]}\nrho_M: [0, 0.061]\n"
-                  "f0: {linspace: [0, 0.04, 5]}\nmeasure: [linear, ramp]\nrealizations: 24\n");
+                  "f0: {linspace: [0, 0.04, 5]}\nmotor_span: segment\nmeasure: [linear, ramp]\n"
+                  "realizations: 24\n");
     double cost[64];
     static const int exact[] = {1, 2, 3, 4, 6, 8, 12, 24};
     for (size_t k = 0; k < sizeof exact / sizeof exact[0]; k++)
@@ -308,7 +311,7 @@ static void test_balance(void **state)
     job_free(j);
     /* a single realization per point: only the offsets balance, like plain hashing */
     j = load("W: [8, 16]\nkappa: {logspace: [1e-4, 1e-1, 25]}\nrho_M: [0, 0.061]\n"
-             "f0: {linspace: [0, 0.04, 5]}\nrealizations: 1\n");
+             "f0: {linspace: [0, 0.04, 5]}\nmotor_span: segment\nrealizations: 1\n");
     for (int N = 2; N <= 16; N *= 2) {
         double st = shard_costs(j, N, cost);
         double hs = hashed_imbalance(j, N);

@@ -48,11 +48,13 @@ ramp: {min: 0.001, max: 1, steps: 20}'
 one dipole_W16 16 'W: 16
 kappa: 1e-3
 rho_M: 0.061
-f0: 0.02'
+f0: 0.02
+motor_span: segment'
 one ramp_dipole_W16 16 'W: 16
 kappa: 1e-3
 rho_M: 0.061
 f0: 0.02
+motor_span: segment
 measure: [linear, ramp]
 ramp: {min: 0.001, max: 1, steps: 20}'
 one strand_W16 16 'W: 16
@@ -66,7 +68,8 @@ f0: 0'
 one dipole_W24 8 'W: 24
 kappa: 1e-3
 rho_M: 0.061
-f0: 0.02'
+f0: 0.02
+motor_span: segment'
 one strand_W24 8 'W: 24
 kappa: 1e-3
 rho_M: 0.061
@@ -78,7 +81,8 @@ f0: 0'
 one dipole_W32 8 'W: 32
 kappa: 1e-3
 rho_M: 0.061
-f0: 0.02'
+f0: 0.02
+motor_span: segment'
 one strand_W32 8 'W: 32
 kappa: 1e-3
 rho_M: 0.061
