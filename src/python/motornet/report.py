@@ -41,6 +41,12 @@ def _args(argv):
     return ap.parse_args(argv)
 
 
+def _fail(status, msg):
+    """The command's error line (the prefix every motornet command prints) and its status."""
+    print("motornet report: " + msg, file=sys.stderr)
+    return status
+
+
 class Progress:
     def __init__(self, quiet):
         self.quiet, self.t0 = quiet, time.time()
@@ -155,26 +161,20 @@ def main(argv=None):
     progress = Progress(a.quiet)
     parent = os.path.dirname(os.path.abspath(a.out)) or "."
     if not motornet:
-        print("motornet report: run it as `motornet report` (or set MOTORNET to the "
-              "motornet program)", file=sys.stderr)
-        return 2
+        return _fail(2, "run it as `motornet report` (or set MOTORNET to the motornet program)")
     if os.path.exists(a.out) and not os.path.isdir(a.out):
-        print("motornet report: --out %s: not a directory" % a.out, file=sys.stderr)
-        return 2
+        return _fail(2, "--out %s: not a directory" % a.out)
     if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        print("motornet report: --out %s: cannot write in %s" % (a.out, parent), file=sys.stderr)
-        return 2
+        return _fail(2, "--out %s: cannot write in %s" % (a.out, parent))
     tmp = tempfile.mkdtemp(prefix=".report-", dir=parent)
     try:
         write(a.db, a.campaigns, tmp, motornet, a.draw_max_W, a.max_pictures, progress)
         os.chmod(tmp, 0o755)
         _replace(tmp, a.out)
     except rd.Bad as e:
-        print("motornet report: %s" % e, file=sys.stderr)
-        return 2
+        return _fail(2, str(e))
     except (RuntimeError, OSError) as e:
-        print("motornet report: %s (nothing written)" % e, file=sys.stderr)
-        return 1
+        return _fail(1, "%s (nothing written)" % e)
     finally:
         if os.path.exists(tmp):
             shutil.rmtree(tmp)
