@@ -128,34 +128,45 @@ run: deps build/motornet
 
 # The tests as FLAVOUR:TEST for tests/run_all.sh, which runs TEST_JOBS of them at a time:
 # every tests/test_*.c and tests/check_*.sh, plainly (build) and under sanitizers (build/asan),
-# but for the sanitizer runs of the slowest checks (ASAN_LONG), which check-asan-long runs
-# (CI runs both). SLOW_TESTS, those of 10 CPU s or more in make check's own output, start
-# first, so that the CPUs finish together; the rest follow in name order.
+# but for the sanitizer runs of the slowest (ASAN_LONG, shell checks and unit tests alike),
+# which check-asan-long runs, longest first (CI runs both). SLOW_TESTS are make check's tests
+# of 10 CPU s or more (the CPU column of its output), longest first: they start first and the
+# short ones fill in behind them, so that the CPUs finish together.
 TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
-ASAN_LONG    = check_adaptive.sh check_campaign.sh check_figures.sh check_merge.sh
-SLOW_TESTS   = build:check_docs.sh build:test_realize_extreme build:check_figures.sh \
-               build/asan:test_relax_trust build/asan:check_docs.sh build:check_adaptive.sh \
-               build/asan:check_plot.sh build/asan:test_realize build/asan:check_limits.sh \
-               build:check_limits.sh build:check_campaign.sh build:test_relax_trust \
-               build/asan:check_summary.sh build/asan:check_fuzz_regress.sh \
-               build/asan:test_lammps build/asan:check_torture.sh build/asan:check_span.sh
+ASAN_LONG    = check_docs.sh check_adaptive.sh check_figures.sh check_campaign.sh check_merge.sh \
+               check_plot.sh test_relax_trust check_report.sh check_limits.sh test_lammps
+SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_report.sh \
+               build:check_figures.sh build:check_plot.sh build:test_relax_trust \
+               build/asan:test_realize build:test_lammps build:test_nullmodes \
+               build/asan:check_signals.sh build/asan:check_torture.sh build:check_limits.sh \
+               build:check_python.sh build/asan:check_fuzz_regress.sh build/asan:test_nullmodes
 FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
-               $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS)) $(UNIT_TESTS))
+               $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS) $(UNIT_TESTS)))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
 
 check: deps
 	$(MAKE) --no-print-directory -j$(TEST_JOBS) check-build
 	$(MAKE) --no-print-directory check-fast
 
-check-build: build/motornet build/asan/motornet build/libmotornet.so $(TESTS) $(ASAN_TESTS)
+# (the quick store second: make starts it as soon as build/motornet is linked, beside the rest)
+check-build: build/motornet build/tests/quick.db build/asan/motornet build/libmotornet.so \
+             $(TESTS) $(ASAN_TESTS)
+
+# The store of the quick campaign, made once by build/motornet for the plain checks that read
+# it (check_docs, check_report: tests/lib.sh's quick_store), again whenever the binary or the
+# job changes.
+build/tests/quick.db: build/motornet jobs/quick.yaml | build/tests
+	rm -f $@ $@.tmp*
+	build/motornet run jobs/quick.yaml --db $@.tmp --threads 1 --quiet && mv $@.tmp $@
 
 check-fast: check-build
 	@$(RUN_TESTS) $(filter $(FAST_TESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(FAST_TESTS))
 
 check-asan-long: deps
-	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/asan/motornet
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/asan/motornet build/libmotornet.so \
+	  $(addprefix build/asan/tests/,$(filter test_%,$(ASAN_LONG)))
 	@$(RUN_TESTS) $(addprefix build/asan:,$(ASAN_LONG))
 
 bench: deps build/motornet
@@ -176,7 +187,7 @@ clean:
 format:
 	clang-format -i src/*/*.c include/*.h tests/*.c
 
-# ---- Hardening (issue 7, docs/RELIABILITY.md): libFuzzer targets, valgrind, crash torture.
+# ---- Hardening (docs/RELIABILITY.md): libFuzzer targets, valgrind, crash torture.
 # The fuzz targets and the code they reach are built with clang (libFuzzer + ASan + UBSan)
 # into build/fuzz/; the run engine and the commands that use OpenMP (runner.c, cli_run.c,
 # cli_validate.c) are not needed by either target.
@@ -210,7 +221,7 @@ check-valgrind: deps build/motornet
 torture: deps build/motornet
 	@MOTORNET=build/motornet sh tests/torture.sh $(or $(KILLS),300)
 
-# ---- A campaign on a real SLURM (issue 6, docs/CLUSTER.md): a one-node cluster on this machine
+# ---- A campaign on a real SLURM (docs/CLUSTER.md): a one-node cluster on this machine
 # (munged, slurmctld, slurmd as root), 4 shards submitted, cancelled, resubmitted, merged and
 # compared with the single-machine run; stops the daemons it started. About 30 s.
 SLURM_DEPS = slurm-wlm munge

@@ -5,7 +5,8 @@
 # follows each) and its ```sql blocks in one sqlite3 -bail session, all in a
 # scratch directory that looks like the repository (build/motornet and `motornet` on PATH are
 # the binary under test, jobs/ a copy, tools/ a link) and holds results.db, the store of the
-# quick campaign (jobs/quick.yaml; under MOTORNET_ASAN=1 with 2 realizations a point, not 8).
+# quick campaign (jobs/quick.yaml, lib.sh's quick_store; under MOTORNET_ASAN=1 with 2
+# realizations a point, not 8).
 # A block whose fence says ```sh norun (make check itself, SLURM, hour-long runs, packages that
 # are not installed) is listed, not run; ```text is output; any other fence fails the check.
 # The SQL of docs/REPRODUCTION*.md needs the figure campaigns' store: tests/check_figures.sh
@@ -24,9 +25,10 @@ cp -R "$R/jobs" "$W/jobs"
 if [ "${MOTORNET_ASAN:-0}" = 1 ]; then
     sed -i 's/^realizations: 8$/realizations: 2/' "$W/jobs/quick.yaml"
     grep -q '^realizations: 2$' "$W/jobs/quick.yaml" || bad "could not shrink jobs/quick.yaml for ASan"
-fi
-(cd "$W" && ./build/motornet run jobs/quick.yaml --db results.db --quiet) >"$T/quick.log" 2>&1 &&
-    ok "the quick campaign into results.db" || { bad "quick campaign"; cat "$T/quick.log"; }
+    (cd "$W" && ./build/motornet run jobs/quick.yaml --db results.db --quiet)
+else
+    quick_store "$W/results.db"
+fi >"$T/quick.log" 2>&1 && ok "the quick campaign into results.db" || { bad "quick campaign"; cat "$T/quick.log"; }
 
 awk -v out="$T/blocks" -f tests/doc_blocks.awk README.md docs/*.md
 if [ -s "$T/blocks/errors" ]; then bad "unmarked fences:"; cat "$T/blocks/errors"; fi

@@ -46,12 +46,12 @@ printf 'name: bad\nmax_memory: 0\n' >"$T/bad.yaml"
 [ $? -eq 2 ] && grep -q "bad.yaml:2:13: max_memory: 0 is out of range" "$T/err" && ok "max_memory: 0 refused" ||
     bad "max_memory 0: $(cat "$T/err")"
 if [ -z "${MOTORNET_ASAN:-}" ] && [ -x /usr/bin/time ]; then
-    /usr/bin/time -f %M "$M" realize --W 48 --Q 0 --kappa 1e-3 --seed 2 --json >/dev/null 2>"$T/rss"
+    /usr/bin/time -f %M "$M" realize --W 32 --Q 0 --kappa 1e-3 --seed 2 --json >/dev/null 2>"$T/rss"
     rss=$(tail -n 1 "$T/rss")
-    printf 'name: est\nW: 48\nQ: 0\n' >"$T/est.yaml"
+    printf 'name: est\nW: 32\nQ: 0\n' >"$T/est.yaml"
     est=$("$M" validate "$T/est.yaml" --threads 1 | sed -n 's/^estimated memory: \([0-9.e+]*\) MB.*/\1/p')
     awk -v r="$rss" -v e="$est" 'BEGIN { exit !(e * 1000 >= r * 1.024 && e * 1000 <= 3 * r * 1.024) }' &&
-        ok "estimate $est MB is above the measured peak RSS $((rss / 1000)) MB of W=48 Q=0 (and within 3x)" ||
+        ok "estimate $est MB is above the measured peak RSS $((rss / 1000)) MB of W=32 Q=0 (and within 3x)" ||
         bad "estimate $est MB vs peak RSS $rss KB"
 fi
 

@@ -144,16 +144,15 @@ echo "$g" | awk '{ exit !($2 > 0.5 && $4 == 1 && $6 == "2" && $8 == 0 && $10 == 
     grep -q '40 curves, [0-9]* points; colour kappa (colorbar, log); line style rho_M;' "$T/g40.err" &&
     ok "40 series (20 kappa x 2 rho_M): $g: a log colorbar for kappa, 2 line styles for rho_M" ||
     { bad "40 series: $g"; cat "$T/g40.err"; }
-plot --db "$T/p.db" scan --x f0 --y G_G0 --by kappa --out "$T/s3.png" 2>"$T/s3.err" ||
-    { bad "plot of 3 series"; cat "$T/s3.err"; }
-g=$(geometry "$T/s3.png" "$T/p.db" scan f0 G_G0 kappa 2>&1)
+# (3 series: the default output of section 4)
+g=$(geometry "$T/scan_G_G0_vs_f0.png" "$T/p.db" scan f0 G_G0 kappa 2>&1)
 echo "$g" | awk '{ exit !($2 > 0.4 && $4 == 0 && $6 == "3" && $8 == 0 && $10 == 1 && $12 == "same") }' &&
-    ok "3 series: $g: a legend of 3 inside the image, off the axes" || { bad "3 series: $g"; cat "$T/s3.err"; }
+    ok "3 series: $g: a legend of 3 inside the image, off the axes" || { bad "3 series: $g"; cat "$T/b.err"; }
 
-# 6. parameters as the job file names them: the same plot, to the byte, and the same data
-plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_M --out "$T/upper.png" 2>/dev/null &&
-    plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_m --out "$T/lower.png" 2>/dev/null &&
-    cmp -s "$T/upper.png" "$T/lower.png" && cmp -s "$T/upper.svg" "$T/lower.svg" &&
+# 6. parameters as the job file names them: the same plot as section 5's (--by kappa,rho_M),
+# to the byte, and the same data
+plot --db "$T/g.db" grid --x f0 --y G_G0 --by kappa,rho_m --out "$T/lower.png" 2>/dev/null &&
+    cmp -s "$T/g40.png" "$T/lower.png" && cmp -s "$T/g40.svg" "$T/lower.svg" &&
     [ "$(plot --db "$T/g.db" grid --x sigma_M --y G --by kappa,rho_M --data 2>/dev/null | md5sum)" = \
       "$(plot --db "$T/g.db" grid --x sigma_m --y G --by kappa,rho_m --data 2>/dev/null | md5sum)" ] &&
     ok "--by rho_M and --by rho_m: the same PNG and SVG bytes; --x sigma_M = sigma_m" ||

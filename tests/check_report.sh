@@ -14,8 +14,14 @@ check_name=check_report
 R=$(pwd)
 SHOTS=$R/build/report-shots${MOTORNET_ASAN:+-asan}
 mkdir -p "$SHOTS"
-if [ -n "${MOTORNET_ASAN:-}" ]; then W=8; else W=16; fi
-sed "s/^W: 16/W: $W/" jobs/quick.yaml >"$T/quick.yaml"
+D=$T/r.db
+# quick: lib.sh's quick_store, at W = 8 under ASan
+if [ -n "${MOTORNET_ASAN:-}" ]; then
+    sed "s/^W: 16/W: 8/" jobs/quick.yaml >"$T/quick.yaml"
+    "$M" run "$T/quick.yaml" --db "$D" --threads 2 --quiet >"$T/run_quick.log" 2>&1 || [ $? = 3 ]
+else
+    quick_store "$D" >"$T/run_quick.log" 2>&1
+fi || bad "run quick: $(cat "$T/run_quick.log")"
 cat >"$T/spans.yaml" <<YAML
 name: spans
 W: 8
@@ -26,11 +32,8 @@ motor_span: [segment, strand]
 realizations: {min: 2, max: 4, target: 0.05, of: G_G0, batch: 2}
 measure: [linear, nonaffine]
 YAML
-D=$T/r.db
-for j in quick spans; do
-    "$M" run "$T/$j.yaml" --db "$D" --threads 2 --quiet >"$T/run_$j.log" 2>&1 ||
-        [ $? = 3 ] || bad "run $j: $(cat "$T/run_$j.log")"
-done
+"$M" run "$T/spans.yaml" --db "$D" --threads 2 --quiet >"$T/run_spans.log" 2>&1 ||
+    [ $? = 3 ] || bad "run spans: $(cat "$T/run_spans.log")"
 "$M" run "$T/spans.yaml" --db "$D" --threads 2 --quiet >/dev/null 2>&1   # one more round
 "$M" report --db "$D" --out "$T/rep" --quiet 2>"$T/rep.err" && [ -f "$T/rep/index.html" ] &&
     ok "report of quick and spans into rep/" || bad "report: $(cat "$T/rep.err")"
