@@ -130,18 +130,20 @@ run: deps build/motornet
 # every tests/test_*.c and tests/check_*.sh, plainly (build) and under sanitizers (build/asan),
 # but for the sanitizer runs of the slowest (ASAN_LONG, shell checks and unit tests alike),
 # which check-asan-long runs, longest first (CI runs both). SLOW_TESTS are make check's tests
-# of 10 CPU s or more (the CPU column of its output), longest first: they start first and the
-# short ones fill in behind them, so that the CPUs finish together.
+# of 8 CPU s or more on this machine (the CPU column of its output), longest first: they start
+# first and the short ones fill in behind them, so that the CPUs finish together.
 TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
 ASAN_LONG    = check_docs.sh check_adaptive.sh check_figures.sh check_campaign.sh check_merge.sh \
                check_plot.sh test_relax_trust check_report.sh check_limits.sh test_lammps
-SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_report.sh \
-               build:check_figures.sh build:check_plot.sh build:test_relax_trust \
+SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_figures.sh \
+               build:check_report.sh build:check_plot.sh build:test_relax_trust \
                build/asan:test_realize build:test_lammps build:test_nullmodes \
-               build/asan:check_signals.sh build/asan:check_torture.sh build:check_limits.sh \
-               build:check_python.sh build/asan:check_fuzz_regress.sh build/asan:test_nullmodes
+               build/asan:check_signals.sh build/asan:check_torture.sh build:check_python.sh \
+               build/asan:check_fuzz_regress.sh build/asan:test_nullmodes build/asan:check_span.sh \
+               build:check_campaign.sh build/asan:test_realize_fallback build/asan:test_job \
+               build:check_fuzz_regress.sh build:test_realize_extreme
 FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
                $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS) $(UNIT_TESTS)))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
