@@ -135,8 +135,8 @@ run: deps build/motornet
 TEST_JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
-ASAN_LONG    = check_docs.sh check_adaptive.sh check_figures.sh check_campaign.sh check_merge.sh \
-               check_plot.sh test_relax_trust check_report.sh check_limits.sh test_lammps
+ASAN_LONG    = check_adaptive.sh check_docs.sh check_report.sh check_plot.sh test_relax_trust \
+               check_figures.sh check_limits.sh check_campaign.sh test_lammps check_merge.sh
 SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_figures.sh \
                build:check_report.sh build:check_plot.sh build:test_relax_trust \
                build/asan:test_realize build:test_lammps build:test_nullmodes \
@@ -148,12 +148,14 @@ FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
                $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS) $(UNIT_TESTS)))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
 
+# build/motornet first, then the rest beside the quick store (make -j starts jobs in the order
+# of its walk through all prerequisites, and links only on its next walk)
 check: deps
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) build/motornet
 	$(MAKE) --no-print-directory -j$(TEST_JOBS) check-build
 	$(MAKE) --no-print-directory check-fast
 
-# (the quick store second: make starts it as soon as build/motornet is linked, beside the rest)
-check-build: build/motornet build/tests/quick.db build/asan/motornet build/libmotornet.so \
+check-build: build/tests/quick.db build/motornet build/asan/motornet build/libmotornet.so \
              $(TESTS) $(ASAN_TESTS)
 
 # The store of the quick campaign, made once by build/motornet for the plain checks that read
