@@ -2,8 +2,10 @@
  * (folding dipoles at W = 16 and 24 for the segment and the strand span, restlength at f0 = 0.3,
  * kappa = 1e-7 and 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue
  * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
- * lower; the objective's retraction changes a trial point only to second order; same bytes
- * with 1 and 2 threads. */
+ * lower; the objective's retraction changes a trial point only to second order; the rigid
+ * turn of a floppy piece is an exact rotation, equal to the linear step to first order, and
+ * refuses steps that deform the piece or are not concentrated on one; same bytes with 1 and 2
+ * threads. */
 #include "testutil.h"
 
 #include <omp.h>
@@ -14,6 +16,7 @@
 #include "net.h"
 #include "objective.h"
 #include "relax.h"
+#include "../src/core/relax_impl.h" /* relax_rigid: trust's rigid turn of a floppy piece */
 
 typedef struct {
     const char *name;
@@ -134,6 +137,98 @@ static void test_retract_second_order(void **state)
     net_free(n);
 }
 
+/* A chain of CHAIN nodes on the x axis, 0.5 apart, its Hessian pattern the chain's (each node
+ * coupled to itself and its neighbours): the first ARM nodes are the floppy piece, hinged at
+ * node ARM, the last one the step does not move. */
+enum { CHAIN = 10, ARM = 5 };
+typedef struct {
+    int row_ptr[2 * CHAIN + 1], col[2 * CHAIN * 6];
+    double val[2 * CHAIN * 6];
+    relax_sparse H;
+    double x[2 * CHAIN], v[2 * CHAIN], xt[2 * CHAIN];
+    int mark[CHAIN];
+} chain;
+
+static void chain_init(chain *c)
+{
+    int e = 0;
+    for (int i = 0; i < 2 * CHAIN; i++) {
+        c->row_ptr[i] = e;
+        for (int j = i / 2 - 1; j <= i / 2 + 1; j++)
+            if (j >= 0 && j < CHAIN) {
+                c->col[e] = 2 * j;
+                c->val[e++] = 1;
+                c->col[e] = 2 * j + 1;
+                c->val[e++] = 1;
+            }
+    }
+    c->row_ptr[2 * CHAIN] = e;
+    c->H = (relax_sparse){2 * CHAIN, e, c->row_ptr, c->col, c->val};
+    memset(c->v, 0, sizeof c->v);
+    memset(c->mark, 0, sizeof c->mark);
+    for (int k = 0; k < CHAIN; k++) {
+        c->x[2 * k] = 0.5 * k;
+        c->x[2 * k + 1] = 0.01 * k * k; /* a slightly bent arm */
+    }
+}
+
+/* The linear step of a rotation by w about node ARM, on the arm's nodes. */
+static void chain_turn_step(chain *c, double w)
+{
+    for (int k = 0; k < ARM; k++) {
+        c->v[2 * k] = -w * (c->x[2 * k + 1] - c->x[2 * ARM + 1]);
+        c->v[2 * k + 1] = w * (c->x[2 * k] - c->x[2 * ARM]);
+    }
+}
+
+/* Max over the arm of |xt - (x + a v)| after the rigid turn by a of the found piece. */
+static double chain_turn_gap(chain *c, const relax_rigid *rb, double a)
+{
+    for (int i = 0; i < 2 * CHAIN; i++)
+        c->xt[i] = c->x[i] + a * c->v[i];
+    relax_rigid_turn(rb, c->x, a, c->xt);
+    double gap = 0;
+    for (int i = 0; i < 2 * ARM; i++)
+        gap = fmax(gap, fabs(c->xt[i] - c->x[i] - a * c->v[i]));
+    return gap;
+}
+
+static void test_rigid_turn(void **state)
+{
+    (void)state;
+    chain c;
+    chain_init(&c);
+    relax_rigid rb = {.mark = c.mark};
+    chain_turn_step(&c, 0.2);
+    assert_int_equal(relax_rigid_find(&rb, &c.H, c.x, c.v), 1);
+    assert_int_equal(rb.n_piece, ARM);
+    assert_abs_le(rb.omega - 0.2, 1e-12);
+    assert_abs_le(rb.center[0] - c.x[2 * ARM], 1e-12);
+    assert_abs_le(rb.center[1] - c.x[2 * ARM + 1], 1e-12);
+    /* an exact rotation: every distance within the arm and to the hinge is kept */
+    double g1 = chain_turn_gap(&c, &rb, 1);
+    for (int k = 0; k <= ARM; k++)
+        for (int j = 0; j < k; j++)
+            assert_abs_le(hypot(c.xt[2 * k] - c.xt[2 * j], c.xt[2 * k + 1] - c.xt[2 * j + 1]) -
+                              hypot(c.x[2 * k] - c.x[2 * j], c.x[2 * k + 1] - c.x[2 * j + 1]),
+                          1e-14);
+    for (int k = 0; k < ARM; k++)
+        assert_abs_le(atan2(c.xt[2 * k + 1] - c.x[2 * ARM + 1], c.xt[2 * k] - c.x[2 * ARM]) -
+                          atan2(c.x[2 * k + 1] - c.x[2 * ARM + 1], c.x[2 * k] - c.x[2 * ARM]) - 0.2,
+                      1e-12);
+    /* second order in the step: halving it quarters the move off the tangents */
+    double g2 = chain_turn_gap(&c, &rb, 0.5);
+    assert_true(g1 > 0 && g2 > 0.24 * g1 && g2 < 0.26 * g1);
+    /* a step that also stretches the arm keeps the linear trial point */
+    for (int k = 0; k < ARM; k++)
+        c.v[2 * k] += 0.05 * (c.x[2 * k] - c.x[2 * ARM]);
+    assert_int_equal(relax_rigid_find(&rb, &c.H, c.x, c.v), 0);
+    /* so does a step spread over the whole chain (a translation: no piece turns) */
+    for (int i = 0; i < 2 * CHAIN; i++)
+        c.v[i] = i % 2 ? 0.01 : 0.02;
+    assert_int_equal(relax_rigid_find(&rb, &c.H, c.x, c.v), 0);
+}
+
 /* Same parameters, same bytes, whatever the number of threads. */
 static void test_threads(void **state)
 {
@@ -161,6 +256,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_retract_second_order),
+        cmocka_unit_test(test_rigid_turn),
         cmocka_unit_test(test_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

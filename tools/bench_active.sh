@@ -8,7 +8,7 @@
 # BENCH_F0; strand (dipole, --motor-span strand, f0 = 0.01); restlength (f0 = 0.01).
 # Environment:
 #   BENCH_ACTIVE_W="32 64"   lattice sides of the full case list
-#   BENCH_ACTIVE_BIG="96"    sides where only passive and dipole f0 = 0.01 run
+#   BENCH_ACTIVE_BIG="96"    sides where only passive, dipole and strand at f0 = 0.01 run
 #   BENCH_CASES="passive dipole strand restlength"   the cases of the full list
 #   BENCH_F0="0.005 0.01 0.02"                       the f0 of the dipole case
 #   BENCH_METHODS="newton trust"
@@ -76,6 +76,8 @@ for w in $BIG; do
     for m in $METHODS; do
         row passive $w 0 $m 1 | tee -a $OUT/active.tsv
         row dipole $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 | tee -a $OUT/active.tsv
+        row strand $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 --motor-span strand |
+            tee -a $OUT/active.tsv
     done
 done
 # The physics check: the same ensemble from each method (another minimum per realization is

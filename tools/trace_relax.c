@@ -9,8 +9,10 @@
  *
  * Environment (to take trust apart): NOMODEL=1 steps on the exact Hessian instead of the
  * objective's model Hessian, NORETRACT=1 drops the retraction, DUMP=K prints the geometry
- * around the node with the max force at iteration K (DUMPNODE=J: around node J instead). Each
- * line ends with the node of the max force and the node that moved most in the step.
+ * around the node with the max force at iteration K (DUMPNODE=J: around node J instead),
+ * STEPDUMP=K the 12 nodes that moved most in each step of iterations K..K+5 (the floppy piece
+ * a walk moves, relax_rigid.c). Each line ends with the node of the max force and the node that
+ * moved most in the step.
  *
  *   trace_relax METHOD W F0 [motor=dipole|restlength] [span=segment|strand] [rho_m=0.061]
  *               [kappa=1e-3] [Q=0.25] [seed=1] [ftol=1e-9] [quiet]
@@ -135,6 +137,31 @@ static void dump(const net *n, const double *x, const double *g, int k)
                    motor_r(n, x, m) / n->motor_eps);
 }
 
+/* The nodes that moved most in the last step, largest first, with their displacement. */
+static void step_dump(const tracer *t, const double *x)
+{
+    enum { TOP = 12 };
+    int top[TOP];
+    double sz[TOP];
+    for (int q = 0; q < TOP; q++)
+        top[q] = -1, sz[q] = 0;
+    for (int k = 0; k < t->N2 / 2; k++) {
+        double s = hypot(x[2 * k] - t->x_prev[2 * k], x[2 * k + 1] - t->x_prev[2 * k + 1]);
+        for (int q = 0; q < TOP; q++)
+            if (s > sz[q]) {
+                memmove(top + q + 1, top + q, sizeof(int) * (TOP - 1 - q));
+                memmove(sz + q + 1, sz + q, sizeof(double) * (TOP - 1 - q));
+                top[q] = k, sz[q] = s;
+                break;
+            }
+    }
+    printf("  moved:");
+    for (int q = 0; q < TOP && top[q] >= 0; q++)
+        printf(" %d (%.2e, %.2e) at (%.4f, %.4f);", top[q], x[2 * top[q]] - t->x_prev[2 * top[q]],
+               x[2 * top[q] + 1] - t->x_prev[2 * top[q] + 1], x[2 * top[q]], x[2 * top[q] + 1]);
+    printf("\n");
+}
+
 static int tr_hess(void *ctx, const double *x, relax_sparse *out)
 {
     tracer *t = ctx;
@@ -206,6 +233,9 @@ static int tr_hess(void *ctx, const double *x, relax_sparse *out)
             "dr/eps %-8.3g folded %3d changed %d%s node %d stepnode %d\n",
             t->iter, evals, tfrac, lam, mf, smax, kind, rk, t->drmax, nf, changes, list, kmax,
             kstep);
+    if (getenv("STEPDUMP") && t->iter >= atoi(getenv("STEPDUMP")) &&
+        t->iter < atoi(getenv("STEPDUMP")) + 6)
+        step_dump(t, x);
     if (getenv("DUMP") && t->iter == atoi(getenv("DUMP")))
         dump(t->n, x, t->g_last, getenv("DUMPNODE") ? atoi(getenv("DUMPNODE")) : kmax);
     int rc = t->model_prev != (const double *)1

@@ -75,6 +75,23 @@ static inline int relax_in_rounding(double pred, double f)
     return pred < RELAX_ENERGY_ROUNDING * fmax(fabs(f), 1e-300);
 }
 
+/* A floppy piece of a step, turned as a rigid body (relax_rigid.c): trust's trial points turn
+ * it about its center of rotation where the linear step would move it along tangents. */
+#define RELAX_RIGID_NODES 64 /* the most nodes of a piece */
+typedef struct {
+    int *mark;                                /* n / 2 zeros: scratch of the search */
+    int piece[RELAX_RIGID_NODES], n_piece;    /* the piece's nodes; 0: no rigid piece */
+    double residual[2 * RELAX_RIGID_NODES];   /* the step minus its rigid part, per node */
+    double center[2], omega;                  /* the rotation of the full step */
+} relax_rigid;
+
+/* Finds the piece of step v at x (the connected nodes of its largest displacements, through
+ * H's pattern) and fits a rotation to it; 1 if v moves a small piece as a rigid body. */
+int relax_rigid_find(relax_rigid *rb, const relax_sparse *H, const double *x, const double *v);
+/* Puts the piece's nodes of the trial point xt = x + a v where turning the piece by a omega
+ * about its center (plus a times the fit's residual) takes them. */
+void relax_rigid_turn(const relax_rigid *rb, const double *x, double a, double *xt);
+
 relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, double *x,
                           relax_report *r);
 relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, double *x,

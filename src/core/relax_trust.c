@@ -15,9 +15,10 @@
  * What it adds to newton (docs/PERFORMANCE.md, "Why newton needs ~1000 iterations"): the
  * model Hessian (p->hess_model) replaces a dipole motor's cusp by its majorizer while the
  * motor closes, so folds do not overshoot; the retraction (p->retract) turns closed V's
- * (folded hairpins) instead of stretching them; the gain ratio remembers the step scale that
- * newton's backtracking forgets. Without hess_model and retract it is a plain trust-region
- * Newton on p->hess.
+ * (folded hairpins) instead of stretching them; where a step moves one small floppy piece as
+ * a rigid body, its trial points turn the piece about its hinge (relax_rigid.c); the gain
+ * ratio remembers the step scale that newton's backtracking forgets. Without hess_model and
+ * retract it is a trust-region Newton on p->hess with the rigid turn.
  *
  * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
  * terms); below that a step is taken if it lowers the max force or, after a while there, if
@@ -46,6 +47,7 @@ typedef struct {
     double lambda, nu, lambda_floor; /* the region's multiplier, its growth, its floor */
     double t0;
     int in_rounding; /* trial points judged in the energy's rounding */
+    relax_rigid rigid; /* the step's floppy piece, if it turns as a rigid body */
 } trust;
 
 /* y = H x for the full-pattern CSR H. */
@@ -130,10 +132,11 @@ static int trust_update(trust *t, double rho)
 }
 
 /* One iteration from x: the step p = -(H + lambda I)^-1 g; its trial point x + t p, moved by
- * the objective's retraction (relax.h), is judged by the gain ratio against the model's
- * decrease -(t g.p + t^2 p.Hp / 2). A rejected full step is halved up to BACKTRACK times on
- * the same factor before the region shrinks (evaluations are ~100x cheaper than a
- * factorization: Nocedal & Yuan's backtracking trust region). Returns 1 if a step was taken
+ * the objective's retraction (relax.h) and the rigid turn of a floppy piece (relax_rigid.c),
+ * is judged by the gain ratio against the model's decrease -(t g.p + t^2 p.Hp / 2). A
+ * rejected full step is halved up to BACKTRACK times on the same factor before the region
+ * shrinks (evaluations are ~100x cheaper than a factorization: Nocedal & Yuan's backtracking
+ * trust region). Returns 1 if a step was taken
  * (xt, gt, *ft), 0 if not, -1 on a solver failure, GAIN_NOT_FINITE if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
@@ -141,12 +144,15 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
     double gp, php, rho = GAIN_NOT_FINITE;
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
+    const int rigid = t->rigid.mark && relax_rigid_find(&t->rigid, H, x, t->step);
     double a = 1;
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
         for (int i = 0; i < n; i++)
             t->xt[i] = x[i] + a * t->step[i];
         if (t->p->retract)
             t->p->retract(t->p->ctx, x, t->xt);
+        if (rigid)
+            relax_rigid_turn(&t->rigid, x, a, t->xt);
         *ft = relax_eval(t->p, t->xt, t->gt, t->r);
         rho = trust_gain(t, x, f, -(a * gp + 0.5 * a * a * php), *ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
@@ -214,10 +220,12 @@ relax_status relax_trust_run(const relax_problem *p, const relax_settings *s, do
     double **bufs[] = {&t.g, &t.step, &t.xt, &t.gt, &t.hp, &t.x_prev};
     for (int k = 0; k < 6; k++)
         *bufs[k] = w + (size_t)k * n;
+    t.rigid.mark = calloc((size_t)n / 2, sizeof(int)); /* NULL: linear trial points only */
     double f = relax_eval(p, x, t.g, r);
     st = relax_all_finite(n, f, t.g) ? trust_loop(&t, x, &f) : RELAX_NOT_FINITE;
     relax_end(r, st, f, n, t.g);
     chol_free(t.c);
+    free(t.rigid.mark);
     free(w);
     return st;
 }
