@@ -11,12 +11,12 @@
 #include <omp.h>
 #include <string.h>
 
+#include "../src/core/relax_impl.h" /* relax_rigid: trust's rigid turn of a floppy piece */
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
 #include "objective.h"
 #include "relax.h"
-#include "../src/core/relax_impl.h" /* relax_rigid: trust's rigid turn of a floppy piece */
 
 typedef struct {
     const char *name;
