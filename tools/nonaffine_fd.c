@@ -11,8 +11,9 @@
  *   nonaffine_fd W RHO_M F0 SPAN SEED [ftol=1e-12] [h=1e-5] [FILE]
  *
  * Built against the library as tools/strand_buckling.sh does (after `make`):
- *   cc -std=c11 -O2 -Iinclude -I/usr/include/suitesparse -fopenmp tools/nonaffine_fd.c \
- *      build/libmotornet.a -lgsl -lgslcblas -lcholmod -lm -o build/tools/nonaffine_fd
+ *   cc -std=c11 -D_XOPEN_SOURCE=700 -O2 -Iinclude -I/usr/include/suitesparse -fopenmp \
+ *      tools/nonaffine_fd.c build/libmotornet.a -lgsl -lgslcblas -lcholmod -lm \
+ *      -o build/tools/nonaffine_fd
  */
 #include <math.h>
 #include <stdio.h>
