@@ -46,14 +46,18 @@ if [ "${SLURM_RESTART_COUNT:-0}" = 0 ] && [ -d "$work" ]; then
     rm -rf "$work"
 fi
 mkdir -p "$work" || { log "cannot create $work"; exit 1; }
+rm -f "$final".part.* # a copy that a SIGKILL cut
 
 # A consistent snapshot of the live database (merge reads it in one read transaction), with
 # what DIR/shard_I.db already holds merged in, so a copy never holds fewer done realizations
 # than the one it replaces; written with a rollback journal (no -wal/-shm files beside it on
 # the shared file system, even while it is read), copied to DIR under a temporary name, then
 # renamed: DIR/shard_I.db is always a whole database. One copy at a time (flock), so the
-# last one started is the last one written.
+# last one started is the last one written. A copy under way ignores SIGTERM and SIGINT (its
+# merge and cp inherit that): scancel signals every process of the job at once, and a cut copy
+# would lose what finished since the last one (the SIGKILL after KillWait still bounds it).
 copy_back() (
+    trap '' TERM INT
     flock 9
     [ -f "$db" ] || exit 0 # nothing run yet
     rm -f "$work/snap_$1.db" "$work/snap_$1.db.lock"
@@ -88,7 +92,8 @@ copier=$!
 pid=
 requeue=0
 finish() {
-    kill "$copier" 2>/dev/null
+    kill "$copier" 2>/dev/null # (a periodic copy under way runs on: finish waits on its lock)
+    trap '' TERM INT # motornet has ended: a late scancel must not cut the last copy
     if copy_back final; then
         log "copied back to $final (motornet exit $rc)"
         echo "$rc" >"$DIR/logs/shard_$I.status"
