@@ -6,7 +6,8 @@
 #   sh tools/figures.sh            full size (W = 32; about 0.9 CPU hours here)
 #   SCALE=ci sh tools/figures.sh   the *_ci companions (W = 16, seconds)
 #   SCALE=paper sh tools/figures.sh   the *_paper jobs (W = 64, 8 realizations, dipole motors
-#                                  on both spans, and finite_size_paper: W = 32 and 96) into
+#                                  on both spans, finite_size_paper: W = 32 and 96, and
+#                                  finite_size_128: W = 128) into
 #                                  docs/data/figures.db (tens of CPU hours: run it in parts)
 # Environment: MOTORNET (build/motornet), DB (out/figures.db, out/figures_ci.db or
 # docs/data/figures.db), OUT (out/figures, out/figures_ci or docs/figures/w64), THREADS (all
@@ -39,8 +40,11 @@ jobs="fig7_nonaffine fig2_passive_kappa fig3_passive_length fig4_motor_density
       fig4_motor_density_strand finite_size fig5_motor_kappa fig5_motor_kappa_strand
       fig6_motor_length fig6_motor_length_strand fig2_passive_kappa fig3_passive_length"
 [ "${PLOT_ONLY:-0}" = 1 ] && jobs=
-for j in $jobs; do
-    f=jobs/$j$suffix.yaml
+files=
+for j in $jobs; do files="$files jobs/$j$suffix.yaml"; done
+# W = 128 (finite size, strand): half a CPU hour to an hour a realization, so the last
+[ "$SCALE" = paper ] && [ -n "$jobs" ] && files="$files jobs/finite_size_128.yaml"
+for f in $files; do
     echo "figures.sh: $f"
     # shellcheck disable=SC2086
     "$M" run "$f" --db "$DB" $threads --quiet
@@ -71,6 +75,6 @@ active=$(fig7_id "p.rho_m > 0")
 # campaigns exist (W = 32 and the paper's size)
 [ "$SCALE" != ci ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT/strand" --scale "$SCALE" \
     --span strand --dump --only 4,5,6,7
-# the finite size of the headline points (W = 32, 64, 96), at the paper's size only
+# the finite size of the headline points (W = 32, 64, 96, 128), at the paper's size only
 [ "$SCALE" = paper ] && "$PY" tools/plot_figures.py --db "$DB" --out "$OUT" --scale paper --dump --only W
 echo "figures.sh: figures in $OUT, data in $DB"

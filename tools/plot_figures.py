@@ -445,7 +445,9 @@ class Figures:
 
     # The finite-size figure: the headline points of jobs/finite_size_paper.yaml
     # at W = 32 and 96, with W = 64 from the same points of the Fig. 4 campaigns (the same
-    # networks), per motor span; the last panel is their passive G0 per size.
+    # networks) and W = 128 from jobs/finite_size_128.yaml, per motor span, each series with
+    # its fit G/G0 = G_inf + b/W (docs/REPRODUCTION_QUERIES.md, pW); the last panel is their
+    # passive G0 per size.
     def finite_size(self):
         s = self.s
         if not s.has("fig4_motor_density") or s.suffix != "_paper":
@@ -453,19 +455,21 @@ class Figures:
             return
         spans = ("segment", "strand")
 
-        def w_axis(ax):  # W on a log axis, labelled at the three sizes
+        def w_axis(ax):  # W on a log axis, labelled at the four sizes
             ax.set_xscale("log")
-            ax.set_xticks([32, 64, 96])
+            ax.set_xticks([32, 64, 96, 128])
             ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("W")
 
-        fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.8), squeeze=False)
-        data = {"figure": "finite_size", "campaign": "finite_size_paper + fig4 (W = 64)",
+        fig, axes = plt.subplots(1, 3, figsize=(15.0, 5.8), squeeze=False)
+        data = {"figure": "finite_size",
+                "campaign": "finite_size_paper + fig4 (W = 64) + finite_size_128",
                 "series": [], "G0": []}
         q = """SELECT * FROM point_summary WHERE n > 0 AND motor = 'dipole' AND motor_span = ?
                AND rho_m IN (0.061, 0.12) AND f0 > 0.002 AND f0 < 0.011
-               AND (campaign = 'finite_size_paper' OR campaign = ?) ORDER BY rho_m, f0, W"""
+               AND campaign IN ('finite_size_paper', 'finite_size_128', ?)
+               ORDER BY rho_m, f0, W"""
         for ax, span in zip(axes[0], spans):
             base = "fig4_motor_density" + ("_strand" if span == "strand" else "") + "_paper"
             rows = [dict(r) for r in s.db.execute(q, (span, base))]
@@ -475,22 +479,33 @@ class Figures:
                 es = [p["G_G0_se"] for p in g]
                 lab = r"$\rho_M$ = %g, $f_0$ = %.3g ($\sigma_M$ = %.2g)" % (
                     key[0], key[1], g[0]["sigma_m"])
-                self.errorbar(ax, xs, ys, es, fmt="o-", label=lab)
+                line = self.errorbar(ax, xs, ys, es, fmt="o", label=lab)
+                fit = fit_inverse_w(xs, ys, es)
+                if fit:
+                    ws = [xs[0] * (xs[-1] / xs[0]) ** (k / 40) for k in range(41)]
+                    ax.plot(ws, [fit[0] + fit[1] / w for w in ws], "--", lw=1,
+                            color=line[0].get_color())
                 data["series"].append({"span": span, "rho_m": key[0], "f0": key[1], "W": xs,
-                                       "G_G0": ys, "G_G0_se": es, "n": [p["n"] for p in g]})
+                                       "G_G0": ys, "G_G0_se": es, "n": [p["n"] for p in g],
+                                       "fit_G_inf_b": fit})
             w_axis(ax)
             ax.set_yscale("log")
-            ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+            ax.yaxis.set_major_locator(matplotlib.ticker.FixedLocator([1, 1.5, 2, 3, 4, 6, 8, 10]))
+            ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_ylabel(r"$G/G_0$")
             ax.set_title("finite size, dipole motors, %s span: Q = 1/4, $\kappa$ = 1e-3" % span,
                          fontsize=9)
-            ax.legend(fontsize=7, loc="upper left")
+            ax.plot([], [], "--", color="0.3", lw=1, label=r"fit $G_\infty + b/W$ (3+ sizes)")
+            # below the panel: inside, it hid the points at W = 32 and 64
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
         # one point per size, so that each network counts once (docs/REPRODUCTION_QUERIES.md, pW)
         g0 = """SELECT p.W, count(*) AS n, avg(s.G0) AS G0, avg(s.G0 * s.G0) AS G02
                 FROM results s JOIN realizations r ON r.id = s.realization_id
                 JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id
-                WHERE c.name IN ('finite_size_paper', 'fig4_motor_density_paper')
-                AND r.status = 'done' AND p.motor_span = 'segment' AND p.rho_m = 0.061
+                WHERE ((c.name IN ('finite_size_paper', 'fig4_motor_density_paper')
+                        AND p.motor_span = 'segment') OR c.name = 'finite_size_128')
+                AND r.status = 'done' AND p.rho_m = 0.061
                 AND abs(p.f0 - 0.01) < 1e-9 GROUP BY p.W ORDER BY p.W"""
         rows = list(s.db.execute(g0))
         xs = [r["W"] for r in rows]
@@ -506,6 +521,21 @@ class Figures:
         ax.legend(fontsize=7)
         fig.tight_layout()
         self.save(fig, "finite_size", data)
+
+
+def fit_inverse_w(ws, ys, es):
+    """(G_inf, b) of the fit y = G_inf + b / W weighted by 1 / se^2 over three or more sizes
+    (the fit of docs/REPRODUCTION_QUERIES.md, pW), else None."""
+    pts = [(1.0 / w, y, 1.0 / (e * e)) for w, y, e in zip(ws, ys, es) if e and e > 0]
+    if len(pts) < 3:
+        return None
+    S = sum(p[2] for p in pts)
+    Sx = sum(p[2] * p[0] for p in pts)
+    Sy = sum(p[2] * p[1] for p in pts)
+    Sxx = sum(p[2] * p[0] * p[0] for p in pts)
+    Sxy = sum(p[2] * p[0] * p[1] for p in pts)
+    d = S * Sxx - Sx * Sx
+    return ((Sxx * Sy - Sx * Sxy) / d, (S * Sxy - Sx * Sy) / d)
 
 
 def read_xyz(path):
