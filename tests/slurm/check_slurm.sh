@@ -6,7 +6,8 @@
 # its copied-back shard), waited for, merged, and compared with the single-machine run of the
 # same job: identical results; a second live submission is refused, a complete campaign is
 # not submitted again, no -wal/-shm file appears in DIR, and a plain scancel of a shard with
-# realizations in progress lets them finish and copies them back. Stops the daemons it
+# realizations in progress lets them finish and copies them back, and one that lands during
+# the final copy-back lets the copy finish. Stops the daemons it
 # started. Run from the repository root as root, with $MOTORNET the binary under test (default
 # build/motornet).
 set -u
@@ -213,6 +214,29 @@ grep -q "resume with: tools/slurm/submit.sh $T/slow.yaml .*--dir $T/camp5 " "$T"
     ok "the task's resume hint is the submit.sh command, not the scratch database" ||
     bad "resume hint in the task log"
 grep "stopping\|interrupted\|exited" "$T"/camp5/logs/shard_1.out | sed 's/^/     /'
+
+# 6. a scancel that lands while the task copies its finished shard back (motornet has exited):
+# the copy finishes and no partial copy stays. A motornet whose merge (the copy-back) starts
+# with a mark and a 3 s pause holds the copy open; with no periodic copy (interval 600) and a
+# fresh DIR its first merge is the final copy.
+cat >"$T/slow_merge.sh" <<SH
+#!/bin/sh
+[ "\$1" = merge ] && { touch "$T/merging"; sleep 3; }
+exec "$M" "\$@"
+SH
+chmod +x "$T/slow_merge.sh"
+out=$(MOTORNET=$T/slow_merge.sh MOTORNET_COPY_INTERVAL=600 sh tools/slurm/submit.sh "$T/job.yaml" --shards 1 --dir "$T/camp6" --time 10) ||
+    bad "submit 6: $out"
+id6=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\).*/\1/p')
+jobs_all="$id1 $id2 $id3 $id5 $id6"
+i=0
+while [ ! -f "$T/merging" ] && [ $i -lt 400 ]; do sleep 0.1; i=$((i + 1)); done
+scancel "$id6"
+wait_queue "$id6" 60 || bad "job $id6 still queued 60 s after scancel"
+[ -f "$T/merging" ] && [ "$(q "$T/camp6/shard_1.db" "SELECT count(*) FROM realizations WHERE status = 'done'" 2>/dev/null)" = $N ] &&
+    ! ls "$T"/camp6/shard_1.db.part.* >/dev/null 2>&1 && grep -q "copied back" "$T/camp6/logs/shard_1.out" &&
+    ok "a scancel during the final copy-back: the copy finished ($N of $N in shard_1.db), no partial copy" ||
+    { bad "scancel during the copy-back"; tail -n 4 "$T/camp6/logs/shard_1.out"; ls "$T/camp6"; }
 
 echo "check_slurm: $(($(date +%s) - t0)) s"
 echo "$fails failed"
