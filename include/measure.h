@@ -67,6 +67,12 @@ int measure_linear(const net *n, const double *pos, double gamma, measure_linear
  * allocation failure. */
 int measure_is_minimum(const net *n, const double *pos, double gamma, double tol);
 
+/* Where measure_is_minimum finds a saddle: a direction of its negative curvature into v
+ * (2 n_nodes, unit norm, 0 on the held crosslink), the lowest mode by inverse iteration from
+ * the seeded noise (deterministic). Returns 1 if v's curvature v.H v lies below -tol, 0 if it
+ * does not (no such eigenvalue, or none found), -1 on allocation or factorization failure. */
+int measure_negative_mode(const net *n, const double *pos, double gamma, double tol, double *v);
+
 /* Non-affinity Gamma = <|v_i - y_i x|^2> over crosslinks, with the mean non-affine
  * displacement removed (MODEL.md), from v = du/dgamma. If field is not NULL it receives
  * (x, y, dx, dy) per crosslink (4 n_crosslinks entries), dx, dy the non-affine part per unit

@@ -2,14 +2,16 @@
  * relaxation by another method stopped on its budget goes on with newton from the state it
  * reached. The failing case is cheap: W = 16 folding dipoles, whose trust relaxation takes 160
  * iterations, capped at 100. The fallback converges to a verified minimum with newton's own
- * energy (1e-8 relative); its totals are those of the two runs one after the other; a saddle
- * is left by newton where trust returns to it; without the fallback, or without a budget
- * stop, the result is what it was. */
+ * energy (1e-8 relative); its totals are those of the two runs one after the other; without
+ * the fallback, or without a budget stop, the result is what it was. A saddle is left along
+ * its negative mode (measure_negative_mode, relax_mode_descend), where the seeded
+ * perturbation returns to it. */
 #include "testutil.h"
 
 #include <omp.h>
 #include <string.h>
 
+#include "chol.h"
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
@@ -211,42 +213,142 @@ static void test_fallback_no_progress(void **state)
     net_free(n);
 }
 
-/* A saddle's escapes are newton's: on this strand network trust (the default) returns to the
- * same saddle after each of the 4 seeded perturbations (fallback none: stop 'saddle');
- * with the fallback newton leaves it for a verified minimum, below newton's own from the
- * start (measured: 1.87339663807 against 1.87557924758). */
-static void test_fallback_saddle(void **state)
+/* The saddle of the new-user case (W = 24, kappa = 1e-2, f0 = 0.2, strand, seed 12): trust
+ * converges to a folded hairpin whose tip points along the line of its welded ends, one node
+ * on a negative curvature of -1.5e-9 (measured). */
+static realize_params saddle_params(void)
 {
-    (void)state;
     realize_params p = params("trust", 0);
     p.net.W = 24;
     p.net.kappa = 1e-2;
     p.net.f0 = 0.2;
     p.net.span = MOTOR_SPAN_STRAND;
     p.net.seed = 12;
-    realize_result r;
-    p.fallback = 0;
-    run(&p, &r);
-    assert_false(r.converged);
-    assert_string_equal(r.stop_reason, "saddle");
-    realize_result_free(&r);
-    p.fallback = 1;
-    run(&p, &r);
+    return p;
+}
+
+static double saddle_tol(const realize_params *p, const net *n)
+{
+    return fmax(p->ftol, 1e-12 * n->mu / n->s); /* realize's minimum_tol */
+}
+
+/* How many eigenvalues of n's Hessian at x lie below t, with the first crosslink held
+ * (measure_is_minimum's translations). */
+static int eigenvalues_below(const net *n, const double *x, double t)
+{
+    int k0 = 0;
+    while (!n->is_crosslink[k0])
+        k0++;
+    int pin[2] = {2 * k0, 2 * k0 + 1};
+    energy_hessian *h = energy_hessian_alloc(n);
+    chol *c = chol_alloc(h->n, h->row_ptr, h->col, pin, 2);
+    energy_hessian_eval(n, x, 0, h);
+    int below = chol_count_below(c, h->val, t);
+    chol_free(c);
+    energy_hessian_free(h);
+    return below;
+}
+
+static double curvature(const net *n, const double *x, const double *v)
+{
+    energy_hessian *h = energy_hessian_alloc(n);
+    double *hv = malloc(sizeof(double) * h->n), q = 0;
+    energy_hessian_eval(n, x, 0, h);
+    energy_hessian_mul(h, v, hv);
+    for (int i = 0; i < h->n; i++)
+        q += v[i] * hv[i];
+    free(hv);
+    energy_hessian_free(h);
+    return q;
+}
+
+/* The mechanism: the seeded perturbation returns trust to the saddle (its energy within
+ * rounding, the minimum check failing again); measure_negative_mode finds the lowest mode
+ * (its curvature within 1 % of the lowest eigenvalue, below -tol); along it a straight line
+ * finds no descent (it stretches the hairpin's bonds at once), the bent trial points do, and
+ * trust from there converges to a verified minimum below the saddle. At that minimum there is
+ * no negative mode to find. */
+static void test_saddle_mode(void **state)
+{
+    (void)state;
+    realize_params p = saddle_params();
+    char err[256];
+    net *n = net_build(&p.net, err, sizeof err);
+    assert_non_null(n);
+    const int N2 = 2 * n->n_nodes;
+    const double tol = saddle_tol(&p, n);
+    double *x = malloc(sizeof(double) * 3 * N2), *y = x + N2, *v = x + 2 * N2;
+    relax_report rs = relax_from(n, "trust", 5000, p.ftol, x, 1);
+    assert_int_equal(rs.status, RELAX_CONVERGED);
+    assert_int_equal(measure_is_minimum(n, x, 0, tol), 0);
+
+    memcpy(y, x, sizeof(double) * N2);
+    for (int i = 0; i < N2; i++)
+        y[i] += p.perturb * n->noise[i];
+    relax_report rp = relax_from(n, "trust", 5000, p.ftol, y, 0);
+    assert_int_equal(rp.status, RELAX_CONVERGED);
+    assert_rel(rp.energy, rs.energy, 1e-12); /* back at the saddle */
+    assert_int_equal(measure_is_minimum(n, y, 0, tol), 0);
+
+    assert_int_equal(measure_negative_mode(n, x, 0, tol, v), 1);
+    const double q = curvature(n, x, v);
+    printf("  saddle E %.15g, curvature along the mode %.4e (tol %.1e)\n", rs.energy, q, tol);
+    assert_true(q < -tol);
+    assert_int_equal(eigenvalues_below(n, x, q - 0.01 * fabs(q)), 0);
+
+    objective o;
+    relax_problem prob = objective_init(&o, n, 0), straight = prob;
+    straight.retract = NULL;
+    memcpy(y, x, sizeof(double) * N2);
+    assert_int_equal(relax_mode_descend(&straight, y, v, p.perturb, 4.0), 0);
+    assert_memory_equal(y, x, sizeof(double) * N2);
+    assert_int_equal(relax_mode_descend(&prob, y, v, p.perturb, 4.0), 1);
+    objective_free(&o);
+    energy_parts e;
+    assert_int_equal(energy_eval(n, y, 0, &e, NULL), 0);
+    printf("  descent along the mode: E %.15g (%.2e below the saddle)\n", e.total,
+           rs.energy - e.total);
+    assert_true(e.total < rs.energy - 1e-12 * rs.energy);
+    relax_report rm = relax_from(n, "trust", 5000, p.ftol, y, 0);
+    assert_int_equal(rm.status, RELAX_CONVERGED);
+    assert_true(rm.energy < rs.energy - 1e-12 * rs.energy);
+    assert_int_equal(measure_is_minimum(n, y, 0, tol), 1);
+    assert_int_equal(measure_negative_mode(n, y, 0, tol, v), 0);
+    free(x);
+    net_free(n);
+}
+
+/* realize leaves the saddle along its mode, by trust alone (fallback none) as by newton's
+ * escapes (the default), to verified minima below the saddle and newton's own minimum from
+ * the start (measured 1.87557924758). */
+static void test_fallback_saddle(void **state)
+{
+    (void)state;
+    realize_params p = saddle_params();
+    char err[256];
+    net *n = net_build(&p.net, err, sizeof err);
+    assert_non_null(n);
+    double *x = malloc(sizeof(double) * 2 * n->n_nodes);
+    relax_report rs = relax_from(n, "trust", 5000, p.ftol, x, 1);
     realize_params pn = p;
     snprintf(pn.method, sizeof pn.method, "%s", "newton");
     realize_result rn;
     run(&pn, &rn);
-    printf("  trust + newton escapes: %s, %d escapes, E %.12g; newton alone: E %.12g\n",
-           r.stop_reason, r.saddle_escapes, r.e.total, rn.e.total);
-    assert_true(r.converged);
-    assert_true(r.saddle_escapes >= 1);
-    char err[256];
-    net *n = net_build(&p.net, err, sizeof err);
-    assert_non_null(n);
-    assert_int_equal(measure_is_minimum(n, r.pos, 0, fmax(p.ftol, 1e-12 * n->mu / n->s)), 1);
-    assert_true(r.e.total <= rn.e.total + 1e-8 * fabs(rn.e.total));
+    for (int fallback = 0; fallback < 2; fallback++) {
+        p.fallback = fallback;
+        realize_result r;
+        run(&p, &r);
+        printf("  fallback %d: %s, %d escapes, E %.15g; the saddle %.15g, newton alone %.15g\n",
+               fallback, r.stop_reason, r.saddle_escapes, r.e.total, rs.energy, rn.e.total);
+        assert_true(r.converged);
+        assert_true(r.saddle_escapes >= 1);
+        assert_int_equal(measure_is_minimum(n, r.pos, 0, saddle_tol(&p, n)), 1);
+        assert_true(r.e.total < rs.energy - 1e-12 * rs.energy);
+        assert_true(r.e.total <= rn.e.total + 1e-8 * fabs(rn.e.total));
+        realize_result_free(&r);
+    }
+    free(x);
     net_free(n);
-    realize_result_free(&r);
     realize_result_free(&rn);
 }
 
@@ -275,6 +377,7 @@ int main(void)
         cmocka_unit_test(test_no_fallback),
         cmocka_unit_test(test_fallback_every_relaxation),
         cmocka_unit_test(test_fallback_no_progress),
+        cmocka_unit_test(test_saddle_mode),
         cmocka_unit_test(test_fallback_saddle),
         cmocka_unit_test(test_threads),
     };

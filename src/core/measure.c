@@ -53,6 +53,75 @@ int measure_is_minimum(const net *n, const double *pos, double gamma, double tol
     return rc;
 }
 
+/* The shift window of measure_negative_mode: the least s with H + s I positive definite is
+ * bracketed by doubling from tol and narrowed by bisection to MODE_BISECT halvings, so that
+ * inverse iteration on H + s I damps the other modes by at least 2^-MODE_BISECT against the
+ * eigenvalue gap to the next mode per solve. */
+#define MODE_BISECT 6
+#define MODE_DOUBLINGS 80 /* 2^80 tol: beyond any curvature of a network */
+#define MODE_SOLVES 12    /* inverse iterations */
+
+/* The least shift s_hi (within a 2^-MODE_BISECT window) with the factor of H + s_hi I
+ * positive definite, left factored in c; 0 if H + tol I already is, -1 on failure. */
+static double mode_shift(chol *c, const double *val, double tol)
+{
+    int st = chol_factor(c, val, tol);
+    if (st != 1)
+        return st == 0 ? 0 : -1;
+    double lo = tol, hi = 2 * tol;
+    for (int k = 0; (st = chol_factor(c, val, hi)) == 1; k++) {
+        if (k == MODE_DOUBLINGS)
+            return -1;
+        lo = hi;
+        hi *= 2;
+    }
+    for (int k = 0; k < MODE_BISECT && st >= 0; k++) {
+        double mid = 0.5 * (lo + hi);
+        st = chol_factor(c, val, mid);
+        *(st == 1 ? &lo : &hi) = mid;
+    }
+    if (st == 1) /* the factor is that of lo: factor hi again */
+        st = chol_factor(c, val, hi);
+    return st == 0 ? hi : -1;
+}
+
+/* Inverse iteration on the factor of H + shift I from the seeded noise: v -> the lowest
+ * mode, unit norm, 0 on the pinned node. Returns its Rayleigh quotient v.H v. */
+static double mode_iterate(const net *n, const energy_hessian *h, chol *c, double *v, double *hv)
+{
+    memcpy(v, n->noise, sizeof(double) * h->n);
+    for (int k = 0; k < MODE_SOLVES; k++) {
+        if (chol_solve(c, v, v) != 0)
+            return NAN;
+        double norm = sqrt(vec_dot(h->n, v, v));
+        if (!(norm > 0))
+            return NAN;
+        for (int i = 0; i < h->n; i++)
+            v[i] /= norm;
+    }
+    energy_hessian_mul(h, v, hv);
+    return vec_dot(h->n, v, hv);
+}
+
+int measure_negative_mode(const net *n, const double *pos, double gamma, double tol, double *v)
+{
+    const int p0 = pinned_node(n);
+    int pin[2] = {2 * p0, 2 * p0 + 1};
+    energy_hessian *h = energy_hessian_alloc(n);
+    chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
+    double *hv = h ? malloc(sizeof(double) * h->n) : NULL;
+    int rc = -1;
+    if (h && c && hv) {
+        energy_hessian_eval(n, pos, gamma, h);
+        double shift = mode_shift(c, h->val, tol);
+        rc = shift == 0 ? 0 : shift < 0 ? -1 : mode_iterate(n, h, c, v, hv) < -tol;
+    }
+    free(hv);
+    chol_free(c);
+    energy_hessian_free(h);
+    return rc;
+}
+
 /* x <- P x, P the projector orthogonal to the translations (the mean over all nodes) and
  * to the modes z (m of them, orthonormal, orthogonal to the translations). */
 static void project(int N, const double *z, int m, double *x)

@@ -126,9 +126,8 @@ static int falls_back(const realize_params *p, relax_status st)
 /* One relaxation of pos at gamma (with newton's fallback), folded into the realization's
  * totals: iterations and evaluations of both runs, the max force where it ended. With the
  * fallback on, a relaxation away from a saddle is newton's: trust's model Hessian (a
- * majorizer for closing motors) can hide the negative curvature, and the seeded perturbation
- * is the same at every escape, so trust went back to the same saddle four times (W = 24,
- * kappa = 1e-2, f0 = 0.2, strand, seed 12) where newton leaves it for a minimum. */
+ * majorizer for closing motors) can hide a negative curvature that newton's exact Hessian
+ * follows. */
 static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
 {
     realize_result *r = rs->r;
@@ -217,11 +216,42 @@ static double minimum_tol(const realize_params *p, const net *n)
     return fmax(p->ftol, 1e-12 * n->mu / n->s);
 }
 
+/* How far (l0, the largest node displacement) the descent from a saddle looks along its
+ * negative mode: a floppy piece is a few bonds long (relax_rigid.c). The measured descent
+ * from the W = 96 saddle (docs/PERFORMANCE.md, "Saddles") ends at 1 l0. */
+#define ESCAPE_REACH 4.0
+
+/* Moves pos off the saddle it converged to: downhill along its negative mode
+ * (measure_negative_mode, relax_mode_descend), starting at the perturbation's amplitude;
+ * where that finds no descent, by the seeded perturbation. The noise alone does not leave a
+ * weak saddle: its share on the mode is ~0.5 %, and the force it raises there, |lambda| times
+ * that, lies far below ftol (W = 96 segment: every escape returned to the saddle). 0, or -1
+ * out of memory. */
+static int leave_saddle(const run_state *rs, const net *n, double *pos, double gamma)
+{
+    const realize_params *p = rs->p;
+    double *v = malloc(sizeof(double) * 2 * (size_t)n->n_nodes);
+    int moved = v ? measure_negative_mode(n, pos, gamma, minimum_tol(p, n), v) : -1;
+    if (moved == 1) {
+        objective o;
+        relax_problem prob = objective_init(&o, n, gamma);
+        moved = relax_mode_descend(&prob, pos, v, p->perturb, ESCAPE_REACH);
+        objective_free(&o);
+    }
+    free(v);
+    if (moved < 0)
+        return -1;
+    if (!moved)
+        for (int i = 0; i < 2 * n->n_nodes; i++)
+            pos[i] += p->perturb * n->noise[i];
+    return 0;
+}
+
 /* Relaxes pos at gamma and makes sure the result is a minimum. A state with zero force can
  * be a saddle (a compressed straight segment beyond its buckling load: exactly so when
  * symmetry keeps it straight, e.g. along a ramp at Q = 0, where each step starts from an
- * equilibrium plus an affine increment). Every relaxer stops there, so the realization's
- * seeded perturbation is applied once more and the state relaxed again. */
+ * equilibrium plus an affine increment). Every relaxer stops there, so the state is moved off
+ * it (leave_saddle) and relaxed again. */
 static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
 {
     const realize_params *p = rs->p;
@@ -239,8 +269,10 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
             return;
         }
         rs->r->saddle_escapes++;
-        for (int i = 0; i < 2 * n->n_nodes; i++)
-            pos[i] += p->perturb * n->noise[i];
+        if (leave_saddle(rs, n, pos, gamma) != 0) {
+            record_failure(rs, RELAX_NO_MEMORY);
+            return;
+        }
         rs->escaping = 1;
         st = relax_once(rs, n, pos, gamma);
         rs->escaping = 0;

@@ -92,6 +92,20 @@ int relax_rigid_find(relax_rigid *rb, const relax_sparse *H, const double *x, co
  * about its center (plus a times the fit's residual) takes them. */
 void relax_rigid_turn(const relax_rigid *rb, const double *x, double a, double *xt);
 
+/* The trial point of a step: xt = x + a step, moved onto the curved valley it cuts across by
+ * the objective's retraction (closed V's) and the rigid turn of the step's floppy piece rb
+ * (NULL: none). Trust's trial points and the descent from a saddle (relax_mode.c). */
+static inline void relax_trial_point(const relax_problem *p, const relax_rigid *rb,
+                                     const double *x, const double *step, double a, double *xt)
+{
+    for (int i = 0; i < p->n; i++)
+        xt[i] = x[i] + a * step[i];
+    if (p->retract)
+        p->retract(p->ctx, x, xt);
+    if (rb)
+        relax_rigid_turn(rb, x, a, xt);
+}
+
 relax_status relax_cg_run(const relax_problem *p, const relax_settings *s, double *x,
                           relax_report *r);
 relax_status relax_fire_run(const relax_problem *p, const relax_settings *s, double *x,

@@ -140,19 +140,13 @@ static int trust_update(trust *t, double rho)
  * (xt, gt, *ft), 0 if not, -1 on a solver failure, GAIN_NOT_FINITE if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
-    const int n = t->n;
     double gp, php, rho = GAIN_NOT_FINITE;
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
     const int rigid = t->rigid.mark && relax_rigid_find(&t->rigid, H, x, t->step);
     double a = 1;
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
-        for (int i = 0; i < n; i++)
-            t->xt[i] = x[i] + a * t->step[i];
-        if (t->p->retract)
-            t->p->retract(t->p->ctx, x, t->xt);
-        if (rigid)
-            relax_rigid_turn(&t->rigid, x, a, t->xt);
+        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
         *ft = relax_eval(t->p, t->xt, t->gt, t->r);
         rho = trust_gain(t, x, f, -(a * gp + 0.5 * a * a * php), *ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
