@@ -227,6 +227,14 @@ static realize_params saddle_params(void)
     return p;
 }
 
+static net *saddle_net(const realize_params *p)
+{
+    char err[256];
+    net *n = net_build(&p->net, err, sizeof err);
+    assert_non_null(n);
+    return n;
+}
+
 static double saddle_tol(const realize_params *p, const net *n)
 {
     return fmax(p->ftol, 1e-12 * n->mu / n->s); /* realize's minimum_tol */
@@ -272,9 +280,7 @@ static void test_saddle_mode(void **state)
 {
     (void)state;
     realize_params p = saddle_params();
-    char err[256];
-    net *n = net_build(&p.net, err, sizeof err);
-    assert_non_null(n);
+    net *n = saddle_net(&p);
     const int N2 = 2 * n->n_nodes;
     const double tol = saddle_tol(&p, n);
     double *x = malloc(sizeof(double) * 3 * N2), *y = x + N2, *v = x + 2 * N2;
@@ -325,9 +331,7 @@ static void test_fallback_saddle(void **state)
 {
     (void)state;
     realize_params p = saddle_params();
-    char err[256];
-    net *n = net_build(&p.net, err, sizeof err);
-    assert_non_null(n);
+    net *n = saddle_net(&p);
     double *x = malloc(sizeof(double) * 2 * n->n_nodes);
     relax_report rs = relax_from(n, "trust", 5000, p.ftol, x, 1);
     realize_params pn = p;
