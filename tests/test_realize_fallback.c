@@ -326,7 +326,7 @@ static void test_saddle_mode(void **state)
 
 /* realize leaves the saddle along its mode, by trust alone (fallback none) as by newton's
  * escapes (the default), to verified minima below the saddle and newton's own minimum from
- * the start (measured 1.87557924758). */
+ * the start (measured 1.87557924758), the same bytes on 1 and 2 threads. */
 static void test_fallback_saddle(void **state)
 {
     (void)state;
@@ -340,7 +340,7 @@ static void test_fallback_saddle(void **state)
     run(&pn, &rn);
     for (int fallback = 0; fallback < 2; fallback++) {
         p.fallback = fallback;
-        realize_result r;
+        realize_result r, r2;
         run(&p, &r);
         printf("  fallback %d: %s, %d escapes, E %.15g; the saddle %.15g, newton alone %.15g\n",
                fallback, r.stop_reason, r.saddle_escapes, r.e.total, rs.energy, rn.e.total);
@@ -349,7 +349,12 @@ static void test_fallback_saddle(void **state)
         assert_int_equal(measure_is_minimum(n, r.pos, 0, saddle_tol(&p, n)), 1);
         assert_true(r.e.total < rs.energy - 1e-12 * rs.energy);
         assert_true(r.e.total <= rn.e.total + 1e-8 * fabs(rn.e.total));
+        omp_set_num_threads(2); /* the escape gives the same bytes on 2 threads */
+        run(&p, &r2);
+        omp_set_num_threads(1);
+        assert_memory_equal(r.pos, r2.pos, sizeof(double) * 2 * n->n_nodes);
         realize_result_free(&r);
+        realize_result_free(&r2);
     }
     free(x);
     net_free(n);
