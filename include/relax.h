@@ -77,8 +77,8 @@ relax_status relax_run(const char *method, const relax_problem *p, const relax_s
  * x + a v (v scaled to a largest node displacement of 1 and turned downhill) for a = a0,
  * 2 a0, ... up to a_max, bent like trust's (p->retract and the rigid turn of a floppy piece,
  * relax_rigid.c), while the energy does not rise; x takes the lowest. Returns 1 if that lies
- * below f(x) by more than the energy's rounding, 0 if not (x unchanged), -1 on allocation
- * failure (x unchanged). relax_mode.c. */
+ * below f(x) by more than the energy's rounding, 0 if not or if a0 <= 0 (x unchanged), -1 on
+ * allocation failure (x unchanged). relax_mode.c. */
 int relax_mode_descend(const relax_problem *p, double *x, const double *v, double a0,
                        double a_max);
 

@@ -49,6 +49,8 @@ int relax_mode_descend(const relax_problem *p, double *x, const double *v, doubl
                        double a_max)
 {
     const int n = p->n;
+    if (!(a0 > 0))
+        return 0; /* no step to double */
     double *w = malloc(sizeof(double) * 4 * (size_t)n);
     if (!w)
         return -1;
