@@ -5,7 +5,8 @@
 # Rows go to $OUT/active.tsv: case W f0 method seed status iterations cpu_s wall_s G G0 folded
 # bin. cpu_s is user + sys of the process (/usr/bin/time); an active realization includes the
 # relaxation of its passive twin for G0. Cases: passive; dipole (segment span) at each f0 of
-# BENCH_F0; strand (dipole, --motor-span strand, f0 = 0.01); restlength (f0 = 0.01).
+# BENCH_F0; strand (dipole, --motor-span strand, f0 = 0.01); restlength (f0 = 0.01, segment span:
+# on the strand span the contraction spreads over the strand and relaxes in ~30 iterations).
 # Environment:
 #   BENCH_ACTIVE_W="32 64"   lattice sides of the full case list
 #   BENCH_ACTIVE_BIG="96"    sides where only passive, dipole and strand at f0 = 0.01 run
@@ -67,7 +68,8 @@ for w in $WS; do
                 tee -a $OUT/active.tsv
         fi
         if has restlength; then
-            row restlength $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 --motor restlength |
+            row restlength $w 0.01 $m 1 --rho-m 0.061 --f0 0.01 --motor restlength \
+                --motor-span segment |
                 tee -a $OUT/active.tsv
         fi
     done
