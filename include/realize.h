@@ -25,6 +25,9 @@ typedef struct {
                            on its budget (max_iter, no_progress) goes on with newton from the
                            state it reached; 0: none (relax.fallback: none) */
     double ftol;        /* max force tolerance (mu) */
+    double g_rtol;      /* the stopping rule on G (realize_run): the main relaxation stops at
+                           the first rung of REALIZE_G_LADDER's tolerances where G agrees with
+                           the previous rung's within g_rtol relative; 0: off (relax to ftol) */
     int max_iter;       /* per relaxation */
     double max_seconds; /* per realization, 0: none */
     unsigned measure;   /* MEASURE_* flags */
@@ -44,6 +47,10 @@ void realize_params_default(realize_params *p);
  * floor and its state is a result (converged = 0); beyond it the state is no equilibrium
  * (a W = 32 network with f0 = 1 stalled at max force 9.3e3: docs/RELIABILITY.md). */
 #define REALIZE_STALL_FACTOR 1e3
+/* The ladder of the stopping rule on G: tolerances from REALIZE_G_LADDER_TOP down by factors
+ * of 10 to ftol, each one the linear response resolves (measure_linear_check: ftol <= kappa /
+ * 100). */
+#define REALIZE_G_LADDER_TOP 1e-6
 /* The relaxer of realize_params_default and the presets: the method with the lowest total
  * CPU over docs/PERFORMANCE.md's benchmark ensemble with no more failures and the same
  * physics. The method is a budget, not part of a point's identity (canon.c), so stores made
@@ -51,10 +58,10 @@ void realize_params_default(realize_params *p);
 #define REALIZE_DEFAULT_METHOD "trust"
 
 /* The one check of p (realize_check.c): net_params_check, then the relaxer (a known method,
- * fallback 0 or 1, ftol > 0, max_iter >= 0, max_seconds >= 0), 0 <= perturb <= REALIZE_MAX_PERTURB,
- * a finite gamma, fd_dgamma >= 0 and, with MEASURE_RAMP, REALIZE_RAMP_MIN_STEPS <= steps <=
- * REALIZE_RAMP_MAX_STEPS, 0 <= min < max (min > 0 with log spacing) and sigma_c_factor > 1.
- * Returns 0, or -1 with one line naming the parameter in err. */
+ * fallback 0 or 1, ftol > 0, 0 <= g_rtol < 1, max_iter >= 0, max_seconds >= 0), 0 <= perturb <=
+ * REALIZE_MAX_PERTURB, a finite gamma, fd_dgamma >= 0 and, with MEASURE_RAMP,
+ * REALIZE_RAMP_MIN_STEPS <= steps <= REALIZE_RAMP_MAX_STEPS, 0 <= min < max (min > 0 with log
+ * spacing) and sigma_c_factor > 1. Returns 0, or -1 with one line naming the parameter in err. */
 int realize_params_check(const realize_params *p, char *err, size_t errlen);
 
 /* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (newton,
@@ -96,6 +103,9 @@ typedef struct {
     char stop_reason[24]; /* realize_stop_name(stop) */
     int saddle_escapes;   /* relaxed states that were saddles, left by a new perturbation */
     int relax_fallback;   /* relaxations that fell back to newton (realize_params.fallback) */
+    char stop_rule[8];    /* what ended the main relaxation: "ftol" (max force <= ftol), "G"
+                             (the stopping rule on G, g_rtol), "" (not relaxed) */
+    double stop_ftol;     /* the tolerance it reached: ftol, or the ladder's rung (NAN: none) */
     /* measurements, NAN where not measured */
     double G, G_fd, G0, G_aff, Gamma, sigma_c;
     double Gamma0; /* Gamma of the motor-free twin (G0's network) */

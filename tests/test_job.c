@@ -167,15 +167,16 @@ static void test_settings(void **state)
     job_free(j);
 }
 
-/* The relaxer's budget (method, max_iter, max_seconds, fallback) is not part of a point: every
- * budget gives the same canonical text, hash and settings, and only the relax JSON of its
- * attempts tells them apart; the tolerance is part of it. */
+/* The relaxer's budget (method, max_iter, max_seconds, fallback, g_rtol) is not part of a
+ * point: every budget gives the same canonical text, hash and settings, and only the relax
+ * JSON of its attempts tells them apart; the tolerance is part of it. */
 static void test_budget_not_identity(void **state)
 {
     (void)state;
     job *a = load("W: 16\nrelax: {method: trust}\n");
     job *b = load("W: 16\nrelax: {method: trust, fallback: newton}\n");
-    job *c = load("W: 16\nrelax: {fallback: none, method: cg, max_iter: 20000, max_seconds: 60}\n");
+    job *c = load("W: 16\nrelax: {fallback: none, method: cg, max_iter: 20000, max_seconds: 60, "
+                  "g_rtol: 1e-5}\n");
     job *d = load("W: 16\nrelax: {method: trust, ftol: 1e-7}\n");
     assert_int_equal(a->points[0].p.fallback, 1);
     assert_int_equal(c->points[0].p.fallback, 0);
@@ -191,7 +192,8 @@ static void test_budget_not_identity(void **state)
                         "{\"method\":\"trust\",\"max_iter\":0,\"max_seconds\":0,\"fallback\":\"newton\"}");
     assert_string_equal(a->points[0].relax, b->points[0].relax);
     assert_string_equal(c->points[0].relax,
-                        "{\"method\":\"cg\",\"max_iter\":20000,\"max_seconds\":6e+01,\"fallback\":\"none\"}");
+                        "{\"method\":\"cg\",\"max_iter\":20000,\"max_seconds\":6e+01,\"fallback\":\"none\","
+                        "\"g_rtol\":1e-05}");
     assert_string_not_equal(a->points[0].hash, d->points[0].hash);
     /* the canonical text of an older store loses exactly its budget keys */
     char buf[512];

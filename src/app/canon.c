@@ -144,11 +144,18 @@ void canon_identity_text(const char *canonical, char *buf, size_t len)
 
 void canon_point_relax(const realize_params *p, char *buf, size_t len)
 {
-    char a[32];
-    snprintf(buf, len, "{\"method\":\"%s\",\"max_iter\":%d,\"max_seconds\":%s,\"fallback\":\"%s\"}",
-             p->method, p->max_iter,
-             canon_format_double(p->max_seconds > 0 ? p->max_seconds : 0, a, sizeof a),
-             fallback_names[p->fallback != 0]);
+    char a[32], g[32];
+    int n = snprintf(buf, len,
+                     "{\"method\":\"%s\",\"max_iter\":%d,\"max_seconds\":%s,\"fallback\":\"%s\"",
+                     p->method, p->max_iter,
+                     canon_format_double(p->max_seconds > 0 ? p->max_seconds : 0, a, sizeof a),
+                     fallback_names[p->fallback != 0]);
+    /* g_rtol only where the rule is on: the settings of the attempts before it existed (and
+     * of every attempt with the rule off) keep their text, so a store's realizations are
+     * claimed again only where the settings did change */
+    if (n > 0 && (size_t)n < len)
+        snprintf(buf + n, len - (size_t)n, p->g_rtol > 0 ? ",\"g_rtol\":%s}" : "}",
+                 canon_format_double(p->g_rtol, g, sizeof g));
 }
 
 void canon_point_settings(const realize_params *p, char *buf, size_t len)

@@ -122,8 +122,8 @@ static int apply_preset(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 
 static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
 {
-    static const char *const names[] = {"method",      "ftol",     "max_iter",
-                                        "max_seconds", "fallback", NULL};
+    static const char *const names[] = {"method",   "ftol",   "max_iter", "max_seconds",
+                                        "fallback", "g_rtol", NULL};
     if (yc_need_mapping(c, n, "relax") || yc_check_keys(c, n, "relax key", names))
         return -1;
     yaml_node_t *v;
@@ -148,6 +148,11 @@ static int parse_relax(yaml_ctx *c, yaml_node_t *n, realize_params *p)
     if ((v = yc_lookup(c, n, "ftol", NULL))) {
         realize_params q = *p;
         if (yc_get_double(c, v, "relax.ftol", &q.ftol) || settle(c, v, &q, p))
+            return -1;
+    }
+    if ((v = yc_lookup(c, n, "g_rtol", NULL))) {
+        realize_params q = *p;
+        if (yc_get_double(c, v, "relax.g_rtol", &q.g_rtol) || settle(c, v, &q, p))
             return -1;
     }
     if ((v = yc_lookup(c, n, "max_iter", NULL))) {

@@ -71,11 +71,16 @@ static void json_measures(FILE *f, const realize_params *p, const realize_result
     json_num(f, "sigma_c", r->sigma_c, 1);
     json_str(f, "method", p->relax ? p->method : "none", 1);
     json_num(f, "ftol", p->ftol, 1);
+    json_num(f, "g_rtol", p->g_rtol, 1);
     json_int(f, "iterations", r->iterations, 1);
     json_int(f, "evaluations", r->evaluations, 1);
     json_num(f, "max_force", r->max_force, 1);
     json_bool(f, "converged", r->converged, 1);
     json_str(f, "stop_reason", r->stop_reason, 1);
+    if (r->stop_rule[0]) {
+        json_str(f, "stop_rule", r->stop_rule, 1);
+        json_num(f, "stop_ftol", r->stop_ftol, 1);
+    }
     if (r->relax_fallback > 0) /* only then: the output of every other run stays as it was */
         json_int(f, "relax_fallback", r->relax_fallback, 1);
 }

@@ -92,6 +92,10 @@ int realize_opts_table(realize_opts *o, opt *tab)
          "newton | none: a relaxation by another method stopped on its budget goes on with newton",
          NULL, "newton"},
         {"--ftol", OPT_DOUBLE, &p->ftol, "max force per node at convergence (mu)", NULL, NULL},
+        {"--g-rtol", OPT_DOUBLE, &p->g_rtol,
+         "stop relaxing where G agrees within this relative change between tolerances 1e-6, "
+         "1e-7, ... ftol (0: relax to ftol)",
+         NULL, NULL},
         {"--max-iter", OPT_INT, &p->max_iter, "iteration cap per relaxation (0: method default)",
          NULL, NULL},
         {"--max-seconds", OPT_DOUBLE, &p->max_seconds, "time budget of the realization (0: none)",

@@ -123,12 +123,12 @@ static const struct {
     {"new realizations",
      "INSERT INTO main.realizations (point_id, idx, seed, status, attempts, error, runner, "
      "started, finished, wall_s, iterations, n_nodes, n_bonds, stop_reason, relax_fallback, "
-     "failure, relax) SELECT m.mpoint, "
+     "failure, relax, stop_rule, stop_ftol) SELECT m.mpoint, "
      "m.idx, sr.seed, CASE WHEN sr.status = 'running' THEN 'pending' ELSE sr.status END, "
      "sr.attempts, sr.error, CASE WHEN sr.status = 'running' THEN NULL ELSE sr.runner END, CASE "
      "WHEN sr.status = 'running' THEN NULL ELSE sr.started END, sr.finished, sr.wall_s, "
      "sr.iterations, sr.n_nodes, sr.n_bonds, sr.stop_reason, sr.relax_fallback, sr.failure, "
-     "sr.relax FROM temp.merge_map m JOIN "
+     "sr.relax, sr.stop_rule, sr.stop_ftol FROM temp.merge_map m JOIN "
      "shard.realizations sr ON sr.id = m.sid WHERE m.mid IS NULL ORDER BY m.mpoint, m.idx"},
     {NULL, "UPDATE temp.merge_map SET mid = (SELECT r.id FROM main.realizations r WHERE "
            "r.point_id = merge_map.mpoint AND r.idx = merge_map.idx), mrank = 0 WHERE mid IS "
@@ -138,7 +138,7 @@ static const struct {
      "sr.error, runner = sr.runner, started = sr.started, finished = sr.finished, wall_s = "
      "sr.wall_s, iterations = sr.iterations, n_nodes = sr.n_nodes, n_bonds = sr.n_bonds, "
      "stop_reason = sr.stop_reason, relax_fallback = sr.relax_fallback, failure = sr.failure, "
-     "relax = sr.relax FROM temp.merge_map m "
+     "relax = sr.relax, stop_rule = sr.stop_rule, stop_ftol = sr.stop_ftol FROM temp.merge_map m "
      "JOIN shard.realizations sr ON sr.id = "
      "m.sid WHERE r.id = m.mid AND m.mrank > 0 AND m.srank > m.mrank"},
     {"results",

@@ -269,8 +269,8 @@ static int prep_result(store *s, char *err, size_t errlen)
              s, &s->set_done,
              "UPDATE realizations SET status = 'done', error = NULL, failure = NULL, finished "
              "= " NOW ", wall_s = ?2, iterations = ?3, n_nodes = ?4, n_bonds = ?5, "
-             "stop_reason = ?6, relax_fallback = ?7, relax = ?8 WHERE id = ?1 AND status = "
-             "'running'",
+             "stop_reason = ?6, relax_fallback = ?7, relax = ?8, stop_rule = ?9, stop_ftol = ?10 "
+             "WHERE id = ?1 AND status = 'running'",
              err, errlen)))
         return rc;
     return 0;
@@ -349,6 +349,11 @@ static int mark_done(store *s, const store_task *t, const realize_result *r, cha
     store_bind_text(st, 6, r->stop_reason);
     sqlite3_bind_int(st, 7, r->relax_fallback);
     store_bind_text(st, 8, task_relax(s, t));
+    if (r->stop_rule[0])
+        store_bind_text(st, 9, r->stop_rule);
+    else
+        sqlite3_bind_null(st, 9);
+    store_bind_real(st, 10, r->stop_ftol);
     if ((rc = sqlite3_step(st)) != SQLITE_DONE)
         return store_sql_fail(s, rc, "write result", err, errlen);
     if (sqlite3_changes(s->db) != 1) {

@@ -58,6 +58,11 @@ typedef struct {
     int out_of_time;     /* the time budget is used up: measure nothing more */
     int stalled;         /* a relaxation stalled above the rounding floor: the same */
     int escaping;        /* relaxing away from a saddle (relax_at): with newton if fallback */
+    double ftol;         /* the tolerance of the relaxations under way: p->ftol, or a rung of
+                            the ladder (relax_ladder) */
+    double last_force;   /* the max force where the last relaxation ended */
+    int have_G;          /* r->G and du hold the linear response at the final state (the
+                            ladder's last rung), so measure_all does not compute it again */
 } run_state;
 
 /* A max force that a stall (no_progress) leaves above REALIZE_STALL_FACTOR ftol: no
@@ -97,7 +102,7 @@ static relax_status relax_method_at(run_state *rs, const net *n, double *pos, do
 {
     const realize_params *p = rs->p;
     const relax_method *m = relax_method_find(method); /* checked by realize_run */
-    relax_settings s = {p->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
+    relax_settings s = {rs->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
     if (time_left(rs, &s)) {
         rep->iterations = rep->evaluations = 0;
         rep->max_force = NAN;
@@ -146,6 +151,7 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     r->iterations += rep.iterations;
     r->evaluations += rep.evaluations;
     r->max_force = fmax(r->max_force, rep.max_force);
+    rs->last_force = rep.max_force;
     if (st == RELAX_NO_PROGRESS && above_floor(rep.max_force, rs->p->ftol))
         rs->stalled = 1;
     return st;
@@ -212,9 +218,9 @@ static void record_failure(run_state *rs, int stop)
  * eigenvalues below -ftol/l0 are taken as real negative curvature (and never less than a
  * rounding floor relative to the stretch stiffness mu/s). Buckling modes past threshold are
  * far below that. */
-static double minimum_tol(const realize_params *p, const net *n)
+static double minimum_tol(double ftol, const net *n)
 {
-    return fmax(p->ftol, 1e-12 * n->mu / n->s);
+    return fmax(ftol, 1e-12 * n->mu / n->s);
 }
 
 /* Relaxes pos at gamma and makes sure the result is a minimum. A state with zero force can
@@ -227,7 +233,7 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
     const realize_params *p = rs->p;
     relax_status st = relax_once(rs, n, pos, gamma);
     for (int k = 0; st == RELAX_CONVERGED; k++) {
-        int m = measure_is_minimum(n, pos, gamma, minimum_tol(p, n));
+        int m = measure_is_minimum(n, pos, gamma, minimum_tol(rs->ftol, n));
         if (m == 1)
             return;
         if (m < 0) {
@@ -393,7 +399,7 @@ static int measure_all(run_state *rs, const net *n, const double *pos, double *t
     realize_result *r = rs->r;
     if (halted(rs) || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
         return 0;
-    if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
+    if (!rs->have_G && linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
         return -1;
     measure_affine(p->net.Q, 0.0, NULL, NULL, &r->G_aff);
     if (p->measure & MEASURE_NONAFFINE) {
@@ -419,6 +425,111 @@ static int measure_all(run_state *rs, const net *n, const double *pos, double *t
     return 0;
 }
 
+/* The failure a rung of the ladder may have recorded, to take back (relax_ladder). */
+typedef struct {
+    int converged, stop, first_failure_recorded, recorded_severe;
+} failure_mark;
+
+static failure_mark failure_mark_get(const run_state *rs)
+{
+    return (failure_mark){rs->r->converged, rs->r->stop, rs->first_failure_recorded,
+                          rs->recorded_severe};
+}
+
+static void failure_mark_restore(run_state *rs, failure_mark m)
+{
+    rs->r->converged = m.converged;
+    set_stop(rs->r, m.stop);
+    rs->first_failure_recorded = m.first_failure_recorded;
+    rs->recorded_severe = m.recorded_severe;
+}
+
+/* The first rung of the ladder below the max force mf (the state is there already above it):
+ * REALIZE_G_LADDER_TOP / 10^k that the linear response resolves, or ftol. Each rung is 1 / 10^j
+ * with 10^j exact, so that it is the double of its decimal (1e-7, not 1e-6 / 10). */
+static double ladder_rung_below(const realize_params *p, double mf)
+{
+    char err[256];
+    for (double inv = round(1 / REALIZE_G_LADDER_TOP); 1 / inv > p->ftol * (1 + 1e-9); inv *= 10) {
+        double tol = 1 / inv;
+        if (tol < mf && measure_linear_check(p->net.kappa, p->net.W, tol, err, sizeof err) == 0)
+            return tol;
+    }
+    return p->ftol;
+}
+
+static void set_stop_rule(realize_result *r, const char *rule, double tol)
+{
+    snprintf(r->stop_rule, sizeof r->stop_rule, "%s", rule);
+    r->stop_ftol = tol;
+}
+
+/* The stopping rule on G (realize_params.g_rtol): the main relaxation goes down the ladder's
+ * tolerances, each rung a verified minimum (relax_at) with G by the linear response there,
+ * and stops where two consecutive rungs' G agree within g_rtol relative, or at ftol. Most of
+ * an active relaxation's iterations take the max force from ~1e-6 to ftol while G moves by
+ * less than 1e-4 relative (docs/ACCURACY.md). A rung that ends on a saddle or a stall at the
+ * floor is no result yet: its failure is taken back and the next rung relaxes on from there,
+ * compared with no G before it; a failure that leaves no result (a cap, a timeout, a stall
+ * above the floor) ends the realization as at ftol. r->max_force is the last rung's. */
+static int relax_ladder(run_state *rs, const net *n, double *pos, double *du, char *err,
+                        size_t errlen)
+{
+    const realize_params *p = rs->p;
+    realize_result *r = rs->r;
+    double mf = INFINITY, G_prev = NAN, folded_prev = NAN, mf0 = r->max_force;
+    for (rs->ftol = INFINITY;;) {
+        /* below the state's max force and the last rung (a stall at the floor can end above it) */
+        rs->ftol = ladder_rung_below(p, fmin(mf, rs->ftol));
+        int last = rs->ftol == p->ftol;
+        failure_mark mark = failure_mark_get(rs);
+        r->max_force = mf0;
+        rs->have_G = 0;
+        relax_at(rs, n, pos, p->gamma);
+        mf = rs->last_force;
+        if (last || halted(rs) || rs->recorded_severe)
+            break;
+        if (!r->converged) { /* a saddle: the next rung goes on from it */
+            failure_mark_restore(rs, mark);
+            G_prev = folded_prev = NAN;
+            continue;
+        }
+        if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
+            return -1;
+        rs->have_G = 1;
+        if (mf <= p->ftol) { /* the rung went past ftol: a state of the rule-off kind */
+            set_stop_rule(r, "ftol", p->ftol);
+            break;
+        }
+        double folded = net_folded_fraction(n, pos, p->gamma);
+        if (fabs(r->G - G_prev) <= p->g_rtol * fabs(r->G) && folded == folded_prev) {
+            set_stop_rule(r, "G", rs->ftol);
+            break;
+        }
+        G_prev = r->G;
+        folded_prev = folded;
+    }
+    if (!r->stop_rule[0]) /* ftol, or the rung where a failure ended it */
+        set_stop_rule(r, "ftol", rs->ftol);
+    rs->ftol = p->ftol;
+    return 0;
+}
+
+/* The relaxation of the realization's network at gamma: to ftol, or by the stopping rule on
+ * G where it is on and G is measured. */
+static int relax_main(run_state *rs, const net *n, double *pos, double *du, char *err,
+                      size_t errlen)
+{
+    const realize_params *p = rs->p;
+    if (!p->relax)
+        return 0;
+    if (p->g_rtol > 0 && (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+        return relax_ladder(rs, n, pos, du, err, errlen);
+    relax_at(rs, n, pos, p->gamma);
+    set_stop_rule(rs->r, "ftol", p->ftol);
+    return 0;
+}
+
 static void count_network(const net *n, realize_result *r)
 {
     r->n_nodes = n->n_nodes;
@@ -437,11 +548,12 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
 {
     memset(r, 0, sizeof *r);
     r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->Gamma0 = r->sigma_c = NAN;
+    r->stop_ftol = NAN;
     r->converged = 1;
     set_stop(r, p->relax ? RELAX_CONVERGED : REALIZE_NOT_RELAXED);
     if (realize_params_check(p, err, errlen) != 0)
         return -1;
-    run_state rs = {.p = p, .r = r, .t0 = clock_now_s()};
+    run_state rs = {.p = p, .r = r, .t0 = clock_now_s(), .ftol = p->ftol};
     net *n = net_build(&p->net, err, errlen);
     if (!n)
         return -1;
@@ -455,8 +567,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     }
     count_network(n, r);
     net_initial_state(n, p->gamma, p->perturb, pos);
-    if (p->relax)
-        relax_at(&rs, n, pos, p->gamma);
+    if (relax_main(&rs, n, pos, du, err, errlen) != 0)
+        goto done;
     if (energy_eval(n, pos, p->gamma, &r->e, NULL) != 0) {
         err_set(err, errlen, "out of memory for the energy of %d nodes", N);
         goto done;

@@ -41,6 +41,8 @@ int realize_params_check(const realize_params *p, char *err, size_t errlen)
         err_set(err, errlen, "gamma: %g is not a finite strain", p->gamma);
     else if (!(p->ftol > 0) || !isfinite(p->ftol))
         err_set(err, errlen, "ftol: %g is out of range (ftol > 0)", p->ftol);
+    else if (!(p->g_rtol >= 0 && p->g_rtol < 1))
+        err_set(err, errlen, "g_rtol: %g is out of range (0 <= g_rtol < 1; 0: off)", p->g_rtol);
     else if (!(p->perturb >= 0 && p->perturb <= REALIZE_MAX_PERTURB))
         err_set(err, errlen, "perturb: %g is out of range (0 <= perturb <= %g, in l0)", p->perturb,
                 REALIZE_MAX_PERTURB);
