@@ -25,9 +25,10 @@ typedef struct {
                            on its budget (max_iter, no_progress) goes on with newton from the
                            state it reached; 0: none (relax.fallback: none) */
     double ftol;        /* max force tolerance (mu) */
-    double g_rtol;      /* the stopping rule on G (realize_run): the main relaxation stops at
-                           the first rung of REALIZE_G_LADDER's tolerances where G agrees with
-                           the previous rung's within g_rtol relative; 0: off (relax to ftol) */
+    double g_rtol;      /* the stopping rule on G (realize_run): the main relaxation of a
+                           network with motors stops at the first rung of the ladder
+                           (REALIZE_G_LADDER_TOP) where G agrees with the previous rung's
+                           within g_rtol relative; 0: off (relax to ftol) */
     int max_iter;       /* per relaxation */
     double max_seconds; /* per realization, 0: none */
     unsigned measure;   /* MEASURE_* flags */

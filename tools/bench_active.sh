@@ -14,6 +14,9 @@
 #   BENCH_METHODS="newton trust"
 #   BENCH_BINS=build/motornet  binaries to compare: each row runs once per binary, one after
 #                            the other (side by side under the same load); the last column
+#   BENCH_OPTS=""            option sets to compare, separated by ';' (e.g. "--g-rtol 0;--g-rtol
+#                            1e-4"): each row runs once per binary and set, one after the other;
+#                            the last column names both
 #   BENCH_SECONDS=600        --max-seconds of one realization
 #   BENCH_SEEDS=8            seeds of the physics check (W = 32, f0 = 0.01 and 0.02, both
 #                            spans); 0: skip
@@ -38,15 +41,18 @@ row() {
     c=$1 w=$2 f=$3 m=$4 s=$5
     shift 5
     for bin in $BINS; do
+      echo "${BENCH_OPTS:-}" | tr ';' '\n' | while read -r opts; do
+        # shellcheck disable=SC2086
         /usr/bin/time -f "%U %S %e" -o $OUT/active.time $bin realize --W $w --seed $s \
-            $COMMON --method $m "$@" > $OUT/active.json 2> /dev/null || true
+            $COMMON --method $m "$@" $opts > $OUT/active.json 2> /dev/null || true
         tr ',' '\n' < $OUT/active.json | awk -v c="$c" -v w="$w" -v f="$f" -v m="$m" \
-            -v s="$s" -v b="$bin" -v t="$(cat $OUT/active.time | tail -1)" '
+            -v s="$s" -v b="$bin${opts:+ $opts}" -v t="$(cat $OUT/active.time | tail -1)" '
             { gsub(/[{}" ]/, ""); split($0, kv, ":"); v[kv[1]] = kv[2] }
             END { split(t, tt, " ");
                   printf "%s\t%d\t%s\t%s\t%s\t%s\t%s\t%.2f\t%.2f\t%s\t%s\t%s\t%s\n", c, w, f, m,
                          s, v["stop_reason"], v["iterations"], tt[1] + tt[2], tt[3], v["G"],
                          v["G0"], v["folded_fraction"], b }'
+      done
     done
 }
 

@@ -516,14 +516,17 @@ static int relax_ladder(run_state *rs, const net *n, double *pos, double *du, ch
 }
 
 /* The relaxation of the realization's network at gamma: to ftol, or by the stopping rule on
- * G where it is on and G is measured. */
+ * G where it is on, G is measured and there are motors. A passive network's relaxation is
+ * quadratic from 1e-6 on (1-2 iterations to ftol), so a rung's linear response and minimum
+ * check would cost more than they save (W = 64: 1.61 CPU s against 1.22). */
 static int relax_main(run_state *rs, const net *n, double *pos, double *du, char *err,
                       size_t errlen)
 {
     const realize_params *p = rs->p;
     if (!p->relax)
         return 0;
-    if (p->g_rtol > 0 && (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+    if (p->g_rtol > 0 && n->n_motors > 0 &&
+        (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
         return relax_ladder(rs, n, pos, du, err, errlen);
     relax_at(rs, n, pos, p->gamma);
     set_stop_rule(rs->r, "ftol", p->ftol);
