@@ -26,7 +26,7 @@ typedef struct {
                            state it reached; 0: none (relax.fallback: none) */
     double ftol;        /* max force tolerance (mu) */
     double g_rtol;      /* the stopping rule on G (realize_run): the main relaxation of a
-                           network with motors stops at the first rung of the ladder
+                           network with motors (f0 > 0) stops at the first rung of the ladder
                            (REALIZE_G_LADDER_TOP) where G agrees with the previous rung's
                            within g_rtol relative; 0: off (relax to ftol) */
     int max_iter;       /* per relaxation */
@@ -52,6 +52,10 @@ void realize_params_default(realize_params *p);
  * of 10 to ftol, each one the linear response resolves (measure_linear_check: ftol <= kappa /
  * 100). */
 #define REALIZE_G_LADDER_TOP 1e-6
+/* The stopping rule's g_rtol of realize_params_default and the fast preset (the accurate one
+ * relaxes to ftol): by docs/ACCURACY.md, "Stopping on G", it changes G by at most 2e-5 relative
+ * on the W = 32 ensemble (the sampling error of a point is ~10 %) and lowers the total CPU. */
+#define REALIZE_DEFAULT_G_RTOL 1e-4
 /* The relaxer of realize_params_default and the presets: the method with the lowest total
  * CPU over docs/PERFORMANCE.md's benchmark ensemble with no more failures and the same
  * physics. The method is a budget, not part of a point's identity (canon.c), so stores made
@@ -65,9 +69,10 @@ void realize_params_default(realize_params *p);
  * spacing) and sigma_c_factor > 1. Returns 0, or -1 with one line naming the parameter in err. */
 int realize_params_check(const realize_params *p, char *err, size_t errlen);
 
-/* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (newton,
- * ftol 1e-8, no G_fd) or "accurate" (newton, ftol 1e-10, G_fd at dgamma 1e-4), both with the
- * method's own iteration cap. Returns 0, or -1 for an unknown name. */
+/* Applies a named speed/accuracy preset (docs/ACCURACY.md) on top of p: "fast" (trust,
+ * ftol 1e-8, the stopping rule on G, no G_fd) or "accurate" (newton, ftol 1e-10 without the
+ * rule, G_fd at dgamma 1e-4), both with the method's own iteration cap. Returns 0, or -1 for
+ * an unknown name. */
 int realize_params_preset(realize_params *p, const char *name);
 
 /* The bending share of the elastic energy, e_bend / (e_stretch + e_bend); NAN when there is

@@ -182,9 +182,10 @@ dump "$T/m.db" | cmp -s - "$T/ref.txt" && ok "merged shards: the same rows and r
 # 8. failures: a point whose realizations fail in the majority gets no more batches (it
 # would grow to max on failures), one with a minority of failures grows as before. The
 # iteration cap (fallback none, so newton does not continue them) makes failures that repeat:
-# at 20 every active realization fails, at 250 those over 250 iterations do (4 of 12).
+# at 20 every active realization fails, at 250 those over 250 iterations do (4 of 12, counted
+# relaxing to ftol: g_rtol 0).
 sed -e 's/^name: adaptive/name: afail/' -e 's/^f0: .*/f0: [0, 0.02]/' \
-    -e 's/^relax: .*/relax: {method: newton, max_iter: 20, fallback: none}/' "$T/a.yaml" >"$T/af.yaml"
+    -e 's/^relax: .*/relax: {method: newton, max_iter: 20, fallback: none, g_rtol: 0}/' "$T/a.yaml" >"$T/af.yaml"
 "$M" run "$T/af.yaml" --db "$T/af.db" --threads 2 --quiet 2>/dev/null
 "$M" status --db "$T/af.db" >"$T/saf.out"
 c=$(counts "$T/af.db")

@@ -105,7 +105,7 @@ none="SELECT count(*) FROM realizations r JOIN points p ON p.id = r.point_id JOI
 [ $rc -eq 3 ] && [ "$(q "$T/f.db" "$none AND r.status = 'failed' AND r.failure = 'repeats' AND r.stop_reason IS NULL AND r.error LIKE 'stalled above the rounding floor: no step lowers the energy (no_progress) at max force %e-0_ > 1000 ftol = 1e-09 (%): not the equilibrium asked for, nothing stored' AND NOT EXISTS (SELECT 1 FROM results s WHERE s.realization_id = r.id)")" = 2 ] &&
     ok "with fallback: none and ftol 1e-12 the stalls are beyond 1e3 ftol: 'failed', nothing stored: $(q "$T/f.db" "SELECT r.error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none' LIMIT 1")" ||
     bad "stall beyond 1e3 ftol: exit $rc, $(q "$T/f.db" "SELECT status, stop_reason, error FROM realizations r JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id WHERE c.name = 'fb_none'")"
-[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || (SELECT count(*) FROM attempts WHERE relax LIKE '%\"fallback\":\"none\"}') FROM points")" = "2 4" ] &&
+[ "$(q "$T/f.db" "SELECT count(DISTINCT hash) || ' ' || (SELECT count(*) FROM attempts WHERE relax LIKE '%\"fallback\":\"none\"%') FROM points")" = "2 4" ] &&
     ok "fallback: none is the same point (a budget, not physics), its attempts say so" || bad "fallback points: $(q "$T/f.db" "SELECT hash, settings FROM points")"
 printf 'name: fbfail\nW: 16\nkappa: 1e-3\nrho_M: 0.1\nf0: 0.05\nrealizations: 1\nrelax: {method: trust, max_iter: 2}\n' >"$T/fbfail.yaml"
 "$M" run "$T/fbfail.yaml" --db "$T/f.db" --quiet --max-attempts 1 2>/dev/null

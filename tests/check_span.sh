@@ -5,8 +5,8 @@
 # The minimum-norm linear response (branch nullmodes: zero modes projected out of H^+ E_ug)
 # rewrote them: G, G0, sigma_c and the curve's K moved by 3e-11 to 2.4e-7 relative (set 5's
 # G by 5.4e-5), Gamma and the field of set 1 by 25 %; every other key is still 667e59e's.
-# The arguments name newton, the relaxer these files were written with (trust is the
-# default since; a default does not rewrite what a named method prints). The default span is
+# The arguments name newton and --g-rtol 0 (relax to ftol), the relaxer settings these files
+# were written with (a default does not rewrite what named settings print). The default span is
 # strand: realize without --motor-span prints what --motor-span strand prints; a job with
 # motors that names no motor_span gets a notice from validate, and run refuses it on a
 # campaign made with segment points (exit 2, the store's bytes unchanged).

@@ -27,6 +27,7 @@ static inline realize_params params(int W, double Q, double kappa, uint64_t seed
      * near-floppy networks) are those of ftol 1e-10, the `accurate` preset; the default 1e-9
      * is set for the force floor of folded dipoles (docs/ACCURACY.md). */
     p.ftol = 1e-10;
+    p.g_rtol = 0;                                         /* the accurate preset's: to ftol */
     snprintf(p.method, sizeof p.method, "%s", "newton"); /* the accurate preset's relaxer */
     return p;
 }

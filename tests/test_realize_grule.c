@@ -5,7 +5,8 @@
  * rungs 1e-6 and 1e-7 (a motor still folding), so the rule must go on, to ftol, and give the
  * G of the rule-off run; on the other G agrees between 1e-7 and 1e-8 to 5e-8 while the run
  * to ftol takes ~100 more iterations, so the rule must stop there, earlier, with G within
- * g_rtol of the rule-off G. Same bytes on 1 and 2 threads. */
+ * g_rtol of the rule-off G. The iteration cap holds for the rungs together; without a
+ * measurement of G the rule is off. Same bytes on 1 and 2 threads. */
 #include "testutil.h"
 
 #include <math.h>
@@ -127,6 +128,28 @@ static void test_rule_stops_earlier(void **state)
     realize_result_free(&b);
 }
 
+/* The rungs are one relaxation: the method's iteration cap holds for all of them together.
+ * With max_iter 300 (the run to ftol needs ~670, the rule's ~570 on this network) and no
+ * fallback, both stop on the cap after the same 300 iterations, plus the twin's. */
+static void test_rule_shares_the_cap(void **state)
+{
+    (void)state;
+    realize_params on = params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
+    on.max_iter = 300;
+    on.fallback = 0;
+    realize_params off = on;
+    off.g_rtol = 0;
+    realize_result a, b;
+    char err[256];
+    assert_int_equal(realize_run(&on, &a, err, sizeof err), 0);
+    assert_int_equal(realize_run(&off, &b, err, sizeof err), 0);
+    assert_int_equal(a.stop, RELAX_MAX_ITER);
+    assert_int_equal(b.stop, RELAX_MAX_ITER);
+    assert_int_equal(a.iterations, b.iterations);
+    realize_result_free(&a);
+    realize_result_free(&b);
+}
+
 /* Without a measurement of G there is nothing to stop on: the rule relaxes to ftol. */
 static void test_rule_needs_g(void **state)
 {
@@ -163,6 +186,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rule_stops_later),
         cmocka_unit_test(test_rule_stops_earlier),
+        cmocka_unit_test(test_rule_shares_the_cap),
         cmocka_unit_test(test_rule_needs_g),
         cmocka_unit_test(test_threads),
     };

@@ -87,9 +87,10 @@ static void test_old_store_retries_on_same_point(void **state)
     assert_int_equal(q1(s, "SELECT count(*) FROM realizations WHERE id = 2 AND failure = "
                            "'repeats' AND error = 'over budget: relax.max_iter = 5 reached'"),
                      1);
-    /* the old store's relaxer was newton, the default of its time */
-    job *same = load(JOB "relax: {method: newton}\n"),
-        *larger = load(JOB "relax: {method: newton, max_iter: 20000}\n");
+    /* the old store's relaxer was newton, the default of its time, without the stopping rule
+     * on G (g_rtol 0: the JSON of its attempts has no g_rtol) */
+    job *same = load(JOB "relax: {method: newton, g_rtol: 0}\n"),
+        *larger = load(JOB "relax: {method: newton, g_rtol: 0, max_iter: 20000}\n");
     assert_int_equal(q1(s, "SELECT count(DISTINCT relax) FROM realizations"), 1);
     char sql[600];
     snprintf(sql, sizeof sql, "SELECT count(*) FROM realizations WHERE relax = '%s'",

@@ -23,7 +23,8 @@ void realize_params_default(realize_params *p)
     p->relax = 1;
     snprintf(p->method, sizeof p->method, "%s", REALIZE_DEFAULT_METHOD);
     p->fallback = 1;
-    p->ftol = 1e-9;  /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
+    p->ftol = 1e-9; /* docs/ACCURACY.md; folded dipoles floor near 2e-10 */
+    p->g_rtol = REALIZE_DEFAULT_G_RTOL;
     p->max_iter = 0; /* the method's own default */
     p->measure = MEASURE_LINEAR;
     p->ramp_min = 1e-3;
@@ -43,6 +44,7 @@ int realize_params_preset(realize_params *p, const char *name)
      * ramp stops no_progress at 1e-9, fallback included: docs/PERFORMANCE.md) */
     snprintf(p->method, sizeof p->method, "%s", fast ? REALIZE_DEFAULT_METHOD : "newton");
     p->ftol = fast ? 1e-8 : 1e-10;
+    p->g_rtol = fast ? REALIZE_DEFAULT_G_RTOL : 0; /* accurate: relax to the full ftol */
     p->max_iter = 0; /* the method's own cap: folded dipoles at W = 32 take ~900 iterations */
     p->fd_dgamma = fast ? 0 : 1e-4;
     return 0;
@@ -61,6 +63,8 @@ typedef struct {
     double ftol;         /* the tolerance of the relaxations under way: p->ftol, or a rung of
                             the ladder (relax_ladder) */
     double last_force;   /* the max force where the last relaxation ended */
+    int on_ladder;       /* the main relaxation goes down the ladder (relax_ladder) */
+    int ladder_iters;    /* the iterations of the realization's method on the ladder so far */
     int have_G;          /* r->G and du hold the linear response at the final state (the
                             ladder's last rung), so measure_all does not compute it again */
 } run_state;
@@ -96,13 +100,23 @@ static int time_left(run_state *rs, relax_settings *s)
 }
 
 /* Runs method on pos from a fresh objective (so that a method runs exactly as it would from
- * that state alone) with the realization's settings and method's iteration cap. */
+ * that state alone) with the realization's settings and method's iteration cap. On the ladder
+ * (relax_ladder) the rungs are one relaxation: the realization's method has the cap once, so
+ * its iterations on the earlier rungs count against it on the later ones. */
 static relax_status relax_method_at(run_state *rs, const net *n, double *pos, double gamma,
                                     const char *method, relax_report *rep)
 {
     const realize_params *p = rs->p;
     const relax_method *m = relax_method_find(method); /* checked by realize_run */
-    relax_settings s = {rs->ftol, p->max_iter > 0 ? p->max_iter : m->default_max_iter, 0};
+    int shared = rs->on_ladder && !strcmp(method, p->method);
+    int cap =
+        (p->max_iter > 0 ? p->max_iter : m->default_max_iter) - (shared ? rs->ladder_iters : 0);
+    relax_settings s = {rs->ftol, cap, 0};
+    if (cap <= 0) { /* used up on the earlier rungs */
+        rep->iterations = rep->evaluations = 0;
+        rep->max_force = rs->last_force;
+        return rep->status = RELAX_MAX_ITER;
+    }
     if (time_left(rs, &s)) {
         rep->iterations = rep->evaluations = 0;
         rep->max_force = NAN;
@@ -113,6 +127,8 @@ static relax_status relax_method_at(run_state *rs, const net *n, double *pos, do
     relax_status st = relax_run(method, &prob, &s, pos, rep);
     if (st == RELAX_TIMEOUT)
         rs->out_of_time = 1;
+    if (shared)
+        rs->ladder_iters += rep->iterations;
     objective_free(&o);
     return st;
 }
@@ -478,6 +494,7 @@ static int relax_ladder(run_state *rs, const net *n, double *pos, double *du, ch
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
     double mf = INFINITY, G_prev = NAN, folded_prev = NAN, mf0 = r->max_force;
+    rs->on_ladder = 1;
     for (rs->ftol = INFINITY;;) {
         /* below the state's max force and the last rung (a stall at the floor can end above it) */
         rs->ftol = ladder_rung_below(p, fmin(mf, rs->ftol));
@@ -512,20 +529,22 @@ static int relax_ladder(run_state *rs, const net *n, double *pos, double *du, ch
     if (!r->stop_rule[0]) /* ftol, or the rung where a failure ended it */
         set_stop_rule(r, "ftol", rs->ftol);
     rs->ftol = p->ftol;
+    rs->on_ladder = 0;
     return 0;
 }
 
 /* The relaxation of the realization's network at gamma: to ftol, or by the stopping rule on
- * G where it is on, G is measured and there are motors. A passive network's relaxation is
+ * G where it is on, G is measured and motors pull (f0 > 0). A passive network's relaxation is
  * quadratic from 1e-6 on (1-2 iterations to ftol), so a rung's linear response and minimum
- * check would cost more than they save (W = 64: 1.61 CPU s against 1.22). */
+ * check would cost more than they save (W = 64: 1.61 CPU s against 1.22); with f0 = 0 the
+ * network is its motor-free twin, G = G0 to the bit. */
 static int relax_main(run_state *rs, const net *n, double *pos, double *du, char *err,
                       size_t errlen)
 {
     const realize_params *p = rs->p;
     if (!p->relax)
         return 0;
-    if (p->g_rtol > 0 && n->n_motors > 0 &&
+    if (p->g_rtol > 0 && n->n_motors > 0 && p->net.f0 > 0 &&
         (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
         return relax_ladder(rs, n, pos, du, err, errlen);
     relax_at(rs, n, pos, p->gamma);

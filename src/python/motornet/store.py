@@ -44,7 +44,8 @@ class Store:
         idx, seed, status (done, failed, pending, running), attempts, error, and for a done
         one its results (G, G_fd, G0, G_G0 = G / G0, G_aff, Gamma, Gamma0, sigma_c, energies,
         folded fractions, shear_unstable ...) and how the relaxer did (iterations,
-        stop_reason, relax_fallback, wall_s)."""
+        stop_reason, relax_fallback, stop_rule and stop_ftol: what ended the main relaxation,
+        ftol or G, and at which tolerance; wall_s)."""
         return store_tables.realizations(self._reader, campaign)
 
     def curves(self, campaign=None):

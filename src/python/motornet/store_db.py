@@ -11,10 +11,10 @@ import pandas as pd
 from . import params
 
 # The store's schema version this package reads (schema/*.sql; PRAGMA user_version).
-SCHEMA_VERSION = 8  # the number of schema/*.sql migrations (test_schema_version checks it)
+SCHEMA_VERSION = 9  # the number of schema/*.sql migrations (test_schema_version checks it)
 # The text columns; every other column is a number (NULL: nan), whatever SQLite returned.
 _TEXT = {"campaign", "created", "code_version", "motor", "motor_span", "hash", "quantity",
-         "status", "error", "stop_reason", "measure", "method", "fallback", "preset"}
+         "status", "error", "stop_reason", "stop_rule", "measure", "method", "fallback", "preset"}
 
 
 class Reader:

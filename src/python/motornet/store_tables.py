@@ -91,7 +91,8 @@ def realizations(reader, campaign):
                s.energy, s.e_stretch, s.e_bend, s.e_motor, s.bend_fraction, s.sigma0,
                s.folded_fraction, s.motor_length_mean, s.folded_m1, s.folded_m2,
                s.folded_m3, s.folded_m4, s.shear_unstable, s.converged, s.max_force,
-               r.iterations, s.evaluations, r.stop_reason, r.relax_fallback, r.wall_s,
+               r.iterations, s.evaluations, r.stop_reason, r.relax_fallback, r.stop_rule,
+               r.stop_ftol, r.wall_s,
                r.n_nodes, r.n_bonds, s.n_crosslinks, s.n_motors, s.n_filaments, s.maxwell
         FROM realizations r JOIN points p ON p.id = r.point_id
         JOIN campaigns c ON c.id = p.campaign_id
