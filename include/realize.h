@@ -53,8 +53,9 @@ void realize_params_default(realize_params *p);
  * 100). */
 #define REALIZE_G_LADDER_TOP 1e-6
 /* The stopping rule's g_rtol of realize_params_default and the fast preset (the accurate one
- * relaxes to ftol): by docs/ACCURACY.md, "Stopping on G", it changes G by at most 2e-5 relative
- * on the W = 32 ensemble (the sampling error of a point is ~10 %) and lowers the total CPU. */
+ * relaxes to ftol): by docs/ACCURACY.md, "Stopping on G", it changes G by at most 1.7e-5
+ * relative on the W = 32 ensemble and 6.4e-5 on the W = 64 benchmark rows (the sampling error
+ * of a point is ~10 %), and lowers their total CPU. */
 #define REALIZE_DEFAULT_G_RTOL 1e-4
 /* The relaxer of realize_params_default and the presets: the method with the lowest total
  * CPU over docs/PERFORMANCE.md's benchmark ensemble with no more failures and the same
