@@ -1,8 +1,8 @@
-/* realize_checks.h - what test_realize.c and test_realize_extreme.c share: realize_params
- * at the tolerances those tests assert, motors on them, a realize_run that must succeed, and
- * the sanity of every number of its result. The functions are static inline, as in
- * testutil.h, so that a file using only some of them compiles without unused-function
- * warnings. */
+/* realize_checks.h - what test_realize.c, test_realize_extreme.c and test_realize_grule.c
+ * share: realize_params at the tolerances those tests assert, motors on them, a realize_run
+ * that must succeed, and the sanity of every number of its result. The functions are static
+ * inline, as in testutil.h, so that a file using only some of them compiles without
+ * unused-function warnings. */
 #ifndef MOTORNET_REALIZE_CHECKS_H
 #define MOTORNET_REALIZE_CHECKS_H
 

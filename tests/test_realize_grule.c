@@ -7,45 +7,38 @@
  * to ftol takes ~100 more iterations, so the rule must stop there, earlier, with G within
  * g_rtol of the rule-off G. The iteration cap holds for the rungs together; without a
  * measurement of G the rule is off. Same bytes on 1 and 2 threads. */
-#include "testutil.h"
+#include "realize_checks.h"
 
 #include <math.h>
 #include <omp.h>
-#include <string.h>
 
 #include "measure.h"
-#include "net.h"
 #include "objective.h"
-#include "realize.h"
 #include "relax.h"
 
 #define G_RTOL 1e-4
 
-static realize_params params(int span, double f0, unsigned long long seed, double g_rtol)
+/* W = 16 dipoles at the default ftol with trust, the rule at g_rtol (realize_checks.h's
+ * params are the accurate preset's, newton to ftol 1e-10). */
+static realize_params ladder_params(int span, double f0, uint64_t seed, double g_rtol)
 {
-    realize_params p;
-    realize_params_default(&p);
-    p.net.W = 16;
-    p.net.Q = 0.25;
-    p.net.kappa = 1e-3;
-    p.net.rho_m = 0.061;
-    p.net.f0 = f0;
+    realize_params p = params(16, 0.25, 1e-3, seed);
+    with_motors(&p, MOTOR_DIPOLE, 0.061, f0);
     p.net.span = span;
-    p.net.seed = seed;
+    p.ftol = 1e-9;
     snprintf(p.method, sizeof p.method, "trust");
     p.fd_dgamma = 0;
     p.g_rtol = g_rtol;
     return p;
 }
 
-static void run(const realize_params *p, realize_result *r)
+/* The rule on (g_rtol) and off on the same network into a and b. */
+static void run_on_off(const realize_params *on, realize_result *a, realize_result *b)
 {
-    char err[256] = "";
-    int rc = realize_run(p, r, err, sizeof err);
-    if (rc != 0)
-        print_error("realize_run failed: %s\n", err);
-    assert_int_equal(rc, 0);
-    assert_true(r->converged);
+    realize_params off = *on;
+    off.g_rtol = 0;
+    run(on, a);
+    run(&off, b);
 }
 
 static double rel(double a, double b)
@@ -81,11 +74,10 @@ static double g_at_tolerance(const realize_params *p, double ftol)
 static void test_rule_stops_later(void **state)
 {
     (void)state;
-    realize_params on = params(MOTOR_SPAN_SEGMENT, 0.01, 3, G_RTOL);
-    realize_params off = params(MOTOR_SPAN_SEGMENT, 0.01, 3, 0);
+    realize_params on = ladder_params(MOTOR_SPAN_SEGMENT, 0.01, 3, G_RTOL);
     realize_result a, b;
-    run(&on, &a);
-    run(&off, &b);
+    run_on_off(&on, &a, &b);
+    assert_true(a.converged && b.converged);
     double g_loose = g_at_tolerance(&on, 1e-6);
     print_message("G at 1e-6 %.12g, rule %.12g (%s at %g), rule off %.12g (%s at %g)\n", g_loose,
                   a.G, a.stop_rule, a.stop_ftol, b.G, b.stop_rule, b.stop_ftol);
@@ -95,7 +87,7 @@ static void test_rule_stops_later(void **state)
     assert_true(a.stop_ftol == on.ftol);
     assert_true(rel(a.G, b.G) <= G_RTOL);
     assert_string_equal(b.stop_rule, "ftol");
-    assert_true(b.stop_ftol == off.ftol);
+    assert_true(b.stop_ftol == on.ftol);
     realize_result_free(&a);
     realize_result_free(&b);
 }
@@ -106,11 +98,10 @@ static void test_rule_stops_later(void **state)
 static void test_rule_stops_earlier(void **state)
 {
     (void)state;
-    realize_params on = params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
-    realize_params off = params(MOTOR_SPAN_STRAND, 0.02, 2, 0);
+    realize_params on = ladder_params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
     realize_result a, b;
-    run(&on, &a);
-    run(&off, &b);
+    run_on_off(&on, &a, &b);
+    assert_true(a.converged && b.converged);
     print_message("rule: G %.12g, %s at %g, %d iterations; off: G %.12g, %d iterations\n", a.G,
                   a.stop_rule, a.stop_ftol, a.iterations, b.G, b.iterations);
     assert_string_equal(a.stop_rule, "G");
@@ -134,15 +125,11 @@ static void test_rule_stops_earlier(void **state)
 static void test_rule_shares_the_cap(void **state)
 {
     (void)state;
-    realize_params on = params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
+    realize_params on = ladder_params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
     on.max_iter = 300;
     on.fallback = 0;
-    realize_params off = on;
-    off.g_rtol = 0;
     realize_result a, b;
-    char err[256];
-    assert_int_equal(realize_run(&on, &a, err, sizeof err), 0);
-    assert_int_equal(realize_run(&off, &b, err, sizeof err), 0);
+    run_on_off(&on, &a, &b);
     assert_int_equal(a.stop, RELAX_MAX_ITER);
     assert_int_equal(b.stop, RELAX_MAX_ITER);
     assert_int_equal(a.iterations, b.iterations);
@@ -154,10 +141,11 @@ static void test_rule_shares_the_cap(void **state)
 static void test_rule_needs_g(void **state)
 {
     (void)state;
-    realize_params p = params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
+    realize_params p = ladder_params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
     p.measure = 0;
     realize_result r;
     run(&p, &r);
+    assert_true(r.converged);
     assert_string_equal(r.stop_rule, "ftol");
     assert_true(r.max_force <= p.ftol);
     realize_result_free(&r);
@@ -167,7 +155,7 @@ static void test_rule_needs_g(void **state)
 static void test_threads(void **state)
 {
     (void)state;
-    realize_params p = params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
+    realize_params p = ladder_params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
     realize_result r1, r2;
     omp_set_num_threads(1);
     run(&p, &r1);
