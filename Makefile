@@ -144,7 +144,8 @@ SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_figures.s
                build/asan:check_signals.sh build/asan:check_torture.sh build:check_python.sh \
                build/asan:check_fuzz_regress.sh build/asan:test_nullmodes \
                build:check_campaign.sh build/asan:test_realize_fallback build/asan:test_job \
-               build:check_fuzz_regress.sh build:test_realize_extreme
+               build:check_fuzz_regress.sh build:test_realize_extreme \
+               build/asan:check_grule.sh build/asan:test_realize_grule
 FAST_TESTS   = $(addprefix build:,$(SHELL_CHECKS) $(UNIT_TESTS)) \
                $(addprefix build/asan:,$(filter-out $(ASAN_LONG),$(SHELL_CHECKS) $(UNIT_TESTS)))
 RUN_TESTS    = sh tests/run_all.sh -j $(TEST_JOBS)
