@@ -514,7 +514,11 @@ static int relax_ladder(run_state *rs, const net *n, double *pos, double *du, ch
         if (linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
             return -1;
         rs->have_G = 1;
-        if (mf <= p->ftol) { /* the rung went past ftol: a state of the rule-off kind */
+        if (mf <= p->ftol) { /* past ftol on this rung: checked as a minimum at ftol too */
+            int escapes = r->saddle_escapes;
+            rs->ftol = p->ftol;
+            relax_at(rs, n, pos, p->gamma);
+            rs->have_G = r->saddle_escapes == escapes; /* the state as it was: its G stands */
             set_stop_rule(r, "ftol", p->ftol);
             break;
         }
