@@ -44,7 +44,9 @@ def points():
         pts.append(("seeds", "passive W=32", ["--W", "32", "--seed", str(s), "--ftol", "1e-8"]))
         pts.append(("seeds", "dipole W=16", ["--W", "16", "--seed", str(s), "--ftol", "1e-8"]
                     + DIPOLE["extra"]))
-    common = ["--Q", "0.25", "--kappa", "1e-3", "--fd-dgamma", "0", "--max-seconds", "60", "--json"]
+    # --g-rtol 0: the study is of the tolerance itself, every run relaxed to its ftol
+    common = ["--Q", "0.25", "--kappa", "1e-3", "--fd-dgamma", "0", "--max-seconds", "60",
+              "--g-rtol", "0", "--json"]
     return [(st, lab, argv + common) for st, lab, argv in pts]
 
 
