@@ -253,7 +253,7 @@ static int leave_saddle(const run_state *rs, const net *n, double *pos, double g
 {
     const realize_params *p = rs->p;
     double *v = malloc(sizeof(double) * 2 * (size_t)n->n_nodes);
-    int moved = v ? measure_negative_mode(n, pos, gamma, minimum_tol(p, n), v) : -1;
+    int moved = v ? measure_negative_mode(n, pos, gamma, minimum_tol(rs->ftol, n), v) : -1;
     if (moved == 1) {
         objective o;
         relax_problem prob = objective_init(&o, n, gamma);
