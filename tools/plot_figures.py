@@ -458,6 +458,7 @@ class Figures:
         def w_axis(ax):  # W on a log axis, labelled at the four sizes
             ax.set_xscale("log")
             ax.set_xticks([32, 64, 96, 128])
+            ax.set_xlim(28, 146)  # the same on every panel, whichever sizes it has
             ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
             ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             ax.set_xlabel("W")
