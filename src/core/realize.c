@@ -44,7 +44,7 @@ int realize_params_preset(realize_params *p, const char *name)
      * ramp stops no_progress at 1e-9, fallback included: docs/PERFORMANCE.md) */
     snprintf(p->method, sizeof p->method, "%s", fast ? REALIZE_DEFAULT_METHOD : "newton");
     p->ftol = fast ? 1e-8 : 1e-10;
-    p->g_rtol = fast ? REALIZE_DEFAULT_G_RTOL : 0; /* accurate: relax to the full ftol */
+    p->g_rtol = fast ? REALIZE_DEFAULT_G_RTOL : 0; /* accurate: relax to the full ftol, always */
     p->max_iter = 0; /* the method's own cap: folded dipoles at W = 32 take ~900 iterations */
     p->fd_dgamma = fast ? 0 : 1e-4;
     return 0;
