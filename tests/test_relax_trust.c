@@ -3,10 +3,10 @@
  * kappa = 1e-7 and 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue
  * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
  * lower, or, where trust lands in another minimum (the strand span), whose G/G0 is newton's
- * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point only to second order; the rigid
- * turn of a floppy piece is an exact rotation, equal to the linear step to first order, and
- * refuses steps that deform the piece or are not concentrated on one; same bytes with 1 and 2
- * threads. */
+ * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point
+ * only to second order; the rigid turn of a floppy piece is an exact rotation, equal to the linear
+ * step to first order, and refuses steps that deform the piece or are not concentrated on one; same
+ * bytes with 1 and 2 threads. */
 #include "testutil.h"
 
 #include <omp.h>
@@ -28,6 +28,7 @@ typedef struct {
      * and its G/G0 is newton's within g_tol */
     double g_tol;
     motor_span span;
+    unsigned seed;
 } hard_case;
 
 static net *build(const hard_case *c)
@@ -41,7 +42,7 @@ static net *build(const hard_case *c)
     p.f0 = c->f0;
     p.motor = c->motor;
     p.span = c->span;
-    p.seed = 1;
+    p.seed = c->seed;
     char err[256];
     net *n = net_build(&p, err, sizeof err);
     if (!n)
@@ -96,8 +97,8 @@ static double modulus_passive(const hard_case *c)
 static void compare_moduli(const hard_case *c, const net *n, const double *xt, const double *xn)
 {
     const double G0 = modulus_passive(c), Gt = modulus(n, xt), Gn = modulus(n, xn);
-    printf("  %-20s elsewhere: G/G0 trust %.6f newton %.6f (G0 %.4e)\n", c->name, Gt / G0,
-           Gn / G0, G0);
+    printf("  %-20s elsewhere: G/G0 trust %.6f newton %.6f (G0 %.4e)\n", c->name, Gt / G0, Gn / G0,
+           G0);
     assert_true(fabs(Gt - Gn) / G0 <= c->g_tol);
 }
 
@@ -105,18 +106,23 @@ static void test_hard_cases(void **state)
 {
     (void)state;
     const hard_case cases[] = {
-        {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"dipole W=16 f0=0.02", 16, 0.25, 1e-3, 0.061, 0.02, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"restlength f0=0.3", 16, 0.25, 1e-3, 0.061, 0.3, MOTOR_RESTLENGTH, 0, MOTOR_SPAN_SEGMENT},
-        {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"dipole kappa=10", 16, 0.25, 10, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"dipole Q=0.5", 24, 0.5, 1e-3, 0.03, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
-        {"passive", 16, 0.25, 1e-3, 0, 0, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT},
+        {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
+        {"dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
+        {"dipole W=16 f0=0.02", 16, 0.25, 1e-3, 0.061, 0.02, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT,
+         1},
+        {"restlength f0=0.3", 16, 0.25, 1e-3, 0.061, 0.3, MOTOR_RESTLENGTH, 0, MOTOR_SPAN_SEGMENT,
+         1},
+        {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
+        {"dipole kappa=10", 16, 0.25, 10, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
+        {"dipole Q=0.5", 24, 0.5, 1e-3, 0.03, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
+        {"passive", 16, 0.25, 1e-3, 0, 0, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
         {"strand dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, G_TOL_STRAND,
-         MOTOR_SPAN_STRAND},
+         MOTOR_SPAN_STRAND, 1},
         {"strand dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, G_TOL_STRAND,
-         MOTOR_SPAN_STRAND},
+         MOTOR_SPAN_STRAND, 1},
+        /* a folded strand's tip welded to a crosslink's closed V: its retracted trial points
+         * raise the force on a motor end (docs/PERFORMANCE.md, "Curved trial points") */
+        {"new user seed 14", 24, 0.25, 1e-2, 0.061, 0.2, MOTOR_DIPOLE, 0, MOTOR_SPAN_STRAND, 14},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         net *n = build(&cases[k]);
@@ -149,7 +155,8 @@ static void test_hard_cases(void **state)
 static void test_retract_second_order(void **state)
 {
     (void)state;
-    hard_case c = {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT};
+    hard_case c = {"dipole W=16",      16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0,
+                   MOTOR_SPAN_SEGMENT, 1};
     net *n = build(&c);
     const int N2 = 2 * n->n_nodes;
     double *x = malloc(sizeof(double) * 3 * N2), *xt = x + N2, *p = x + 2 * N2;
@@ -276,7 +283,8 @@ static void test_rigid_turn(void **state)
 static void test_threads(void **state)
 {
     (void)state;
-    hard_case c = {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT};
+    hard_case c = {"dipole W=16",      16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0,
+                   MOTOR_SPAN_SEGMENT, 1};
     net *n = build(&c);
     const int N2 = 2 * n->n_nodes;
     double *x1 = malloc(sizeof(double) * N2), *x2 = malloc(sizeof(double) * N2);

@@ -94,11 +94,26 @@ static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *
     return 0;
 }
 
-/* The gain ratio of the trial xt (energy ft, gradient gt) against the model's prediction
- * pred for the step from x; GAIN_NOT_FINITE if the trial is not finite. In the rounding of the
- * energy (relax_rounding_verdict): 1 if the max force fell, the trapezoid estimate of the
- * decrease over pred if the step goes downhill without it, else -1. */
-static double trust_gain(trust *t, const double *x, double f, double pred, double ft)
+/* The gain ratio on the max force, for a trial in the energy's rounding whose max force fell:
+ * that fall over the one the model predicts (its gradient at x + a p is g + a H p), 1 where
+ * it predicts none. Counting every fall as a perfect model (1) let lambda drop 10x after a
+ * step that barely lowered the force, onto the lambda that had just failed, and the two
+ * alternated at the tolerance (docs/PERFORMANCE.md, "Curved trial points"). */
+static double trust_force_gain(const trust *t, double a)
+{
+    double mp = 0;
+    for (int i = 0; i + 1 < t->n; i += 2)
+        mp = fmax(mp, hypot(t->g[i] + a * t->hp[i], t->g[i + 1] + a * t->hp[i + 1]));
+    const double mf = relax_max_force(t->n, t->g), mt = relax_max_force(t->n, t->gt);
+    return mf > mp ? (mf - mt) / (mf - mp) : 1;
+}
+
+/* The gain ratio of the trial xt (energy ft, gradient gt) of step length a against the
+ * model's prediction pred for the step from x; GAIN_NOT_FINITE if the trial is not finite. In
+ * the rounding of the energy (relax_rounding_verdict): the force's gain ratio if the max force
+ * fell, the trapezoid estimate of the decrease over pred if the step goes downhill without
+ * it, else -1. */
+static double trust_gain(trust *t, const double *x, double f, double a, double pred, double ft)
 {
     if (!relax_all_finite(t->n, ft, t->gt))
         return GAIN_NOT_FINITE;
@@ -108,7 +123,7 @@ static double trust_gain(trust *t, const double *x, double f, double pred, doubl
         int walk = ++t->in_rounding > RELAX_ROUNDING_PATIENCE;
         int v = relax_rounding_verdict(t->n, x, t->xt, t->g, t->gt,
                                        RELAX_SUFFICIENT_DECREASE * scale, walk);
-        return v == 2   ? 1
+        return v == 2   ? fmax(trust_force_gain(t, a), 2 * RELAX_SUFFICIENT_DECREASE)
                : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / scale
                         : -1;
     }
@@ -131,12 +146,34 @@ static int trust_update(trust *t, double rho)
     return 0;
 }
 
+/* The gain ratio of the trial point of step length a (predicted decrease pred) into xt, gt,
+ * *ft: curved (the retraction and the rigid turn, relax_trial_point) or straight, x + a p,
+ * the model's own point. */
+static double trust_try(trust *t, int rigid, int curved, const double *x, double f, double a,
+                        double pred, double *ft)
+{
+    if (curved) {
+        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
+    } else {
+        for (int i = 0; i < t->n; i++)
+            t->xt[i] = x[i] + a * t->step[i];
+    }
+    *ft = relax_eval(t->p, t->xt, t->gt, t->r);
+    return trust_gain(t, x, f, a, pred, *ft);
+}
+
 /* One iteration from x: the step p = -(H + lambda I)^-1 g; its trial point x + t p, moved by
  * the objective's retraction (relax.h) and the rigid turn of a floppy piece (relax_rigid.c),
- * is judged by the gain ratio against the model's decrease -(t g.p + t^2 p.Hp / 2). A
- * rejected full step is halved up to BACKTRACK times on the same factor before the region
- * shrinks (evaluations are ~100x cheaper than a factorization: Nocedal & Yuan's backtracking
- * trust region). Returns 1 if a step was taken
+ * is judged by the gain ratio against the model's decrease -(t g.p + t^2 p.Hp / 2); where it
+ * fails, the straight point x + t p is judged too. The curve moves a trial point by
+ * O(|p|^2 / l0) off the model's point, which lets a large swing turn without stretching, but
+ * near a minimum that move can be more than the force tolerance allows where a stiff term
+ * holds the moved node: a crosslink's closed V whose tip is a folded motor's end (stiffness
+ * f0 / eps = 2000 at f0 = 0.2) moved 4e-10 l0 by a swing of 2e-5 l0 carries a force of 2e-7
+ * where the straight point's is 2e-9, and trust cycled at 1e-7 until its cap
+ * (docs/PERFORMANCE.md, "Curved trial points"). A rejected full step is halved up to BACKTRACK
+ * times on the same factor before the region shrinks (evaluations are ~100x cheaper than a
+ * factorization: Nocedal & Yuan's backtracking trust region). Returns 1 if a step was taken
  * (xt, gt, *ft), 0 if not, -1 on a solver failure, GAIN_NOT_FINITE if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
@@ -144,11 +181,13 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
     const int rigid = t->rigid.mark && relax_rigid_find(&t->rigid, H, x, t->step);
+    const int curved = rigid || t->p->retract;
     double a = 1;
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
-        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
-        *ft = relax_eval(t->p, t->xt, t->gt, t->r);
-        rho = trust_gain(t, x, f, -(a * gp + 0.5 * a * a * php), *ft);
+        const double pred = -(a * gp + 0.5 * a * a * php);
+        rho = trust_try(t, rigid, curved, x, f, a, pred, ft);
+        if (!(rho > RELAX_SUFFICIENT_DECREASE) && curved)
+            rho = trust_try(t, rigid, 0, x, f, a, pred, ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
             break;
     }
