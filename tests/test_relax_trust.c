@@ -1,6 +1,7 @@
 /* test_relax_trust.c - the trust method (the default relaxer) on networks: the hard cases
  * (folding dipoles at W = 16 and 24 for the segment and the strand span, restlength at f0 = 0.3,
- * kappa = 1e-7 and 10, Q = 0.5) converge to a verified minimum (no negative Hessian eigenvalue
+ * kappa = 1e-7 and 10, Q = 0.5, the new user's W = 24 seed 14 at kappa = 1e-2, f0 = 0.2,
+ * strand) converge to a verified minimum (no negative Hessian eigenvalue
  * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
  * lower, or, where trust lands in another minimum (the strand span), whose G/G0 is newton's
  * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point
@@ -120,8 +121,9 @@ static void test_hard_cases(void **state)
          MOTOR_SPAN_STRAND, 1},
         {"strand dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, G_TOL_STRAND,
          MOTOR_SPAN_STRAND, 1},
-        /* a folded strand's tip welded to a crosslink's closed V: its retracted trial points
-         * raise the force on a motor end (docs/PERFORMANCE.md, "Curved trial points") */
+        /* the new user's case: a crosslink's closed V whose tip is a folded motor's end, where
+         * a curved trial point lowers the max force far less than the model predicts (without
+         * trust_force_gain: max_iter at 1.4e-7; docs/PERFORMANCE.md, "Curved trial points") */
         {"new user seed 14", 24, 0.25, 1e-2, 0.061, 0.2, MOTOR_DIPOLE, 0, MOTOR_SPAN_STRAND, 14},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

@@ -23,7 +23,7 @@
  * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
  * terms); below that a step is taken if it lowers the max force or, after a while there, if
  * the trapezoid rule on the gradients finds that it lowers the energy (relax_impl.h), as in
- * newton. */
+ * newton, and lambda moves by the gain ratio of the max force (trust_force_gain). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,9 +96,13 @@ static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *
 
 /* The gain ratio on the max force, for a trial in the energy's rounding whose max force fell:
  * that fall over the one the model predicts (its gradient at x + a p is g + a H p), 1 where
- * it predicts none. Counting every fall as a perfect model (1) let lambda drop 10x after a
- * step that barely lowered the force, onto the lambda that had just failed, and the two
- * alternated at the tolerance (docs/PERFORMANCE.md, "Curved trial points"). */
+ * it predicts none. Counting every fall as a perfect model (1) dropped lambda 10x after a step
+ * that barely lowered the force, back onto the lambda whose step had just failed, and the two
+ * alternated at the tolerance: on the new user's seed 14 the curved trial point (relax.h's
+ * retraction moves a crosslink's closed V whose tip is a folded motor's end, of stiffness
+ * f0 / eps = 2000, by 4e-10 l0 off the model's point) lowered the force by 20 % where the
+ * model predicted 99 %, for 4900 iterations at 1.4e-7 (docs/PERFORMANCE.md, "Curved trial
+ * points"). With this ratio lambda stays up until the steps are small enough for the curve. */
 static double trust_force_gain(const trust *t, double a)
 {
     double mp = 0;
@@ -123,6 +127,7 @@ static double trust_gain(trust *t, const double *x, double f, double a, double p
         int walk = ++t->in_rounding > RELAX_ROUNDING_PATIENCE;
         int v = relax_rounding_verdict(t->n, x, t->xt, t->g, t->gt,
                                        RELAX_SUFFICIENT_DECREASE * scale, walk);
+        /* any fall of the max force still takes the step: the ratio moves only lambda */
         return v == 2   ? fmax(trust_force_gain(t, a), 2 * RELAX_SUFFICIENT_DECREASE)
                : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / scale
                         : -1;
@@ -146,34 +151,12 @@ static int trust_update(trust *t, double rho)
     return 0;
 }
 
-/* The gain ratio of the trial point of step length a (predicted decrease pred) into xt, gt,
- * *ft: curved (the retraction and the rigid turn, relax_trial_point) or straight, x + a p,
- * the model's own point. */
-static double trust_try(trust *t, int rigid, int curved, const double *x, double f, double a,
-                        double pred, double *ft)
-{
-    if (curved) {
-        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
-    } else {
-        for (int i = 0; i < t->n; i++)
-            t->xt[i] = x[i] + a * t->step[i];
-    }
-    *ft = relax_eval(t->p, t->xt, t->gt, t->r);
-    return trust_gain(t, x, f, a, pred, *ft);
-}
-
 /* One iteration from x: the step p = -(H + lambda I)^-1 g; its trial point x + t p, moved by
  * the objective's retraction (relax.h) and the rigid turn of a floppy piece (relax_rigid.c),
- * is judged by the gain ratio against the model's decrease -(t g.p + t^2 p.Hp / 2); where it
- * fails, the straight point x + t p is judged too. The curve moves a trial point by
- * O(|p|^2 / l0) off the model's point, which lets a large swing turn without stretching, but
- * near a minimum that move can be more than the force tolerance allows where a stiff term
- * holds the moved node: a crosslink's closed V whose tip is a folded motor's end (stiffness
- * f0 / eps = 2000 at f0 = 0.2) moved 4e-10 l0 by a swing of 2e-5 l0 carries a force of 2e-7
- * where the straight point's is 2e-9, and trust cycled at 1e-7 until its cap
- * (docs/PERFORMANCE.md, "Curved trial points"). A rejected full step is halved up to BACKTRACK
- * times on the same factor before the region shrinks (evaluations are ~100x cheaper than a
- * factorization: Nocedal & Yuan's backtracking trust region). Returns 1 if a step was taken
+ * is judged by the gain ratio against the model's decrease -(t g.p + t^2 p.Hp / 2). A
+ * rejected full step is halved up to BACKTRACK times on the same factor before the region
+ * shrinks (evaluations are ~100x cheaper than a factorization: Nocedal & Yuan's backtracking
+ * trust region). Returns 1 if a step was taken
  * (xt, gt, *ft), 0 if not, -1 on a solver failure, GAIN_NOT_FINITE if not finite. */
 static int trust_iterate(trust *t, const relax_sparse *H, const double *x, double f, double *ft)
 {
@@ -181,13 +164,11 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
     const int rigid = t->rigid.mark && relax_rigid_find(&t->rigid, H, x, t->step);
-    const int curved = rigid || t->p->retract;
     double a = 1;
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
-        const double pred = -(a * gp + 0.5 * a * a * php);
-        rho = trust_try(t, rigid, curved, x, f, a, pred, ft);
-        if (!(rho > RELAX_SUFFICIENT_DECREASE) && curved)
-            rho = trust_try(t, rigid, 0, x, f, a, pred, ft);
+        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
+        *ft = relax_eval(t->p, t->xt, t->gt, t->r);
+        rho = trust_gain(t, x, f, a, -(a * gp + 0.5 * a * a * php), *ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
             break;
     }
