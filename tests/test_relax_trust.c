@@ -123,7 +123,8 @@ static void test_hard_cases(void **state)
          MOTOR_SPAN_STRAND, 1},
         /* the new user's case: a crosslink's closed V whose tip is a folded motor's end, where
          * a curved trial point lowers the max force far less than the model predicts (without
-         * trust_force_gain: max_iter at 1.4e-7; docs/PERFORMANCE.md, "Curved trial points") */
+         * trust_force_gain: max_iter at 1.4e-7; docs/PERFORMANCE.md,
+         * "Curved trial points at the tolerance") */
         {"new user seed 14", 24, 0.25, 1e-2, 0.061, 0.2, MOTOR_DIPOLE, 0, MOTOR_SPAN_STRAND, 14},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

@@ -96,13 +96,14 @@ static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *
 
 /* The gain ratio on the max force, for a trial in the energy's rounding whose max force fell:
  * that fall over the one the model predicts (its gradient at x + a p is g + a H p), 1 where
- * it predicts none. Counting every fall as a perfect model (1) dropped lambda 10x after a step
- * that barely lowered the force, back onto the lambda whose step had just failed, and the two
- * alternated at the tolerance: on the new user's seed 14 the curved trial point (relax.h's
+ * it predicts none. Counting every fall as a perfect model (1) drops lambda 10x after a step
+ * that barely lowers the force, back onto the lambda whose step has just failed, and the two
+ * alternate at the tolerance: on the new user's seed 14 the curved trial point (relax.h's
  * retraction moves a crosslink's closed V whose tip is a folded motor's end, of stiffness
- * f0 / eps = 2000, by 1e-10 l0 off the model's point) lowered the force by 20 % where the
- * model predicted 99 %, for 4900 iterations at 1.4e-7 (docs/PERFORMANCE.md, "Curved trial
- * points"). With this ratio lambda stays up until the steps are small enough for the curve. */
+ * f0 / eps = 2000, by 1e-10 l0 off the model's point) lowers the force by 20 % where the
+ * model predicts 99 %, for 4900 iterations at 1.4e-7 (docs/PERFORMANCE.md, "Curved trial
+ * points at the tolerance"). With this ratio lambda stays up until the steps are small enough
+ * for the curve. */
 static double trust_force_gain(const trust *t, double a)
 {
     double mp = 0;
