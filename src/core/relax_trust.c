@@ -23,7 +23,7 @@
  * Energy differences drown in rounding near the minimum (a few hundred ulps of a sum of many
  * terms); below that a step is taken if it lowers the max force or, after a while there, if
  * the trapezoid rule on the gradients finds that it lowers the energy (relax_impl.h), as in
- * newton. */
+ * newton, and lambda moves by the gain ratio of the max force (trust_force_gain). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -94,11 +94,31 @@ static int trust_solve(trust *t, const relax_sparse *H, double *gp_out, double *
     return 0;
 }
 
-/* The gain ratio of the trial xt (energy ft, gradient gt) against the model's prediction
- * pred for the step from x; GAIN_NOT_FINITE if the trial is not finite. In the rounding of the
- * energy (relax_rounding_verdict): 1 if the max force fell, the trapezoid estimate of the
- * decrease over pred if the step goes downhill without it, else -1. */
-static double trust_gain(trust *t, const double *x, double f, double pred, double ft)
+/* The gain ratio on the max force, for a trial in the energy's rounding whose max force fell:
+ * that fall over the one the model predicts (its gradient at x + a p is g + a H p), 1 where
+ * it predicts none. Counting every fall as a perfect model (1) drops lambda 10x after a step
+ * that barely lowers the force, back onto the lambda whose step has just failed, and the two
+ * alternate at the tolerance: on the new user's seed 14 the curved trial point (relax.h's
+ * retraction moves a crosslink's closed V whose tip is a folded motor's end, of stiffness
+ * f0 / eps = 2000, by 1e-10 l0 off the model's point) lowers the force by 20 % where the
+ * model predicts 99 %, for 4900 iterations at 1.4e-7 (docs/PERFORMANCE.md, "Curved trial
+ * points at the tolerance"). With this ratio lambda stays up until the steps are small enough
+ * for the curve. */
+static double trust_force_gain(const trust *t, double a)
+{
+    double mp = 0;
+    for (int i = 0; i + 1 < t->n; i += 2)
+        mp = fmax(mp, hypot(t->g[i] + a * t->hp[i], t->g[i + 1] + a * t->hp[i + 1]));
+    const double mf = relax_max_force(t->n, t->g), mt = relax_max_force(t->n, t->gt);
+    return mf > mp ? (mf - mt) / (mf - mp) : 1;
+}
+
+/* The gain ratio of the trial xt (energy ft, gradient gt) of step length a against the
+ * model's prediction pred for the step from x; GAIN_NOT_FINITE if the trial is not finite. In
+ * the rounding of the energy (relax_rounding_verdict): the force's gain ratio if the max force
+ * fell, the trapezoid estimate of the decrease over pred if the step goes downhill without
+ * it, else -1. */
+static double trust_gain(trust *t, const double *x, double f, double a, double pred, double ft)
 {
     if (!relax_all_finite(t->n, ft, t->gt))
         return GAIN_NOT_FINITE;
@@ -108,7 +128,8 @@ static double trust_gain(trust *t, const double *x, double f, double pred, doubl
         int walk = ++t->in_rounding > RELAX_ROUNDING_PATIENCE;
         int v = relax_rounding_verdict(t->n, x, t->xt, t->g, t->gt,
                                        RELAX_SUFFICIENT_DECREASE * scale, walk);
-        return v == 2   ? 1
+        /* any fall of the max force still takes the step: the ratio moves only lambda */
+        return v == 2   ? fmax(trust_force_gain(t, a), 2 * RELAX_SUFFICIENT_DECREASE)
                : v == 1 ? relax_trapezoid_decrease(t->n, x, t->xt, t->g, t->gt) / scale
                         : -1;
     }
@@ -148,7 +169,7 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
         relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
         *ft = relax_eval(t->p, t->xt, t->gt, t->r);
-        rho = trust_gain(t, x, f, -(a * gp + 0.5 * a * a * php), *ft);
+        rho = trust_gain(t, x, f, a, -(a * gp + 0.5 * a * a * php), *ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
             break;
     }
