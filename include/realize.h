@@ -52,13 +52,11 @@ void realize_params_default(realize_params *p);
  * of 10 to ftol, each one the linear response resolves (measure_linear_check: ftol <= kappa /
  * 100). */
 #define REALIZE_G_LADDER_TOP 1e-6
-/* The stopping rule's g_rtol of realize_params_default and the fast preset: 0, off (opt-in
- * with relax.g_rtol, e.g. 1e-4). By docs/ACCURACY.md, "Stopping on G", 1e-4 changes G by at
- * most 1.7e-5 relative on the W = 32 ensemble and lowers its CPU (0.80x), but on the W = 64
- * ensemble (4 seeds, f0 = 0.01) two strand networks walk to trust's cap after a rung's fresh
- * start (730 -> 5014 iterations): 2.6x its CPU, so by the default rule (the lowest total CPU
- * over the benchmark ensemble) it stays off. */
-#define REALIZE_DEFAULT_G_RTOL 0
+/* The stopping rule's g_rtol of realize_params_default and the fast preset (the accurate one
+ * relaxes to ftol). By docs/PERFORMANCE.md, "Active relaxation", it changes G by at most
+ * 6.4e-5 relative on the benchmark ensemble (the sampling error of a point is ~10 %) and takes
+ * 0.91x its total CPU (W = 32: 1.08x, W = 64: 0.84x), so it is the default. */
+#define REALIZE_DEFAULT_G_RTOL 1e-4
 /* The relaxer of realize_params_default and the presets: the method with the lowest total
  * CPU over docs/PERFORMANCE.md's benchmark ensemble with no more failures and the same
  * physics. The method is a budget, not part of a point's identity (canon.c), so stores made

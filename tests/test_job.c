@@ -189,7 +189,8 @@ static void test_budget_not_identity(void **state)
     for (int i = 0; canon_budget_keys[i]; i++)
         assert_null(strstr(c->points[0].canon, canon_budget_keys[i]));
     assert_string_equal(a->points[0].relax,
-                        "{\"method\":\"trust\",\"max_iter\":0,\"max_seconds\":0,\"fallback\":\"newton\"}");
+                        "{\"method\":\"trust\",\"max_iter\":0,\"max_seconds\":0,\"fallback\":\"newton\","
+                        "\"g_rtol\":0.0001}");
     assert_string_equal(a->points[0].relax, b->points[0].relax);
     assert_string_equal(c->points[0].relax,
                         "{\"method\":\"cg\",\"max_iter\":20000,\"max_seconds\":6e+01,\"fallback\":\"none\","
