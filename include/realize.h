@@ -54,7 +54,8 @@ void realize_params_default(realize_params *p);
 #define REALIZE_G_LADDER_TOP 1e-6
 /* The stopping rule's g_rtol of realize_params_default and the fast preset (the accurate one
  * relaxes to ftol). By docs/PERFORMANCE.md, "Active relaxation", it changes G by at most
- * 6.4e-5 relative on the benchmark ensemble (the sampling error of a point is ~10 %) and takes
+ * 6.4e-5 relative where it stops early on the benchmark ensemble (1.6e-4 where a network
+ * reaches another minimum; the sampling error of a point is ~10 %) and takes
  * 0.91x its total CPU (W = 32: 1.08x, W = 64: 0.84x), so it is the default. */
 #define REALIZE_DEFAULT_G_RTOL 1e-4
 /* The relaxer of realize_params_default and the presets: the method with the lowest total

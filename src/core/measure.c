@@ -36,15 +36,28 @@ static int pinned_node(const net *n)
     return 0;
 }
 
-int measure_is_minimum(const net *n, const double *pos, double gamma, double tol)
+/* The Hessian at pos into *h and its factorization object into *c, with the pinned node's
+ * rows held fixed (measure_is_minimum, measure_negative_mode): 0, or -1 out of memory (both
+ * NULL or freeable either way). */
+static int pinned_hessian(const net *n, const double *pos, double gamma, energy_hessian **h,
+                          chol **c)
 {
     const int p0 = pinned_node(n);
     int pin[2] = {2 * p0, 2 * p0 + 1};
-    energy_hessian *h = energy_hessian_alloc(n);
-    chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
+    *h = energy_hessian_alloc(n);
+    *c = *h ? chol_alloc((*h)->n, (*h)->row_ptr, (*h)->col, pin, 2) : NULL;
+    if (!*c)
+        return -1;
+    energy_hessian_eval(n, pos, gamma, *h);
+    return 0;
+}
+
+int measure_is_minimum(const net *n, const double *pos, double gamma, double tol)
+{
+    energy_hessian *h;
+    chol *c;
     int rc = -1;
-    if (h && c) {
-        energy_hessian_eval(n, pos, gamma, h);
+    if (pinned_hessian(n, pos, gamma, &h, &c) == 0) {
         int st = chol_factor(c, h->val, tol);
         rc = st == 0 ? 1 : st == 1 ? 0 : -1;
     }
@@ -105,14 +118,11 @@ static double mode_iterate(const net *n, const energy_hessian *h, chol *c, doubl
 
 int measure_negative_mode(const net *n, const double *pos, double gamma, double tol, double *v)
 {
-    const int p0 = pinned_node(n);
-    int pin[2] = {2 * p0, 2 * p0 + 1};
-    energy_hessian *h = energy_hessian_alloc(n);
-    chol *c = h ? chol_alloc(h->n, h->row_ptr, h->col, pin, 2) : NULL;
-    double *hv = h ? malloc(sizeof(double) * h->n) : NULL;
+    energy_hessian *h;
+    chol *c;
     int rc = -1;
-    if (h && c && hv) {
-        energy_hessian_eval(n, pos, gamma, h);
+    double *hv = pinned_hessian(n, pos, gamma, &h, &c) == 0 ? malloc(sizeof(double) * h->n) : NULL;
+    if (hv) {
         double shift = mode_shift(c, h->val, tol);
         rc = shift == 0 ? 0 : shift < 0 ? -1 : mode_iterate(n, h, c, v, hv) < -tol;
     }

@@ -437,6 +437,13 @@ static int measure_g0(run_state *rs, const net *n, double *tmp, char *err, size_
     return rc;
 }
 
+/* Whether the realization measures the linear response G (linear, or the ramp and the
+ * non-affinity, which need it). */
+static int measures_g(const realize_params *p)
+{
+    return (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)) != 0;
+}
+
 /* The measurements at the relaxed state pos: G, G_aff, Gamma, G_fd, G0, then the ramp, none
  * once halted (the linear response of a stalled W = 32 state took 85 s and 80 MB, its
  * relaxation 2 s). */
@@ -445,7 +452,7 @@ static int measure_all(run_state *rs, const net *n, const double *pos, double *t
 {
     const realize_params *p = rs->p;
     realize_result *r = rs->r;
-    if (halted(rs) || !(p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+    if (halted(rs) || !measures_g(p))
         return 0;
     if (!rs->have_G && linear_modulus(n, pos, p->gamma, &r->G, du, err, errlen) != 0)
         return -1;
@@ -580,8 +587,7 @@ static int relax_main(run_state *rs, const net *n, double *pos, double *du, char
     const realize_params *p = rs->p;
     if (!p->relax)
         return 0;
-    if (p->g_rtol > 0 && n->n_motors > 0 && p->net.f0 > 0 &&
-        (p->measure & (MEASURE_LINEAR | MEASURE_RAMP | MEASURE_NONAFFINE)))
+    if (p->g_rtol > 0 && n->n_motors > 0 && p->net.f0 > 0 && measures_g(p))
         return relax_ladder(rs, n, pos, du, err, errlen);
     relax_at(rs, n, pos, p->gamma);
     set_stop_rule(rs->r, "ftol", p->ftol);
