@@ -137,10 +137,11 @@ UNIT_TESTS   = $(notdir $(basename $(TEST_SRC)))
 SHELL_CHECKS = $(notdir $(wildcard tests/check_*.sh))
 ASAN_LONG    = check_adaptive.sh check_docs.sh check_report.sh check_plot.sh test_relax_trust \
                check_figures.sh check_limits.sh test_realize check_campaign.sh check_span.sh \
-               test_lammps check_merge.sh test_realize_grule check_grule.sh test_realize_fallback
+               test_lammps check_merge.sh test_realize_grule check_grule.sh test_realize_fallback \
+               test_realize_default
 SLOW_TESTS   = build:check_docs.sh build:check_adaptive.sh build:check_figures.sh \
                build:check_report.sh build:check_plot.sh build:test_relax_trust \
-               build:test_lammps build:test_nullmodes \
+               build:test_lammps build:test_nullmodes build:test_realize_default \
                build/asan:check_signals.sh build/asan:check_torture.sh build:check_python.sh \
                build/asan:check_fuzz_regress.sh build/asan:test_nullmodes \
                build:check_campaign.sh build/asan:test_job \
