@@ -3,8 +3,9 @@
 # prestressed state at gamma = 0 and G by linear response, as a campaign runs them) against
 # the passive realization of the same network, one process per row, side by side in one run.
 # Rows go to $OUT/active.tsv: case W f0 method seed status iterations cpu_s wall_s G G0 folded
-# bin. cpu_s is user + sys of the process (/usr/bin/time); an active realization includes the
-# relaxation of its passive twin for G0. Cases: passive; dipole (segment span) at each f0 of
+# bin stop_rule stop_ftol (what ended the main relaxation, at which tolerance). cpu_s is user +
+# sys of the process (/usr/bin/time); an active realization includes the relaxation of its
+# passive twin for G0. Cases: passive; dipole (segment span) at each f0 of
 # BENCH_F0; strand (dipole, --motor-span strand, f0 = 0.01); restlength (f0 = 0.01, segment span:
 # on the strand span the contraction spreads over the strand and relaxes in ~30 iterations).
 # Environment:
@@ -50,9 +51,10 @@ row() {
             -v s="$s" -v b="$bin${opts:+ $opts}" -v t="$(cat $OUT/active.time | tail -1)" '
             { gsub(/[{}" ]/, ""); split($0, kv, ":"); v[kv[1]] = kv[2] }
             END { split(t, tt, " ");
-                  printf "%s\t%d\t%s\t%s\t%s\t%s\t%s\t%.2f\t%.2f\t%s\t%s\t%s\t%s\n", c, w, f, m,
-                         s, v["stop_reason"], v["iterations"], tt[1] + tt[2], tt[3], v["G"],
-                         v["G0"], v["folded_fraction"], b }'
+                  printf "%s\t%d\t%s\t%s\t%s\t%s\t%s\t%.2f\t%.2f\t%s\t%s\t%s\t%s\t%s\t%s\n", c, w,
+                         f, m, s, v["stop_reason"], v["iterations"], tt[1] + tt[2], tt[3],
+                         v["G"], v["G0"], v["folded_fraction"], b, v["stop_rule"],
+                         v["stop_ftol"] }'
       done
     done
 }
@@ -60,7 +62,7 @@ row() {
 has() { case " $CASES " in *" $1 "*) return 0 ;; esac; return 1; }
 
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc --all) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "case\tW\tf0\tmethod\tseed\tstatus\titerations\tcpu_s\twall_s\tG\tG0\tfolded\tbin\n" | tee $OUT/active.tsv
+printf "case\tW\tf0\tmethod\tseed\tstatus\titerations\tcpu_s\twall_s\tG\tG0\tfolded\tbin\tstop_rule\tstop_ftol\n" | tee $OUT/active.tsv
 for w in $WS; do
     for m in $METHODS; do
         if has passive; then row passive $w 0 $m 1 | tee -a $OUT/active.tsv; fi
