@@ -324,9 +324,12 @@ static void test_saddle_mode(void **state)
     net_free(n);
 }
 
-/* realize leaves the saddle along its mode, by trust alone (fallback none) as by newton's
- * escapes (the default), to verified minima below the saddle and newton's own minimum from
- * the start (measured 1.87557924758), the same bytes on 1 and 2 threads. */
+/* realize leaves the saddle along its mode, with the fallback on (the default) or off, to
+ * verified minima below the saddle and newton's own minimum from the start (measured
+ * 1.87557924758), the same bytes on 1 and 2 threads. The escapes are trust's with the fallback
+ * on too (newton's only for the last one allowed, realize.c relax_at), so both end on the same
+ * bytes: with newton's escapes the fallback's state was another (E 1.87339663789 against
+ * 1.87339663787). */
 static void test_fallback_saddle(void **state)
 {
     (void)state;
@@ -338,10 +341,15 @@ static void test_fallback_saddle(void **state)
     snprintf(pn.method, sizeof pn.method, "%s", "newton");
     realize_result rn;
     run(&pn, &rn);
+    double *pos0 = malloc(sizeof(double) * 2 * n->n_nodes);
     for (int fallback = 0; fallback < 2; fallback++) {
         p.fallback = fallback;
         realize_result r, r2;
         run(&p, &r);
+        if (fallback)
+            assert_memory_equal(r.pos, pos0, sizeof(double) * 2 * n->n_nodes);
+        else
+            memcpy(pos0, r.pos, sizeof(double) * 2 * n->n_nodes);
         printf("  fallback %d: %s, %d escapes, E %.15g; the saddle %.15g, newton alone %.15g\n",
                fallback, r.stop_reason, r.saddle_escapes, r.e.total, rs.energy, rn.e.total);
         assert_true(r.converged);
@@ -356,6 +364,7 @@ static void test_fallback_saddle(void **state)
         realize_result_free(&r);
         realize_result_free(&r2);
     }
+    free(pos0);
     free(x);
     net_free(n);
     realize_result_free(&rn);

@@ -59,7 +59,8 @@ typedef struct {
     int recorded_severe; /* the stop recorded leaves no result (stop_is_severe) */
     int out_of_time;     /* the time budget is used up: measure nothing more */
     int stalled;         /* a relaxation stalled above the rounding floor: the same */
-    int escaping;        /* relaxing away from a saddle (relax_at): with newton if fallback */
+    int escaping;        /* relaxing away from a saddle the last time (relax_at): with newton
+                            if fallback */
     double ftol;         /* the tolerance of the relaxations under way: p->ftol, or a rung of
                             the ladder (relax_ladder) */
     double last_force;   /* the max force where the last relaxation ended */
@@ -146,9 +147,7 @@ static int falls_back(const realize_params *p, relax_status st)
 
 /* One relaxation of pos at gamma (with newton's fallback), folded into the realization's
  * totals: iterations and evaluations of both runs, the max force where it ended. With the
- * fallback on, a relaxation away from a saddle is newton's: trust's model Hessian (a
- * majorizer for closing motors) can hide a negative curvature that newton's exact Hessian
- * follows. */
+ * fallback on, the last relaxation away from a saddle is newton's (relax_at). */
 static relax_status relax_once(run_state *rs, const net *n, double *pos, double gamma)
 {
     realize_result *r = rs->r;
@@ -295,7 +294,12 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
             record_failure(rs, RELAX_NO_MEMORY);
             return;
         }
-        rs->escaping = 1;
+        /* The escapes are the realization's method's but the last, which is newton's with the
+         * fallback on: trust's model Hessian (a majorizer for closing motors) can hide a
+         * negative curvature that newton's exact one follows, so trust can end on a saddle
+         * again, but its escape takes tens of iterations where newton's takes hundreds (W =
+         * 128 segment: 11, 17 and 34 against 369; docs/PERFORMANCE.md, "Saddles"). */
+        rs->escaping = k == MAX_ESCAPES - 1;
         st = relax_once(rs, n, pos, gamma);
         rs->escaping = 0;
     }
