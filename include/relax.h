@@ -22,8 +22,8 @@ typedef struct {
     /* Optional (NULL: hess): the Hessian of the model that the trust method steps on. It may
      * differ from hess where a term's exact second-order model cannot be trusted over a step
      * (a dipole motor's eps-cusp, objective.h); x_prev is the point of the previous call
-     * (NULL at the first of a fresh start, relax_carry), so a term can tell whether it is still
-     * moving. Same pattern and lifetime as hess. */
+     * (NULL at the first), so a term can tell whether it is still moving. Same pattern and
+     * lifetime as hess. */
     int (*hess_model)(void *ctx, const double *x, const double *x_prev, relax_sparse *out);
     /* Optional (NULL: none): moves the trial point xt = x + p of a linear step onto the curved
      * valley it cuts across (objective.h: a folded hairpin turns about its weld instead of
@@ -42,22 +42,10 @@ typedef enum {
     RELAX_BAD_INPUT /* unknown method, or a method that needs a Hessian without one */
 } relax_status;
 
-/* A method's state from one run to the next on the same objective, so that a run from where
- * the last one stopped goes on as that run would have (realize.c's ladder of tolerances):
- * trust's region, its floor, its count of trial points in the energy's rounding and the point
- * of its last Hessian (the model's x_prev, relax_problem.hess_model). valid = 0: a fresh start;
- * the method fills it at its end. x_prev: n doubles, the caller's. Other methods ignore it. */
-typedef struct {
-    int valid, in_rounding;
-    double lambda, nu, lambda_floor;
-    double *x_prev;
-} relax_carry;
-
 typedef struct {
     double ftol;        /* absolute max force per node (mu) */
     int max_iter;       /* iteration cap (> 0) */
     double max_seconds; /* wall-time budget; <= 0 means none */
-    relax_carry *carry; /* optional (NULL: none): the state to start from and to leave */
 } relax_settings;
 
 typedef struct {

@@ -37,7 +37,7 @@ static relax_report relax_state(const char *method, const net *n, double *pos, d
 {
     objective o;
     relax_problem prob = objective_init(&o, n, gamma); /* the pipeline's own objective */
-    relax_settings s = {ftol, relax_method_find(method)->default_max_iter, 0, NULL};
+    relax_settings s = {ftol, relax_method_find(method)->default_max_iter, 0};
     relax_report rep;
     relax_run(method, &prob, &s, pos, &rep);
     objective_free(&o);

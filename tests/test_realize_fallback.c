@@ -55,7 +55,7 @@ static relax_report relax_from(const net *n, const char *method, int max_iter, d
         net_initial_state(n, 0, 1e-3, x);
     objective o;
     relax_problem prob = objective_init(&o, n, 0);
-    relax_settings s = {ftol, max_iter, 0, NULL};
+    relax_settings s = {ftol, max_iter, 0};
     relax_report r;
     relax_run(method, &prob, &s, x, &r);
     objective_free(&o);

@@ -57,7 +57,7 @@ static double g_at_tolerance(const realize_params *p, double ftol)
     net_initial_state(n, 0, p->perturb, x);
     objective o;
     relax_problem prob = objective_init(&o, n, 0);
-    relax_settings s = {ftol, 5000, 0, NULL};
+    relax_settings s = {ftol, 5000, 0};
     relax_report rep;
     assert_int_equal(relax_run("trust", &prob, &s, x, &rep), RELAX_CONVERGED);
     objective_free(&o);
@@ -88,17 +88,13 @@ static void test_rule_stops_later(void **state)
     assert_true(rel(a.G, b.G) <= G_RTOL);
     assert_string_equal(b.stop_rule, "ftol");
     assert_true(b.stop_ftol == on.ftol);
-    /* the rungs are one relaxation (relax_carry): to ftol they end where the rule-off run does */
-    assert_int_equal(a.saddle_escapes, 0);
-    assert_memory_equal(a.pos, b.pos, sizeof(double) * 2 * a.n_nodes);
-    assert_memory_equal(&a.G, &b.G, sizeof a.G);
     realize_result_free(&a);
     realize_result_free(&b);
 }
 
 /* Strand span, f0 = 0.02, seed 4: G at the rungs 1e-6 and 1e-7 agrees within g_rtol with the
  * same motors folded, so the rule stops at 1e-7, a verified minimum there, in fewer
- * iterations than the run to ftol (measured 121 against 129), G within g_rtol (factor 1) of
+ * iterations than the run to ftol (measured 118 against 129), G within g_rtol (factor 1) of
  * its. */
 static void test_rule_stops_earlier(void **state)
 {

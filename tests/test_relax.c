@@ -190,7 +190,7 @@ static void ring_start(int m, double *x)
 static relax_report run(const char *method, relax_problem *p, double *x, double ftol, int max_iter,
                         const char *what)
 {
-    relax_settings s = {ftol, max_iter, 0, NULL};
+    relax_settings s = {ftol, max_iter, 0};
     relax_report r;
     relax_status st = relax_run(method, p, &s, x, &r);
     assert_int_equal(st, r.status);
@@ -400,7 +400,7 @@ static void test_timeout(void **state)
     relax_problem p = {.n = n, .fdf = quad_fdf, .ctx = q};
     double *x = calloc((size_t)n, sizeof *x);
     for (int k = 0; k < N_ALL; k++) {
-        relax_settings s = {1e-14, 1000000, 0.05, NULL};
+        relax_settings s = {1e-14, 1000000, 0.05};
         relax_report r;
         q->calls = q->late = 0;
         q->budget = s.max_seconds;
@@ -422,7 +422,7 @@ static void test_bad_input(void **state)
     int n = 2;
     double x[2] = {0, 0};
     relax_problem p = {.n = n, .fdf = rosen_fdf, .ctx = &n};
-    relax_settings s = {1e-10, 10, 0, NULL};
+    relax_settings s = {1e-10, 10, 0};
     relax_report r;
     assert_int_equal(relax_run("newton-magic", &p, &s, x, &r), RELAX_BAD_INPUT);
     assert_int_equal(r.status, RELAX_BAD_INPUT);
@@ -463,7 +463,7 @@ static void test_deterministic(void **state)
     relax_problem p = {.n = 2 * M, .fdf = ring_fdf, .ctx = &rg};
     for (int k = 0; k < N_ALL; k++) {
         double x1[2 * M], x2[2 * M];
-        relax_settings s = {1e-10, 300, 0, NULL};
+        relax_settings s = {1e-10, 300, 0};
         relax_report r1, r2;
         ring_start(M, x1);
         ring_start(M, x2);

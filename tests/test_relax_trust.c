@@ -62,7 +62,7 @@ static relax_report relax_net(const net *n, const char *m, double *x)
     net_initial_state(n, 0, 1e-3, x);
     objective o;
     relax_problem prob = objective_init(&o, n, 0);
-    relax_settings s = {1e-9, relax_method_find(m)->default_max_iter, 0, NULL};
+    relax_settings s = {1e-9, relax_method_find(m)->default_max_iter, 0};
     relax_report r;
     relax_run(m, &prob, &s, x, &r);
     objective_free(&o);
@@ -305,49 +305,12 @@ static void test_threads(void **state)
     net_free(n);
 }
 
-/* A run that goes on with the carry of a run stopped at a looser tolerance (relax.h,
- * relax_carry: the ladder's rungs, realize.c) goes on as one run would have: the rungs 1e-6,
- * 1e-7, 1e-8 and 1e-9 end on the same bytes as one run to 1e-9, in the same iterations
- * together (W = 24 folding dipoles: 155 of the 158 to 1e-6). A fresh start at each rung
- * (lambda = 0, the model's x_prev unknown, the rounding count reset) ends elsewhere. */
-static void test_carry(void **state)
-{
-    (void)state;
-    hard_case c = {"dipole W=24",      24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0,
-                   MOTOR_SPAN_SEGMENT, 1};
-    net *n = build(&c);
-    const int N2 = 2 * n->n_nodes;
-    double *x1 = malloc(sizeof(double) * 3 * N2), *x2 = x1 + N2, *xp = x1 + 2 * N2;
-    relax_report r1 = relax_net(n, "trust", x1);
-    assert_int_equal(r1.status, RELAX_CONVERGED);
-    net_initial_state(n, 0, 1e-3, x2);
-    relax_carry carry = {.x_prev = xp};
-    int iterations = 0;
-    for (double tol = 1e-6; tol > 0.5e-9; tol /= 10) {
-        objective o;
-        relax_problem prob = objective_init(&o, n, 0);
-        relax_settings s = {tol, 5000, 0, &carry};
-        relax_report r;
-        assert_int_equal(relax_run("trust", &prob, &s, x2, &r), RELAX_CONVERGED);
-        objective_free(&o);
-        printf("  rung %g: %d iterations\n", tol, r.iterations);
-        assert_true(carry.valid);
-        iterations += r.iterations;
-    }
-    printf("  rungs with the carry %d iterations, one run %d\n", iterations, r1.iterations);
-    assert_int_equal(iterations, r1.iterations);
-    assert_memory_equal(x1, x2, sizeof(double) * N2);
-    free(x1);
-    net_free(n);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_retract_second_order),
         cmocka_unit_test(test_rigid_turn),
-        cmocka_unit_test(test_carry),
         cmocka_unit_test(test_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

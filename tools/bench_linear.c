@@ -26,7 +26,7 @@ static relax_status relax_newton_at(const net *n, double *x, double gamma, doubl
 {
     objective o;
     relax_problem p = objective_init(&o, n, gamma);
-    relax_settings s = {ftol, 2000, 0, NULL};
+    relax_settings s = {ftol, 2000, 0};
     relax_report r;
     relax_status st = relax_run("newton", &p, &s, x, &r);
     objective_free(&o);

@@ -119,7 +119,7 @@ int main(int argc, char **argv)
         o.base = objective_init(&o.inner, n, gamma);
         relax_problem prob = {.n = 2 * N, .fdf = obj_fdf, .hess = obj_hess, .ctx = &o};
         /* realize's caps: 2000 Newton iterations, 500000 for the gradient methods. */
-        relax_settings s = {ftol, !strcmp(m, "newton") ? 2000 : 500000, max_s, NULL};
+        relax_settings s = {ftol, !strcmp(m, "newton") ? 2000 : 500000, max_s};
         relax_report rep;
         double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
         relax_status st = relax_run(m, &prob, &s, x, &rep);

@@ -42,7 +42,7 @@ static relax_status relax_newton(const net *n, double *pos, double g, double fto
 {
     objective o = {0};
     relax_problem pr = objective_init(&o, n, g);
-    relax_settings s = {ftol, 2000, 0, NULL};
+    relax_settings s = {ftol, 2000, 0};
     relax_report rep;
     relax_status st = relax_run("newton", &pr, &s, pos, &rep);
     objective_free(&o);

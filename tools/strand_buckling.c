@@ -104,7 +104,7 @@ static double relaxed_span(int m, int n_sub, double kappa, double f0, int *conve
     }
     objective o;
     relax_problem prob = objective_init(&o, n, 0.0);
-    relax_settings s = {1e-12, 5000, 0, NULL};
+    relax_settings s = {1e-12, 5000, 0};
     relax_report rep;
     *converged = relax_run("newton", &prob, &s, x, &rep) == RELAX_CONVERGED;
     objective_free(&o);

@@ -330,7 +330,7 @@ int main(int argc, char **argv)
                           .ctx = &t,
                           .hess_model = getenv("NOMODEL") ? NULL : tr_hess_model,
                           .retract = t.base.retract && !getenv("NORETRACT") ? tr_retract : NULL};
-    relax_settings s = {ftol, relax_method_find(argv[1]) ? 5000 : 1, 0, NULL};
+    relax_settings s = {ftol, relax_method_find(argv[1]) ? 5000 : 1, 0};
     relax_report r;
     double c0 = cpu_s();
     relax_status st = relax_run(argv[1], &prob, &s, x, &r);

@@ -68,7 +68,6 @@ typedef struct {
     int ladder_iters;    /* the iterations of the realization's method on the ladder so far */
     int have_G;          /* r->G and du hold the linear response at the final state (the
                             ladder's last rung), so measure_all does not compute it again */
-    relax_carry carry;   /* the method's state where the last rung stopped, for the next */
 } run_state;
 
 /* A max force that a stall (no_progress) leaves above REALIZE_STALL_FACTOR ftol: no
@@ -113,9 +112,7 @@ static relax_status relax_method_at(run_state *rs, const net *n, double *pos, do
     int shared = rs->on_ladder && !strcmp(method, p->method);
     int cap =
         (p->max_iter > 0 ? p->max_iter : m->default_max_iter) - (shared ? rs->ladder_iters : 0);
-    /* the rungs are one relaxation: each goes on with the method's state where the last one
-     * stopped (not after a fallback or an escape, which start afresh) */
-    relax_settings s = {rs->ftol, cap, 0, shared && !rs->escaping ? &rs->carry : NULL};
+    relax_settings s = {rs->ftol, cap, 0};
     if (cap <= 0) { /* used up on the earlier rungs */
         rep->iterations = rep->evaluations = 0;
         rep->max_force = rs->last_force;
@@ -160,7 +157,6 @@ static relax_status relax_once(run_state *rs, const net *n, double *pos, double 
     const char *method = rs->escaping && rs->p->fallback ? "newton" : rs->p->method;
     relax_status st = relax_method_at(rs, n, pos, gamma, method, &rep);
     if (falls_back(rs->p, st)) {
-        rs->carry.valid = 0;
         r->iterations += rep.iterations;
         r->evaluations += rep.evaluations;
         r->relax_fallback++;
@@ -304,7 +300,6 @@ static void relax_at(run_state *rs, const net *n, double *pos, double gamma)
          * again, but its escape takes tens of iterations where newton's takes hundreds (W =
          * 128 segment: 11, 17 and 34 against 369; docs/PERFORMANCE.md, "Saddles"). */
         rs->escaping = k == MAX_ESCAPES - 1;
-        rs->carry.valid = 0; /* a fresh start from the descent */
         st = relax_once(rs, n, pos, gamma);
         rs->escaping = 0;
     }
@@ -633,9 +628,8 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
     const int N = n->n_nodes;
     double *pos = malloc(sizeof(double) * 2 * N), *tmp = malloc(sizeof(double) * 2 * N);
     double *du = malloc(sizeof(double) * 2 * N);
-    rs.carry.x_prev = malloc(sizeof(double) * 2 * N);
     int rc = -1;
-    if (!pos || !tmp || !du || !rs.carry.x_prev) {
+    if (!pos || !tmp || !du) {
         err_set(err, errlen, "out of memory for %d nodes", N);
         goto done;
     }
@@ -661,7 +655,6 @@ done:
     free(pos);
     free(tmp);
     free(du);
-    free(rs.carry.x_prev);
     if (rc != 0)
         realize_result_free(r);
     return rc;

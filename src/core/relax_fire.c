@@ -181,7 +181,7 @@ static relax_status fire_loop(fire *fr, const relax_settings *s, double *x, doub
 static relax_status fire_polish(const relax_problem *p, const relax_settings *s, double *x,
                                 relax_report *r, double t0)
 {
-    relax_settings s2 = {s->ftol, s->max_iter - r->iterations, 0, NULL};
+    relax_settings s2 = {s->ftol, s->max_iter - r->iterations, 0};
     if (s2.max_iter <= 0)
         return r->status = RELAX_MAX_ITER;
     if (s->max_seconds > 0 && (s2.max_seconds = s->max_seconds - (relax_now() - t0)) <= 0)

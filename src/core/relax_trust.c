@@ -219,29 +219,6 @@ static relax_status trust_loop(trust *t, double *x, double *f)
     }
 }
 
-/* The state where the last run on the same objective stopped (relax.h, relax_carry): the
- * run goes on as that one would have. */
-static void trust_carry_in(trust *t, const relax_carry *c)
-{
-    if (!c || !c->valid)
-        return;
-    t->lambda = c->lambda;
-    t->nu = c->nu;
-    t->lambda_floor = c->lambda_floor;
-    t->in_rounding = c->in_rounding;
-    memcpy(t->x_prev, c->x_prev, sizeof(double) * t->n);
-    t->have_prev = 1;
-}
-
-static void trust_carry_out(const trust *t, relax_carry *c)
-{
-    if (!c)
-        return;
-    *c = (relax_carry){t->have_prev, t->in_rounding, t->lambda, t->nu, t->lambda_floor, c->x_prev};
-    if (t->have_prev)
-        memcpy(c->x_prev, t->x_prev, sizeof(double) * t->n);
-}
-
 relax_status relax_trust_run(const relax_problem *p, const relax_settings *s, double *x,
                              relax_report *r)
 {
@@ -259,11 +236,9 @@ relax_status relax_trust_run(const relax_problem *p, const relax_settings *s, do
     for (int k = 0; k < 6; k++)
         *bufs[k] = w + (size_t)k * n;
     t.rigid.mark = calloc((size_t)n / 2, sizeof(int)); /* NULL: linear trial points only */
-    trust_carry_in(&t, s->carry);
     double f = relax_eval(p, x, t.g, r);
     st = relax_all_finite(n, f, t.g) ? trust_loop(&t, x, &f) : RELAX_NOT_FINITE;
     relax_end(r, st, f, n, t.g);
-    trust_carry_out(&t, s->carry);
     chol_free(t.c);
     free(t.rigid.mark);
     free(w);
