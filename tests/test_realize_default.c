@@ -1,42 +1,19 @@
 /* test_realize_default.c - realize's default relaxation (trust, the stopping rule on G at
  * REALIZE_DEFAULT_G_RTOL, the newton fallback, ftol 1e-9) on the hard cases of
- * test_relax_trust.c (folding dipoles at W = 16 and 24 on both spans, restlength at f0 = 0.3,
- * kappa = 1e-7 and 10, Q = 0.5): each ends converged, a verified minimum at the tolerance it
- * stopped at (stop_ftol), at newton's energy within 1e-8 relative or lower, or, where it lands
- * in another minimum, with G/G0 within the ensemble's tolerance of newton's (the same G_TOL_STRAND
- * as test_relax_trust.c), or, where the rule stopped a rung above ftol in newton's minimum, with
- * G within 10 g_rtol of newton's. newton relaxes to ftol (g_rtol 0) as the reference. Same bytes
+ * hard_cases.h (folding dipoles at W = 16 and 24 on both spans, restlength at f0 = 0.3, kappa =
+ * 1e-7 and 10, Q = 0.5, passive, the new user's seed 14): each ends converged, a verified
+ * minimum at the tolerance it stopped at (stop_ftol), at newton's energy within 1e-8 relative
+ * or lower, or, where it lands in another minimum (the case's g_tol), with G/G0 within g_tol of
+ * newton's, or, where the rule stopped a rung above ftol in newton's minimum, with G within
+ * 10 g_rtol of newton's. newton relaxes to ftol (g_rtol 0) as the reference. Same bytes
  * with 1 and 2 threads. */
 #include "realize_checks.h"
 
 #include <math.h>
 #include <omp.h>
 
+#include "hard_cases.h"
 #include "measure.h"
-
-/* The combined standard error of mean G/G0 between trust and newton over the W = 32 ensemble
- * (docs/PERFORMANCE.md's physics check: strand, f0 = 0.01), as in test_relax_trust.c. */
-#define G_TOL_STRAND 0.90
-
-typedef struct {
-    const char *name;
-    int W;
-    double Q, kappa, rho_m, f0;
-    motor_model motor;
-    motor_span span;
-} hard_case;
-
-static const hard_case cases[] = {
-    {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"dipole W=16 f0=0.02", 16, 0.25, 1e-3, 0.061, 0.02, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"restlength f0=0.3", 16, 0.25, 1e-3, 0.061, 0.3, MOTOR_RESTLENGTH, MOTOR_SPAN_SEGMENT},
-    {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"dipole kappa=10", 16, 0.25, 10, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"dipole Q=0.5", 24, 0.5, 1e-3, 0.03, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_SEGMENT},
-    {"strand dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_STRAND},
-    {"strand dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, MOTOR_SPAN_STRAND},
-};
 
 /* realize's defaults on case c, G by linear response only. */
 static realize_params default_params(const hard_case *c)
@@ -46,7 +23,7 @@ static realize_params default_params(const hard_case *c)
     p.net.W = c->W;
     p.net.Q = c->Q;
     p.net.kappa = c->kappa;
-    p.net.seed = 1;
+    p.net.seed = c->seed;
     p.net.span = c->span;
     with_motors(&p, c->motor, c->rho_m, c->f0);
     p.fd_dgamma = 0;
@@ -75,8 +52,8 @@ static void check_against_newton(const hard_case *c, const realize_params *p,
     /* + 1e-15: a passive or restlength state may relax to E ~ 1e-16 (zero) */
     if (d->e.total <= n->e.total + 1e-8 * fabs(n->e.total) + 1e-15)
         return;
-    if (c->span == MOTOR_SPAN_STRAND)
-        assert_true(fabs(d->G - n->G) / n->G0 <= G_TOL_STRAND);
+    if (c->g_tol > 0)
+        assert_true(fabs(d->G - n->G) / n->G0 <= c->g_tol);
     else /* newton's minimum, left a rung above ftol by the rule */
         assert_true(strcmp(d->stop_rule, "G") == 0 && rel(d->G, n->G) <= 10 * p->g_rtol);
 }
@@ -84,8 +61,8 @@ static void check_against_newton(const hard_case *c, const realize_params *p,
 static void test_hard_cases(void **state)
 {
     (void)state;
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        realize_params p = default_params(&cases[k]), pn = p;
+    for (size_t k = 0; k < N_HARD_CASES; k++) {
+        realize_params p = default_params(&HARD_CASES[k]), pn = p;
         assert_true(strcmp(p.method, "trust") == 0 && p.g_rtol > 0 && p.fallback == 1);
         snprintf(pn.method, sizeof pn.method, "newton");
         pn.g_rtol = 0;
@@ -93,7 +70,7 @@ static void test_hard_cases(void **state)
         run(&p, &d);
         run(&pn, &n);
         assert_sane(&p, &d);
-        check_against_newton(&cases[k], &p, &d, &n);
+        check_against_newton(&HARD_CASES[k], &p, &d, &n);
         realize_result_free(&d);
         realize_result_free(&n);
     }
@@ -103,7 +80,7 @@ static void test_hard_cases(void **state)
 static void test_threads(void **state)
 {
     (void)state;
-    realize_params p = default_params(&cases[1]);
+    realize_params p = default_params(&HARD_CASES[1]);
     realize_result a, b;
     omp_set_num_threads(1);
     run(&p, &a);

@@ -7,30 +7,19 @@
  * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point
  * only to second order; the rigid turn of a floppy piece is an exact rotation, equal to the linear
  * step to first order, and refuses steps that deform the piece or are not concentrated on one; same
- * bytes with 1 and 2 threads. */
+ * bytes with 1 and 2 threads (the cases: hard_cases.h). */
 #include "testutil.h"
 
 #include <omp.h>
 #include <string.h>
 
+#include "hard_cases.h"
 #include "../src/core/relax_impl.h" /* relax_rigid: trust's rigid turn of a floppy piece */
 #include "energy.h"
 #include "measure.h"
 #include "net.h"
 #include "objective.h"
 #include "relax.h"
-
-typedef struct {
-    const char *name;
-    int W;
-    double Q, kappa, rho_m, f0;
-    motor_model motor;
-    /* 0: trust ends at newton's energy or lower; else it lands in another minimum (measured)
-     * and its G/G0 is newton's within g_tol */
-    double g_tol;
-    motor_span span;
-    unsigned seed;
-} hard_case;
 
 static net *build(const hard_case *c)
 {
@@ -51,10 +40,6 @@ static net *build(const hard_case *c)
     return n;
 }
 
-/* The tolerance of G/G0 where trust lands in another minimum: the combined standard error of
- * mean G/G0 between trust and newton over the ensemble of the same span and f0 (W = 32,
- * 8 seeds; docs/PERFORMANCE.md, "Physics check with the default": strand, f0 = 0.01). */
-#define G_TOL_STRAND 0.90
 
 /* Relaxes the prestressed state (gamma = 0, perturb 1e-3, as realize) with method m. */
 static relax_report relax_net(const net *n, const char *m, double *x)
@@ -106,34 +91,14 @@ static void compare_moduli(const hard_case *c, const net *n, const double *xt, c
 static void test_hard_cases(void **state)
 {
     (void)state;
-    const hard_case cases[] = {
-        {"dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"dipole W=16 f0=0.02", 16, 0.25, 1e-3, 0.061, 0.02, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT,
-         1},
-        {"restlength f0=0.3", 16, 0.25, 1e-3, 0.061, 0.3, MOTOR_RESTLENGTH, 0, MOTOR_SPAN_SEGMENT,
-         1},
-        {"dipole kappa=1e-7", 16, 0.25, 1e-7, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"dipole kappa=10", 16, 0.25, 10, 0.061, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"dipole Q=0.5", 24, 0.5, 1e-3, 0.03, 0.01, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"passive", 16, 0.25, 1e-3, 0, 0, MOTOR_DIPOLE, 0, MOTOR_SPAN_SEGMENT, 1},
-        {"strand dipole W=16", 16, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, G_TOL_STRAND,
-         MOTOR_SPAN_STRAND, 1},
-        {"strand dipole W=24", 24, 0.25, 1e-3, 0.061, 0.01, MOTOR_DIPOLE, G_TOL_STRAND,
-         MOTOR_SPAN_STRAND, 1},
-        /* the new user's case: a crosslink's closed V whose tip is a folded motor's end, where
-         * a curved trial point lowers the max force far less than the model predicts (without
-         * trust_force_gain: max_iter at 1.4e-7; docs/PERFORMANCE.md,
-         * "Curved trial points at the tolerance") */
-        {"new user seed 14", 24, 0.25, 1e-2, 0.061, 0.2, MOTOR_DIPOLE, 0, MOTOR_SPAN_STRAND, 14},
-    };
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        net *n = build(&cases[k]);
+    for (size_t k = 0; k < N_HARD_CASES; k++) {
+        const hard_case *c = &HARD_CASES[k];
+        net *n = build(c);
         double *x = malloc(sizeof(double) * 4 * n->n_nodes), *xn = x + 2 * n->n_nodes;
         relax_report rn = relax_net(n, "newton", xn);
         relax_report rt = relax_net(n, "trust", x);
         printf("  %-20s newton %-10s %5d it E %.15g | trust %-10s %5d it E %.15g maxF %.1e\n",
-               cases[k].name, relax_status_name(rn.status), rn.iterations, rn.energy,
+               c->name, relax_status_name(rn.status), rn.iterations, rn.energy,
                relax_status_name(rt.status), rt.iterations, rt.energy, rt.max_force);
         assert_int_equal(rt.status, RELAX_CONVERGED);
         assert_true(rt.max_force <= 1e-9);
@@ -146,9 +111,9 @@ static void test_hard_cases(void **state)
         assert_int_equal(rn.status, RELAX_CONVERGED);
         /* + 1e-15: a passive state at gamma = 0 relaxes to E ~ 1e-17 ... 1e-16 (zero) */
         const int at_newton = rt.energy <= rn.energy + 1e-8 * fabs(rn.energy) + 1e-15;
-        assert_int_equal(!at_newton, cases[k].g_tol > 0);
+        assert_int_equal(!at_newton, c->g_tol > 0);
         if (!at_newton)
-            compare_moduli(&cases[k], n, x, xn);
+            compare_moduli(c, n, x, xn);
         free(x);
         net_free(n);
     }
