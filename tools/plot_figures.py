@@ -505,7 +505,8 @@ class Figures:
                 FROM results s JOIN realizations r ON r.id = s.realization_id
                 JOIN points p ON p.id = r.point_id JOIN campaigns c ON c.id = p.campaign_id
                 WHERE ((c.name IN ('finite_size_paper', 'fig4_motor_density_paper')
-                        AND p.motor_span = 'segment') OR c.name = 'finite_size_128')
+                        AND p.motor_span = 'segment')
+                       OR (c.name = 'finite_size_128' AND p.motor_span = 'strand'))
                 AND r.status = 'done' AND p.rho_m = 0.061
                 AND abs(p.f0 - 0.01) < 1e-9 GROUP BY p.W ORDER BY p.W"""
         rows = list(s.db.execute(g0))
