@@ -1,15 +1,17 @@
-/* realize_checks.h - what test_realize.c, test_realize_extreme.c and test_realize_grule.c
- * share: realize_params at the tolerances those tests assert, motors on them, a realize_run
- * that must succeed, and the sanity of every number of its result. The functions are static
- * inline, as in testutil.h, so that a file using only some of them compiles without
- * unused-function warnings. */
+/* realize_checks.h - what test_realize.c, test_realize_extreme.c, test_realize_grule.c and
+ * test_realize_default.c share: realize_params at the tolerances those tests assert, motors on
+ * them, a realize_run that must succeed, the minimum check at a stop tolerance, and the sanity
+ * of every number of its result. The functions are static inline, as in testutil.h, so that a
+ * file using only some of them compiles without unused-function warnings. */
 #ifndef MOTORNET_REALIZE_CHECKS_H
 #define MOTORNET_REALIZE_CHECKS_H
 
 #include "testutil.h"
 
+#include <math.h>
 #include <string.h>
 
+#include "measure.h"
 #include "net.h"
 #include "realize.h"
 
@@ -37,6 +39,24 @@ static inline void with_motors(realize_params *p, motor_model m, double rho_m, d
     p->net.motor = m;
     p->net.rho_m = rho_m;
     p->net.f0 = f0;
+}
+
+/* |a - b| / |b|. */
+static inline double rel(double a, double b)
+{
+    return fabs(a - b) / fabs(b);
+}
+
+/* 1 if pos is a verified minimum of p's network at the tolerance ftol it was relaxed to, by
+ * realize's own check (realize.c minimum_tol: ftol, floored at the Hessian's rounding). */
+static inline int is_minimum_at(const realize_params *p, const double *pos, double ftol)
+{
+    char err[256];
+    net *n = net_build(&p->net, err, sizeof err);
+    assert_non_null(n);
+    int ok = measure_is_minimum(n, pos, 0, fmax(ftol, 1e-12 * n->mu / n->s));
+    net_free(n);
+    return ok;
 }
 
 static inline void run(const realize_params *p, realize_result *r)

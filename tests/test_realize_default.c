@@ -30,8 +30,6 @@ static realize_params default_params(const hard_case *c)
     return p;
 }
 
-static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
-
 /* The default's result d against newton's n on the network of p: a verified minimum at its
  * tolerance, and newton's energy, or G close to newton's. */
 static void check_against_newton(const hard_case *c, const realize_params *p,
@@ -43,12 +41,7 @@ static void check_against_newton(const hard_case *c, const realize_params *p,
                   d->G / d->G0, n->iterations, n->e.total, n->G / n->G0);
     assert_true(d->converged && n->converged);
     assert_true(d->max_force <= d->stop_ftol);
-    char err[256];
-    net *nt = net_build(&p->net, err, sizeof err);
-    assert_non_null(nt);
-    assert_int_equal(measure_is_minimum(nt, d->pos, 0, fmax(d->stop_ftol, 1e-12 * nt->mu / nt->s)),
-                     1);
-    net_free(nt);
+    assert_int_equal(is_minimum_at(p, d->pos, d->stop_ftol), 1);
     /* + 1e-15: a passive or restlength state may relax to E ~ 1e-16 (zero) */
     if (d->e.total <= n->e.total + 1e-8 * fabs(n->e.total) + 1e-15)
         return;

@@ -41,11 +41,6 @@ static void run_on_off(const realize_params *on, realize_result *a, realize_resu
     run(&off, b);
 }
 
-static double rel(double a, double b)
-{
-    return fabs(a - b) / fabs(b);
-}
-
 /* G by the linear response at the state trust reaches from realize's start at ftol. */
 static double g_at_tolerance(const realize_params *p, double ftol)
 {
@@ -111,11 +106,7 @@ static void test_rule_stops_earlier(void **state)
     assert_true(a.iterations < b.iterations);
     assert_true(rel(a.G, b.G) <= G_RTOL);
     assert_true(a.G0 == b.G0); /* the motor-free twin relaxes to ftol either way */
-    char err[256];
-    net *n = net_build(&on.net, err, sizeof err);
-    assert_non_null(n);
-    assert_int_equal(measure_is_minimum(n, a.pos, 0, fmax(a.stop_ftol, 1e-12 * n->mu / n->s)), 1);
-    net_free(n);
+    assert_int_equal(is_minimum_at(&on, a.pos, a.stop_ftol), 1);
     realize_result_free(&a);
     realize_result_free(&b);
 }

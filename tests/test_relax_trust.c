@@ -40,7 +40,6 @@ static net *build(const hard_case *c)
     return n;
 }
 
-
 /* Relaxes the prestressed state (gamma = 0, perturb 1e-3, as realize) with method m. */
 static relax_report relax_net(const net *n, const char *m, double *x)
 {
