@@ -152,6 +152,14 @@ int realize_outcome(const realize_params *p, const realize_result *r);
  * r->converged and r->stop_reason); -1 with a message in err on bad parameters or allocation
  * failure. */
 int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen);
+
+/* realize_run from the state start (2 start_nodes positions at p->gamma, e.g. the relaxed
+ * state of the same network at a smaller f0: the continuation protocol) instead of the
+ * perturbed affine state; start NULL is realize_run. -1 with a message in err where
+ * start_nodes is not the network's node count. The motor-free twin (G0) starts as in
+ * realize_run. */
+int realize_run_from(const realize_params *p, const double *start, int start_nodes,
+                     realize_result *r, char *err, size_t errlen);
 void realize_result_free(realize_result *r);
 
 #endif

@@ -2,7 +2,7 @@
  * problems with known answers: the affine Q = 0 network, linear response against finite
  * differences, the bending and stretching regimes, stress against energy differences,
  * relaxed states that are minima (dense Hessian spectra, also with folded dipoles), the
- * relaxers agreeing with each other, a time budget. The extremes of the parameter space are in
+ * relaxers agreeing with each other, a time budget, a start state (realize_run_from). The extremes of the parameter space are in
  * test_realize_extreme.c. Every test prints what it measured (cmocka's print_message) so that
  * the numbers can be quoted. */
 #include "testutil.h"
@@ -530,6 +530,32 @@ static void test_later_cap_overrides_floor_stall(void **state)
     realize_result_free(&r);
 }
 
+/* realize_run_from: from the relaxed state of the same parameters the realization takes a
+ * few iterations (7, with the motor-free twin's) and ends at the same G, where from the
+ * affine state this W = 16 folding network takes 561; a start state of another node count is
+ * refused. */
+static void test_start_state(void **state)
+{
+    (void)state;
+    realize_params p = params(16, 0.25, 1e-3, 1);
+    with_motors(&p, MOTOR_DIPOLE, 0.061, 0.02);
+    p.fd_dgamma = 0;
+    realize_result a, b;
+    run(&p, &a);
+    char err[256] = "";
+    assert_int_equal(realize_run_from(&p, a.pos, a.n_nodes, &b, err, sizeof err), 0);
+    print_message("from the affine state %d iterations, G %.10g; from its relaxed state %d, "
+                  "G %.10g\n", a.iterations, a.G, b.iterations, b.G);
+    assert_true(a.converged && b.converged);
+    assert_true(b.iterations * 20 <= a.iterations);
+    assert_true(fabs(b.G - a.G) <= 1e-6 * fabs(a.G));
+    realize_result_free(&b);
+    assert_int_equal(realize_run_from(&p, a.pos, a.n_nodes - 1, &b, err, sizeof err), -1);
+    print_message("%s\n", err);
+    assert_non_null(strstr(err, "start state has"));
+    realize_result_free(&a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -546,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_methods_agree),
         cmocka_unit_test(test_time_budget),
         cmocka_unit_test(test_later_cap_overrides_floor_stall),
+        cmocka_unit_test(test_start_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,8 +8,10 @@
 #                     status timeout; the row says so)
 #   BENCH_LAMMPS="passive restlength dipole prestressed"  the LAMMPS cases
 #   BENCH_SKIP="..."  space-separated parts to skip: energy relax lammps linear active
-#                     (active = tools/bench_active.sh: realize of active networks
-#                     against the passive one, newton and trust; its knobs are in that file)
+#                     continuation (active = tools/bench_active.sh: realize of active networks
+#                     against the passive one, newton and trust, its knobs in that file;
+#                     continuation = tools/bench_continuation.c on a network's f0 series)
+#   BENCH_CONT="32 segment 8"  W, span and the last seed of the continuation part
 set -e
 cd "$(dirname "$0")/.."
 W=${BENCH_W:-64}
@@ -20,7 +22,7 @@ mkdir -p $OUT
 export OMP_NUM_THREADS=1
 CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -D_XOPEN_SOURCE=700 -Iinclude -I/usr/include/suitesparse -fopenmp"
 LIBS="build/libmotornet_app.a build/libmotornet.a -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm"
-for b in bench_energy bench_relax bench_linear trace_relax; do
+for b in bench_energy bench_relax bench_linear bench_continuation trace_relax; do
     cc $CFLAGS tools/$b.c $LIBS -o $OUT/$b
 done
 skip() { case " $BENCH_SKIP " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -113,6 +115,15 @@ fi
 if ! skip active; then
     echo "== active vs passive realize =="
     sh tools/bench_active.sh
+    echo
+fi
+
+if ! skip continuation; then
+    # each f0 of a network's series from the relaxed state of the one before, against directly
+    # (docs/PERFORMANCE.md, "Continuation along f0"); BENCH_CONT="W SPAN SEED_LAST"
+    set -- ${BENCH_CONT:-32 segment 8}
+    echo "== continuation along f0 vs directly (W = $1, $2, seeds 1-$3) =="
+    $OUT/bench_continuation $1 $2 1e-3 1e-1 7 1 $3 | tee $OUT/continuation.tsv
     echo
 fi
 

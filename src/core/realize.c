@@ -614,6 +614,12 @@ static void count_network(const net *n, realize_result *r)
 
 int realize_run(const realize_params *p, realize_result *r, char *err, size_t errlen)
 {
+    return realize_run_from(p, NULL, 0, r, err, errlen);
+}
+
+int realize_run_from(const realize_params *p, const double *start, int start_nodes,
+                     realize_result *r, char *err, size_t errlen)
+{
     memset(r, 0, sizeof *r);
     r->G = r->G_fd = r->G0 = r->G_aff = r->Gamma = r->Gamma0 = r->sigma_c = NAN;
     r->stop_ftol = NAN;
@@ -634,7 +640,14 @@ int realize_run(const realize_params *p, realize_result *r, char *err, size_t er
         goto done;
     }
     count_network(n, r);
-    net_initial_state(n, p->gamma, p->perturb, pos);
+    if (start && start_nodes != N) {
+        err_set(err, errlen, "the start state has %d nodes, the network %d", start_nodes, N);
+        goto done;
+    }
+    if (start)
+        memcpy(pos, start, sizeof(double) * 2 * N);
+    else
+        net_initial_state(n, p->gamma, p->perturb, pos);
     if (relax_main(&rs, n, pos, du, err, errlen) != 0)
         goto done;
     if (energy_eval(n, pos, p->gamma, &r->e, NULL) != 0) {
