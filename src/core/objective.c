@@ -152,10 +152,46 @@ static void away_vector(const net *n, const double *x, double gamma, int b, int 
  * relaxation (docs/PERFORMANCE.md). The retraction puts the tip back at the distance from the
  * middle of its ends that the linear step predicts (to first order), on the ray through
  * where the step put it, so a V can swing by a large angle in one step. */
+/* SHAKE prototype: every bond back to the length the linear step predicts. */
+static void shake_bonds(objective *o, const double *x, double *xt)
+{
+    const net *n = o->n;
+    static int sweeps = -1;
+    if (sweeps < 0)
+        sweeps = getenv("SHAKE") ? atoi(getenv("SHAKE")) : 0;
+    double *tg = malloc(sizeof(double) * (size_t)n->n_bonds);
+    if (!tg)
+        return;
+    for (int b = 0; b < n->n_bonds; b++) {
+        double d0[2], dt[2];
+        pair_vector(n, x, o->gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b], &d0[0], &d0[1]);
+        pair_vector(n, xt, o->gamma, n->bond_a[b], n->bond_c[b], n->bond_nx[b], n->bond_ny[b], &dt[0], &dt[1]);
+        double l0 = hypot(d0[0], d0[1]);
+        tg[b] = l0 + (d0[0] * (dt[0] - d0[0]) + d0[1] * (dt[1] - d0[1])) / l0;
+    }
+    for (int k = 0; k < sweeps; k++)
+        for (int b = 0; b < n->n_bonds; b++) {
+            double dt[2];
+            int a = n->bond_a[b], c = n->bond_c[b];
+            pair_vector(n, xt, o->gamma, a, c, n->bond_nx[b], n->bond_ny[b], &dt[0], &dt[1]);
+            double l = hypot(dt[0], dt[1]), f = 0.5 * (l - tg[b]) / l;
+            xt[2 * a] += f * dt[0];
+            xt[2 * a + 1] += f * dt[1];
+            xt[2 * c] -= f * dt[0];
+            xt[2 * c + 1] -= f * dt[1];
+        }
+    free(tg);
+}
+
 static void objective_retract(void *ctx, const double *x, double *xt)
 {
     objective *o = ctx;
     const net *n = o->n;
+    if (getenv("SHAKE")) {
+        shake_bonds(o, x, xt);
+        if (!getenv("SHAKEV"))
+            return;
+    }
     if (!o->two_bond && !(o->two_bond = two_bond_nodes(n)))
         return; /* out of memory: the plain linear step */
     for (int k = 0; k < n->n_nodes; k++) {

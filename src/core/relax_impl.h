@@ -4,6 +4,7 @@
 #define MOTORNET_RELAX_IMPL_H
 
 #include <math.h>
+#include <stdlib.h>
 #include <time.h>
 
 #include "clock.h"
@@ -102,7 +103,7 @@ static inline void relax_trial_point(const relax_problem *p, const relax_rigid *
         xt[i] = x[i] + a * step[i];
     if (p->retract)
         p->retract(p->ctx, x, xt);
-    if (rb)
+    if (rb && !getenv("NORIGID"))
         relax_rigid_turn(rb, x, a, xt);
 }
 
