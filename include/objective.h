@@ -12,9 +12,6 @@ typedef struct {
     double gamma;
     energy_hessian *h; /* allocated on the first Hessian request */
     int *two_bond;     /* the nodes with two bonds, for the retraction (objective.c) */
-    unsigned char *role; /* the bond-length retraction's scratch (objective.c) */
-    int *shake_bond;
-    double *shake_len;
 } objective;
 
 /* The relax_problem of n at strain gamma, backed by o (which must outlive it). */

@@ -4,7 +4,6 @@
 #define MOTORNET_RELAX_IMPL_H
 
 #include <math.h>
-#include <stdlib.h>
 #include <time.h>
 
 #include "clock.h"
@@ -101,14 +100,9 @@ static inline void relax_trial_point(const relax_problem *p, const relax_rigid *
 {
     for (int i = 0; i < p->n; i++)
         xt[i] = x[i] + a * step[i];
-    extern const relax_rigid *relax_hack_rb;
-    extern double relax_hack_a;
-    relax_hack_rb = getenv("HOLDPIECE") ? rb : NULL;
-    relax_hack_a = a;
     if (p->retract)
         p->retract(p->ctx, x, xt);
-    relax_hack_rb = NULL;
-    if (rb && !getenv("NORIGID"))
+    if (rb)
         relax_rigid_turn(rb, x, a, xt);
 }
 
