@@ -1,6 +1,7 @@
 #!/bin/sh
 # make bench: the benchmarks of docs/PERFORMANCE.md, side by side in one run, results in
-# build/bench/ (energy.txt, relax.tsv, lammps_*.log, linear.tsv, linear_cost.tsv) and tables on stdout.
+# build/bench/ (energy.txt, relax.tsv, lammps_*.log, linear.tsv, linear_cost.tsv,
+# continuation.tsv) and tables on stdout.
 # Benchmarks compare (ratios), they are not timed tests. Times are CPU seconds of one core
 # (the machine is shared; wall seconds are printed too). Environment knobs:
 #   BENCH_W=64        lattice side of the relaxation benchmark
