@@ -50,7 +50,7 @@ build/gen/store_schema.c: $(SCHEMA_SQL) tools/schema_c.sh
 # One build tree per flavour: build/ (optimised), build/asan/ (sanitizers) and build/pic/ (the
 # objects of the shared library).
 define flavour
-$(1)/core/%.o: src/core/%.c $$(wildcard include/*.h) | $(1)/core
+$(1)/core/%.o: src/core/%.c $$(wildcard include/*.h src/core/*.h) | $(1)/core
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@
 $(1)/app/%.o: src/app/%.c $$(wildcard include/*.h) | $(1)/app
 	$$(CC) $$(WARN) $(2) $$(INCS) $$(OMP) -c $$< -o $$@

@@ -12,6 +12,9 @@ typedef struct {
     double gamma;
     energy_hessian *h; /* allocated on the first Hessian request */
     int *two_bond;     /* the nodes with two bonds, for the retraction (objective.c) */
+    unsigned char *role; /* the bond-length retraction's scratch (objective.c): a role per */
+    int *bond_list;      /* node, the bonds it corrects and their target lengths */
+    double *bond_len;
 } objective;
 
 /* The relax_problem of n at strain gamma, backed by o (which must outlive it). */

@@ -27,8 +27,10 @@ typedef struct {
     int (*hess_model)(void *ctx, const double *x, const double *x_prev, relax_sparse *out);
     /* Optional (NULL: none): moves the trial point xt = x + p of a linear step onto the curved
      * valley it cuts across (objective.h: a folded hairpin turns about its weld instead of
-     * stretching its bonds); changes xt only to second order in p. */
-    void (*retract)(void *ctx, const double *x, double *xt);
+     * stretching its bonds; near the end of a relaxation, the bonds a step turns keep the
+     * length the linear step predicts); changes xt only to second order in p. max_force: the
+     * max force at x (INFINITY: not near the end). */
+    void (*retract)(void *ctx, const double *x, double *xt, double max_force);
 } relax_problem;
 
 typedef enum {

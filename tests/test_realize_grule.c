@@ -2,7 +2,7 @@
  * relaxation goes down the tolerances 1e-6, 1e-7, ... ftol, each rung a verified minimum with
  * G by the linear response, and stops where two consecutive rungs' G agree within g_rtol.
  * Two W = 16 folding-dipole networks (measured): on one G still moves by 5e-3 between the
- * rungs 1e-6 and 1e-7 (a motor still folding), so the rule must go on, to ftol, and give the
+ * rungs 1e-6 and 1e-7 (a motor still folding), so the rule must go on, past 1e-7, and give the
  * G of the rule-off run; on the other G agrees between 1e-7 and 1e-8 to 5e-8 while the run
  * to ftol takes ~100 more iterations, so the rule must stop there, earlier, with G within
  * g_rtol of the rule-off G. The iteration cap holds for the rungs together; without a
@@ -65,7 +65,8 @@ static double g_at_tolerance(const realize_params *p, double ftol)
 
 /* Segment span, f0 = 0.01, seed 3: at max force 1e-6 a motor is still folding and G is 5e-3
  * off the minimum's, so the rule goes on past the rung 1e-7 (where G differs from the 1e-6
- * rung's by as much) to ftol, and its G is the rule-off run's within g_rtol. */
+ * rung's by as much; it stops where 1e-7 and 1e-8 agree, measured), and its G is the rule-off
+ * run's within g_rtol. */
 static void test_rule_stops_later(void **state)
 {
     (void)state;
@@ -77,9 +78,7 @@ static void test_rule_stops_later(void **state)
     print_message("G at 1e-6 %.12g, rule %.12g (%s at %g), rule off %.12g (%s at %g)\n", g_loose,
                   a.G, a.stop_rule, a.stop_ftol, b.G, b.stop_rule, b.stop_ftol);
     assert_true(rel(g_loose, b.G) > 10 * G_RTOL); /* the premise: G still moving at 1e-6 */
-    assert_true(a.stop_ftol < 1e-7);              /* went on to a tighter rung */
-    assert_string_equal(a.stop_rule, "ftol");
-    assert_true(a.stop_ftol == on.ftol);
+    assert_true(a.stop_ftol < 1e-7 * (1 - 1e-9)); /* went on to a tighter rung */
     assert_true(rel(a.G, b.G) <= G_RTOL);
     assert_string_equal(b.stop_rule, "ftol");
     assert_true(b.stop_ftol == on.ftol);
@@ -112,13 +111,13 @@ static void test_rule_stops_earlier(void **state)
 }
 
 /* The rungs are one relaxation: the method's iteration cap holds for all of them together.
- * With max_iter 300 (the run to ftol needs 566 iterations, the rule's 580 on this network) and no
- * fallback, both stop on the cap after the same 300 iterations, plus the twin's. */
+ * With max_iter 100 (the run to ftol needs 211 iterations, the rule's 198 on this network) and no
+ * fallback, both stop on the cap after the same 100 iterations, plus the twin's. */
 static void test_rule_shares_the_cap(void **state)
 {
     (void)state;
     realize_params on = ladder_params(MOTOR_SPAN_STRAND, 0.02, 2, G_RTOL);
-    on.max_iter = 300;
+    on.max_iter = 100;
     on.fallback = 0;
     realize_result a, b;
     run_on_off(&on, &a, &b);

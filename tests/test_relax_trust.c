@@ -5,7 +5,8 @@
  * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
  * lower, or, where trust lands in another minimum (the strand span), whose G/G0 is newton's
  * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point
- * only to second order; the rigid turn of a floppy piece is an exact rotation, equal to the linear
+ * only to second order, and near the end of a relaxation puts a step's bonds back to the lengths
+ * the linear step predicts; the rigid turn of a floppy piece is an exact rotation, equal to the linear
  * step to first order, and refuses steps that deform the piece or are not concentrated on one; same
  * bytes with 1 and 2 threads (the cases: hard_cases.h). */
 #include "testutil.h"
@@ -140,7 +141,7 @@ static void test_retract_second_order(void **state)
             xt[i] = x[i] + h * p[i];
         double *copy = malloc(sizeof(double) * N2);
         memcpy(copy, xt, sizeof(double) * N2);
-        prob.retract(prob.ctx, x, xt);
+        prob.retract(prob.ctx, x, xt, INFINITY); /* the closed V's alone */
         move[k] = 0;
         for (int i = 0; i < N2; i++)
             move[k] = fmax(move[k], fabs(xt[i] - copy[i]));
@@ -152,6 +153,101 @@ static void test_retract_second_order(void **state)
     objective_free(&o);
     free(x);
     net_free(n);
+}
+
+/* The largest |l(xt) - l_lin| over the bonds, l_lin the length that the linear step from x to
+ * xs predicts: l(x) + e . (d(xs) - d(x)), e the bond's direction at x (no image shifts). */
+static double bond_length_error(const net *n, const double *x, const double *xs, const double *xt)
+{
+    double e = 0;
+    for (int b = 0; b < n->n_bonds; b++) {
+        const int a = n->bond_a[b], c = n->bond_c[b];
+        const double d0x = x[2 * c] - x[2 * a], d0y = x[2 * c + 1] - x[2 * a + 1];
+        const double dsx = xs[2 * c] - xs[2 * a], dsy = xs[2 * c + 1] - xs[2 * a + 1];
+        const double l0 = hypot(d0x, d0y);
+        const double lin = l0 + (d0x * (dsx - d0x) + d0y * (dsy - d0y)) / l0;
+        e = fmax(e, fabs(hypot(xt[2 * c] - xt[2 * a], xt[2 * c + 1] - xt[2 * a + 1]) - lin));
+    }
+    return e;
+}
+
+/* A free filament of nb bonds (0.5 long) along x with a dipole motor f0 between its ends. */
+static net *free_filament(int nb, double f0)
+{
+    net *n = net_alloc(nb + 1, nb, nb - 1, 1);
+    n->n_sub = 2;
+    n->Lx = n->Ly = 100;
+    n->kappa = 1e-3;
+    n->s = 0.5;
+    n->f0 = f0;
+    n->motor = MOTOR_DIPOLE;
+    n->motor_eps = 1e-4;
+    for (int i = 0; i <= nb; i++) {
+        n->pos0[2 * i] = 10 + 0.5 * i;
+        n->pos0[2 * i + 1] = 10;
+    }
+    for (int b = 0; b < nb; b++) {
+        n->bond_a[b] = b;
+        n->bond_c[b] = b + 1;
+        n->bond_rest[b] = n->s;
+    }
+    for (int t = 0; t < nb - 1; t++) {
+        n->tri_b1[t] = t;
+        n->tri_b2[t] = t + 1;
+    }
+    n->motor_i[0] = 0;
+    n->motor_j[0] = nb;
+    return n;
+}
+
+/* The bond-length retraction (objective.c) on a free filament turned about its first node
+ * along the tangents (the straight step stretches bond k by l phi^2 / 2): at a max force below
+ * its gate, on a network that a motor pulls, the bonds come back to the lengths the linear step
+ * predicts (at most 5 % of the straight trial point's error is left: the sweeps stop at 1 %
+ * of the first one's or after 50), by a move of second order
+ * (halving the step quarters it); above the gate, or without motor forces, the retraction is
+ * the closed V's alone, to the bit. */
+static void test_bond_retract(void **state)
+{
+    (void)state;
+    enum { NB = 6 };
+    const int N2 = 2 * (NB + 1);
+    for (int passive = 0; passive < 2; passive++) {
+        net *n = free_filament(NB, passive ? 0 : 0.01);
+        double x[N2], xs[N2], xv[N2], xb[N2], move[2];
+        memcpy(x, n->pos0, sizeof x);
+        objective o;
+        relax_problem prob = objective_init(&o, n, 0);
+        for (int k = 0; k < 2; k++) {
+            const double phi = k ? 0.05 : 0.1;
+            for (int i = 0; i <= NB; i++) {
+                xs[2 * i] = x[2 * i] - phi * (x[2 * i + 1] - x[1]);
+                xs[2 * i + 1] = x[2 * i + 1] + phi * (x[2 * i] - x[0]);
+            }
+            memcpy(xv, xs, sizeof xs);
+            memcpy(xb, xs, sizeof xs);
+            prob.retract(prob.ctx, x, xv, INFINITY);
+            prob.retract(prob.ctx, x, xb, 0);
+            move[k] = 0;
+            for (int i = 0; i < N2; i++)
+                move[k] = fmax(move[k], fabs(xb[i] - xv[i]));
+            const double e_straight = bond_length_error(n, x, xs, xs),
+                         e_bond = bond_length_error(n, x, xs, xb);
+            printf("  %s, phi %g: bond-length error %.3e straight, %.3e retracted; move %.3e\n",
+                   passive ? "f0 = 0" : "f0 = 0.01", phi, e_straight, e_bond, move[k]);
+            if (!passive)
+                assert_true(e_bond <= 0.05 * e_straight);
+            memcpy(xb, xs, sizeof xs);
+            prob.retract(prob.ctx, x, xb, 1e-5); /* above the gate */
+            assert_memory_equal(xb, xv, sizeof xs);
+        }
+        if (passive)
+            assert_true(move[0] == 0 && move[1] == 0);
+        else
+            assert_true(move[1] < 0.3 * move[0] && move[1] > 0.2 * move[0]);
+        objective_free(&o);
+        net_free(n);
+    }
 }
 
 /* A chain of CHAIN nodes on the x axis, 0.5 apart, its Hessian pattern the chain's (each node
@@ -274,6 +370,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_retract_second_order),
+        cmocka_unit_test(test_bond_retract),
         cmocka_unit_test(test_rigid_turn),
         cmocka_unit_test(test_threads),
     };

@@ -263,10 +263,10 @@ static int tr_hess_model(void *ctx, const double *x, const double *x_prev, relax
     return tr_hess(ctx, x, out);
 }
 
-static void tr_retract(void *ctx, const double *x, double *xt)
+static void tr_retract(void *ctx, const double *x, double *xt, double max_force)
 {
     tracer *t = ctx;
-    t->base.retract(t->base.ctx, x, xt);
+    t->base.retract(t->base.ctx, x, xt, max_force);
 }
 
 static const char *arg(int argc, char **argv, const char *key, const char *def)

@@ -144,42 +144,188 @@ static void away_vector(const net *n, const double *x, double gamma, int b, int 
     }
 }
 
-/* The retraction of a trial point (relax.h). A closed V: a node with two bonds whose other
- * ends nearly meet (the tip of a folded motor segment, or a crosslink where two filament ends
- * have lined up). Turning it about the point where its ends meet is a zero mode at linear
- * order, and a linear step does it by moving the tip along the tangent, which stretches both
- * bonds by l phi^2 / 2: the steps are cut, for hundreds of iterations at the end of a
- * relaxation (docs/PERFORMANCE.md). The retraction puts the tip back at the distance from the
- * middle of its ends that the linear step predicts (to first order), on the ray through
- * where the step put it, so a V can swing by a large angle in one step. */
-static void objective_retract(void *ctx, const double *x, double *xt)
+/* 1 if node k (two bonds b1, b2) is a closed V at x: its bonds' other ends nearly meet (angle
+ * < 60 deg, ends closer than 0.2 of the tip's distance from their middle); u: from the middle
+ * of the ends to the tip, *ul its length. */
+static int closed_v(const net *n, const double *x, double gamma, int k, int b1, int b2, double *u,
+                    double *ul)
 {
-    objective *o = ctx;
+    double v1[2], v2[2];
+    away_vector(n, x, gamma, b1, k, v1);
+    away_vector(n, x, gamma, b2, k, v2);
+    double l1 = hypot(v1[0], v1[1]), l2 = hypot(v2[0], v2[1]);
+    u[0] = -0.5 * (v1[0] + v2[0]);
+    u[1] = -0.5 * (v1[1] + v2[1]);
+    *ul = hypot(u[0], u[1]);
+    return (v1[0] * v2[0] + v1[1] * v2[1]) > 0.5 * l1 * l2 &&
+           hypot(v1[0] - v2[0], v1[1] - v2[1]) <= 0.2 * *ul;
+}
+
+/* The closed V's: a node with two bonds whose other ends nearly meet (the tip of a folded motor
+ * segment, or a crosslink where two filament ends have lined up). Turning it about the point
+ * where its ends meet is a zero mode at linear order, and a linear step does it by moving the
+ * tip along the tangent, which stretches both bonds by l phi^2 / 2: the steps are cut, for
+ * hundreds of iterations at the end of a relaxation (docs/PERFORMANCE.md). This puts the tip
+ * back at the distance from the middle of its ends that the linear step predicts (to first
+ * order), on the ray through where the step put it, so a V can swing by a large angle in one
+ * step. */
+static void closed_v_retract(const objective *o, const double *x, double *xt)
+{
     const net *n = o->n;
-    if (!o->two_bond && !(o->two_bond = two_bond_nodes(n)))
-        return; /* out of memory: the plain linear step */
     for (int k = 0; k < n->n_nodes; k++) {
         const int b1 = o->two_bond[2 * k], b2 = o->two_bond[2 * k + 1];
-        if (b1 < 0)
-            continue;
-        double v1[2], v2[2], w1[2], w2[2];
-        away_vector(n, x, o->gamma, b1, k, v1);
-        away_vector(n, x, o->gamma, b2, k, v2);
-        double l1 = hypot(v1[0], v1[1]), l2 = hypot(v2[0], v2[1]);
-        /* u: from the middle of the two ends to the tip, at x and at xt */
-        double ux = -0.5 * (v1[0] + v2[0]), uy = -0.5 * (v1[1] + v2[1]), ul = hypot(ux, uy);
-        if (!((v1[0] * v2[0] + v1[1] * v2[1]) > 0.5 * l1 * l2) ||
-            hypot(v1[0] - v2[0], v1[1] - v2[1]) > 0.2 * ul)
+        double u[2], ul, w1[2], w2[2];
+        if (b1 < 0 || !closed_v(n, x, o->gamma, k, b1, b2, u, &ul))
             continue;
         away_vector(n, xt, o->gamma, b1, k, w1);
         away_vector(n, xt, o->gamma, b2, k, w2);
         double vx = -0.5 * (w1[0] + w2[0]), vy = -0.5 * (w1[1] + w2[1]), vl = hypot(vx, vy);
         if (!(vl > 0))
             continue;
-        double L = ul + (ux * (vx - ux) + uy * (vy - uy)) / ul, f = L / vl - 1;
+        double L = ul + (u[0] * (vx - u[0]) + u[1] * (vy - u[1])) / ul, f = L / vl - 1;
         xt[2 * k] += f * vx;
         xt[2 * k + 1] += f * vy;
     }
+}
+
+/* The bond-length retraction (bond_retract), as measured in docs/PERFORMANCE.md: it acts below
+ * this max force (mu; the ladder's top rung, REALIZE_G_LADDER_TOP: the folds are over), on the
+ * nodes that move at least OBJECTIVE_BOND_SHARE of the largest move, holds the ends of motors
+ * within OBJECTIVE_BOND_HOLD eps of their fold, and sweeps until the largest length error is
+ * below OBJECTIVE_BOND_TOL of the first sweep's (the first removes ~99 %, each later one ~6 %),
+ * at most OBJECTIVE_BOND_SWEEPS times. */
+#define OBJECTIVE_BOND_FORCE 1e-6
+#define OBJECTIVE_BOND_SHARE 0.1
+#define OBJECTIVE_BOND_HOLD 100
+#define OBJECTIVE_BOND_TOL 1e-2
+#define OBJECTIVE_BOND_SWEEPS 50
+
+/* The roles of the nodes in the bond-length retraction (bond_retract). */
+enum { BOND_STILL, BOND_MOVE, BOND_HOLD, BOND_VTIP };
+
+/* Marks each node's role for the step xt - x: moved (at least OBJECTIVE_BOND_SHARE of the
+ * largest move), held (the end of a motor within OBJECTIVE_BOND_HOLD eps of its fold, whose
+ * stiffness f0 / eps a correction of its length would meet), a closed V's tip next to the moving
+ * region (left to closed_v_retract), or still. 0 if the step is zero. */
+static int bond_roles(objective *o, const double *x, const double *xt)
+{
+    const net *n = o->n;
+    double d2max = 0;
+    for (int i = 0; i < 2 * n->n_nodes; i += 2)
+        d2max = fmax(d2max, (xt[i] - x[i]) * (xt[i] - x[i]) +
+                                (xt[i + 1] - x[i + 1]) * (xt[i + 1] - x[i + 1]));
+    if (!(d2max > 0))
+        return 0;
+    const double cut = OBJECTIVE_BOND_SHARE * OBJECTIVE_BOND_SHARE * d2max;
+    for (int k = 0; k < n->n_nodes; k++) {
+        const double dx = xt[2 * k] - x[2 * k], dy = xt[2 * k + 1] - x[2 * k + 1];
+        o->role[k] = dx * dx + dy * dy >= cut ? BOND_MOVE : BOND_STILL;
+    }
+    const double hold = OBJECTIVE_BOND_HOLD * n->motor_eps;
+    for (int m = 0; n->motor == MOTOR_DIPOLE && m < n->n_motors; m++) {
+        double rx, ry;
+        motor_vector(n, x, o->gamma, m, &rx, &ry);
+        if (rx * rx + ry * ry < hold * hold)
+            o->role[n->motor_i[m]] = o->role[n->motor_j[m]] = BOND_HOLD;
+    }
+    for (int k = 0; k < n->n_nodes; k++) {
+        const int b1 = o->two_bond[2 * k], b2 = o->two_bond[2 * k + 1];
+        double u[2], ul;
+        if (b1 < 0)
+            continue;
+        const int near = o->role[k] == BOND_MOVE || o->role[n->bond_a[b1]] == BOND_MOVE ||
+                         o->role[n->bond_c[b1]] == BOND_MOVE ||
+                         o->role[n->bond_a[b2]] == BOND_MOVE || o->role[n->bond_c[b2]] == BOND_MOVE;
+        if (near && closed_v(n, x, o->gamma, k, b1, b2, u, &ul))
+            o->role[k] = BOND_VTIP;
+    }
+    return 1;
+}
+
+/* The bonds with a moved end and no V's tip, with the length the linear step predicts for each,
+ * l(x) + e . (d(xt) - d(x)), e the bond's direction at x; a bond whose trial length is off that
+ * by more than 0.1 of its length is left out (a step too large for a correction). Returns how
+ * many, in o->bond_list and o->bond_len. */
+static int bond_targets(objective *o, const double *x, const double *xt)
+{
+    const net *n = o->n;
+    int nb = 0;
+    for (int b = 0; b < n->n_bonds; b++) {
+        const int a = n->bond_a[b], c = n->bond_c[b];
+        if ((o->role[a] != BOND_MOVE && o->role[c] != BOND_MOVE) || o->role[a] == BOND_VTIP ||
+            o->role[c] == BOND_VTIP)
+            continue;
+        double d0[2], dt[2];
+        pair_vector(n, x, o->gamma, a, c, n->bond_nx[b], n->bond_ny[b], &d0[0], &d0[1]);
+        pair_vector(n, xt, o->gamma, a, c, n->bond_nx[b], n->bond_ny[b], &dt[0], &dt[1]);
+        const double l0 = hypot(d0[0], d0[1]);
+        const double L = l0 + (d0[0] * (dt[0] - d0[0]) + d0[1] * (dt[1] - d0[1])) / l0;
+        if (!(fabs(hypot(dt[0], dt[1]) - L) <= 0.1 * l0))
+            continue;
+        o->bond_list[nb] = b;
+        o->bond_len[nb++] = L;
+    }
+    return nb;
+}
+
+/* Gauss-Seidel over the nb bonds of bond_targets (SHAKE's iteration): each bond's moved ends
+ * along it to its predicted length, until the largest error is below OBJECTIVE_BOND_TOL of the
+ * first sweep's or after OBJECTIVE_BOND_SWEEPS sweeps. */
+static void bond_solve(objective *o, int nb, double *xt)
+{
+    const net *n = o->n;
+    double e_first = -1, e_max = 1;
+    for (int s = 0; s < OBJECTIVE_BOND_SWEEPS && !(e_max <= OBJECTIVE_BOND_TOL * e_first); s++) {
+        e_max = 0;
+        for (int q = 0; q < nb; q++) {
+            const int b = o->bond_list[q], a = n->bond_a[b], c = n->bond_c[b];
+            const int wa = o->role[a] == BOND_MOVE, wc = o->role[c] == BOND_MOVE;
+            double dt[2];
+            pair_vector(n, xt, o->gamma, a, c, n->bond_nx[b], n->bond_ny[b], &dt[0], &dt[1]);
+            const double l = hypot(dt[0], dt[1]), e = l - o->bond_len[q], f = e / (l * (wa + wc));
+            e_max = fmax(e_max, fabs(e));
+            xt[2 * a] += wa * f * dt[0];
+            xt[2 * a + 1] += wa * f * dt[1];
+            xt[2 * c] -= wc * f * dt[0];
+            xt[2 * c + 1] -= wc * f * dt[1];
+        }
+        if (e_first < 0)
+            e_first = e_max;
+    }
+}
+
+/* The bond-length retraction (objective_retract): the bonds of the step's moving region back to
+ * the lengths the linear step predicts. A floppy piece that is no rigid body (a linkage of
+ * filaments turning about their crosslinks) walks down its valley in steps that the stretch of
+ * its turning bonds cuts, a model error of fourth order in the step (docs/PERFORMANCE.md, "The
+ * bond-length retraction"). Out of memory it leaves xt as it is. */
+static void bond_retract(objective *o, const double *x, double *xt)
+{
+    const net *n = o->n;
+    if (!o->role) {
+        o->role = malloc((size_t)n->n_nodes);
+        o->bond_list = malloc(sizeof(int) * (size_t)n->n_bonds);
+        o->bond_len = malloc(sizeof(double) * (size_t)n->n_bonds);
+    }
+    if (o->role && o->bond_list && o->bond_len && bond_roles(o, x, xt))
+        bond_solve(o, bond_targets(o, x, xt), xt);
+}
+
+/* The retraction of a trial point (relax.h): below OBJECTIVE_BOND_FORCE, on a network that motors
+ * pull, the moving region's bond lengths (bond_retract); then the closed V's (closed_v_retract).
+ * Above it the cascade of folds is under way, and the bond lengths are left alone: there
+ * they move the cascade into other minima at a higher cost. Without motor forces a network
+ * relaxes from its perturbed affine state in a few Newton steps, which the correction would
+ * only shift. */
+static void objective_retract(void *ctx, const double *x, double *xt, double max_force)
+{
+    objective *o = ctx;
+    const net *n = o->n;
+    if (!o->two_bond && !(o->two_bond = two_bond_nodes(n)))
+        return; /* out of memory: the plain linear step */
+    if (max_force < OBJECTIVE_BOND_FORCE && n->n_motors > 0 && n->f0 > 0)
+        bond_retract(o, x, xt);
+    closed_v_retract(o, x, xt);
 }
 
 relax_problem objective_init(objective *o, const net *n, double gamma)
@@ -188,6 +334,9 @@ relax_problem objective_init(objective *o, const net *n, double gamma)
     o->gamma = gamma;
     o->h = NULL;
     o->two_bond = NULL;
+    o->role = NULL;
+    o->bond_list = NULL;
+    o->bond_len = NULL;
     relax_problem p = {.n = 2 * n->n_nodes,
                        .fdf = objective_fdf,
                        .hess = objective_hess,
@@ -202,5 +351,11 @@ void objective_free(objective *o)
     energy_hessian_free(o->h);
     o->h = NULL;
     free(o->two_bond);
+    free(o->role);
+    free(o->bond_list);
+    free(o->bond_len);
     o->two_bond = NULL;
+    o->role = NULL;
+    o->bond_list = NULL;
+    o->bond_len = NULL;
 }

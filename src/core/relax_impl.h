@@ -93,15 +93,17 @@ int relax_rigid_find(relax_rigid *rb, const relax_sparse *H, const double *x, co
 void relax_rigid_turn(const relax_rigid *rb, const double *x, double a, double *xt);
 
 /* The trial point of a step: xt = x + a step, moved onto the curved valley it cuts across by
- * the objective's retraction (closed V's) and the rigid turn of the step's floppy piece rb
- * (NULL: none). Trust's trial points and the descent from a saddle (relax_mode.c). */
+ * the objective's retraction (closed V's; the bond lengths below its force, given the max force
+ * at x, max_force) and the rigid turn of the step's floppy piece rb (NULL: none). Trust's trial
+ * points and the descent from a saddle (relax_mode.c). */
 static inline void relax_trial_point(const relax_problem *p, const relax_rigid *rb,
-                                     const double *x, const double *step, double a, double *xt)
+                                     const double *x, const double *step, double a,
+                                     double max_force, double *xt)
 {
     for (int i = 0; i < p->n; i++)
         xt[i] = x[i] + a * step[i];
     if (p->retract)
-        p->retract(p->ctx, x, xt);
+        p->retract(p->ctx, x, xt, max_force);
     if (rb)
         relax_rigid_turn(rb, x, a, xt);
 }

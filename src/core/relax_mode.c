@@ -62,7 +62,8 @@ int relax_mode_descend(const relax_problem *p, double *x, const double *v, doubl
     const int rigid = mode_piece(p, x, step, &rb);
     double fbest = f;
     for (double a = a0; a <= a_max; a *= 2) {
-        relax_trial_point(p, rigid ? &rb : NULL, x, step, a, xt);
+        /* INFINITY: a saddle is no end of a relaxation (the bond lengths are left alone) */
+        relax_trial_point(p, rigid ? &rb : NULL, x, step, a, INFINITY, xt);
         const double ft = p->fdf(p->ctx, xt, g);
         if (!relax_all_finite(n, ft, g) || ft > fbest + rounding)
             break; /* past the valley's bottom */

@@ -165,9 +165,10 @@ static int trust_iterate(trust *t, const relax_sparse *H, const double *x, doubl
     if (trust_factor(t, H) != 0 || trust_solve(t, H, &gp, &php) != 0)
         return -1;
     const int rigid = t->rigid.mark && relax_rigid_find(&t->rigid, H, x, t->step);
+    const double mf = relax_max_force(t->n, t->g);
     double a = 1;
     for (int k = 0; k <= BACKTRACK; k++, a *= 0.5) {
-        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, t->xt);
+        relax_trial_point(t->p, rigid ? &t->rigid : NULL, x, t->step, a, mf, t->xt);
         *ft = relax_eval(t->p, t->xt, t->gt, t->r);
         rho = trust_gain(t, x, f, a, -(a * gp + 0.5 * a * a * php), *ft);
         if (rho > RELAX_SUFFICIENT_DECREASE)
