@@ -6,6 +6,7 @@
 #include <gsl/gsl_rng.h>
 #include <string.h>
 
+#include "chain.h"
 #include "energy.h"
 #include "net.h"
 
@@ -298,32 +299,17 @@ static void test_translation_and_wrap_invariance(void **st)
 /* ---- hand-built chains: motor term and buckling ------------------------------------- */
 
 /* A straight chain of n_sub bonds along x from (0,0), ends at nodes 0 and n_sub, with its
- * bending triples, in a box far larger than the chain. */
+ * bending triples, in a box far larger than the chain, without its motor (chain.h). */
 static net *chain(int n_sub, double kappa, double length)
 {
-    net *n = net_alloc(n_sub + 1, n_sub, n_sub - 1, 1);
+    net *n = chain_straight(n_sub, length / n_sub, 0, 0);
     n->W = 0;
     n->n_sub = n_sub;
-    n->Lx = n->Ly = 100;
-    n->mu = 1;
     n->kappa = kappa;
     n->s = 1.0 / n_sub;
-    n->motor = MOTOR_DIPOLE;
-    n->motor_eps = 1e-4;
-    for (int i = 0; i <= n_sub; i++)
-        n->pos0[2 * i] = length * i / n_sub;
-    for (int b = 0; b < n_sub; b++) {
-        n->bond_a[b] = b;
-        n->bond_c[b] = b + 1;
+    for (int b = 0; b < n_sub; b++)
         n->bond_rest[b] = n->s;
-    }
-    for (int t = 0; t < n_sub - 1; t++) {
-        n->tri_b1[t] = t;
-        n->tri_b2[t] = t + 1;
-    }
     n->n_motors = 0;
-    n->motor_i[0] = 0;
-    n->motor_j[0] = n_sub;
     return n;
 }
 
@@ -409,25 +395,13 @@ static void test_segment_buckling_threshold(void **st)
 static double strand_fourth_eigenvalue(int m, int n_sub, double kappa, double F)
 {
     const int nb = m * n_sub;
-    net *n = net_alloc(nb + 1, nb, nb - 1, 1);
+    net *n = chain_straight(nb, (1.0 / n_sub) * (1 - F), 10, 0);
     n->n_sub = n_sub;
-    n->Lx = n->Ly = 100;
     n->kappa = kappa;
     n->s = 1.0 / n_sub;
     n->f0 = F;
-    n->motor = MOTOR_DIPOLE;
-    n->motor_eps = 1e-4;
-    for (int i = 0; i <= nb; i++)
-        n->pos0[2 * i] = 10 + i * n->s * (1 - F);
-    for (int b = 0; b < nb; b++) {
-        n->bond_a[b] = b;
-        n->bond_c[b] = b + 1;
+    for (int b = 0; b < nb; b++)
         n->bond_rest[b] = n->s;
-    }
-    for (int t = 0; t < nb - 1; t++) {
-        n->tri_b1[t] = t;
-        n->tri_b2[t] = t + 1;
-    }
     n->is_crosslink[0] = n->is_crosslink[nb] = 1;
     assert_int_equal(net_strands_find(n), 0);
     assert_int_equal(n->n_strands, 1);

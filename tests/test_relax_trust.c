@@ -14,6 +14,7 @@
 #include <omp.h>
 #include <string.h>
 
+#include "chain.h"
 #include "hard_cases.h"
 #include "../src/core/relax_impl.h" /* relax_rigid: trust's rigid turn of a floppy piece */
 #include "energy.h"
@@ -174,29 +175,10 @@ static double bond_length_error(const net *n, const double *x, const double *xs,
 /* A free filament of nb bonds (0.5 long) along x with a dipole motor f0 between its ends. */
 static net *free_filament(int nb, double f0)
 {
-    net *n = net_alloc(nb + 1, nb, nb - 1, 1);
+    net *n = chain_straight(nb, 0.5, 10, 10);
     n->n_sub = 2;
-    n->Lx = n->Ly = 100;
     n->kappa = 1e-3;
-    n->s = 0.5;
     n->f0 = f0;
-    n->motor = MOTOR_DIPOLE;
-    n->motor_eps = 1e-4;
-    for (int i = 0; i <= nb; i++) {
-        n->pos0[2 * i] = 10 + 0.5 * i;
-        n->pos0[2 * i + 1] = 10;
-    }
-    for (int b = 0; b < nb; b++) {
-        n->bond_a[b] = b;
-        n->bond_c[b] = b + 1;
-        n->bond_rest[b] = n->s;
-    }
-    for (int t = 0; t < nb - 1; t++) {
-        n->tri_b1[t] = t;
-        n->tri_b2[t] = t + 1;
-    }
-    n->motor_i[0] = 0;
-    n->motor_j[0] = nb;
     return n;
 }
 
