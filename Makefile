@@ -88,6 +88,14 @@ build/libmotornet.so: $(patsubst %,build/pic/app/%.o,$(SO_APP)) build/pic/libmot
 	$(CC) -shared $(CFLAGS) $(OMP) -Wl,--no-undefined -Wl,--version-script=build/pic/api.map \
 	  $(filter %.o %.a,$^) $(LIBS) -o $@
 
+# The benchmark and study tools (make bench, tools/*.sh) are built by make check too, so that
+# a change of the library's interfaces cannot leave them broken unseen.
+TOOLS      = $(patsubst tools/%.c,build/tools/%,$(wildcard tools/*.c))
+build/tools/%: tools/%.c build/libmotornet_app.a build/libmotornet.a | build/tools
+	$(CC) $(WARN) $(CFLAGS) $(INCS) $(OMP) $< build/libmotornet_app.a build/libmotornet.a $(LIBS) -o $@
+build/tools:
+	mkdir -p $@
+
 TESTS      = $(patsubst tests/%.c,build/tests/%,$(TEST_SRC))
 ASAN_TESTS = $(patsubst tests/%.c,build/asan/tests/%,$(TEST_SRC))
 
@@ -158,7 +166,7 @@ check: deps
 	$(MAKE) --no-print-directory check-fast
 
 check-build: build/tests/quick.db build/motornet build/asan/motornet build/libmotornet.so \
-             $(TESTS) $(ASAN_TESTS)
+             $(TESTS) $(ASAN_TESTS) $(TOOLS)
 
 # The store of the quick campaign, made once by build/motornet for the plain checks that read
 # it (check_docs, check_report: tests/lib.sh's quick_store), again whenever the binary or the
