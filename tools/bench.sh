@@ -21,10 +21,10 @@ FTOL=1e-10
 OUT=build/bench
 mkdir -p $OUT
 export OMP_NUM_THREADS=1
-CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -D_XOPEN_SOURCE=700 -Iinclude -I/usr/include/suitesparse -fopenmp"
-LIBS="build/libmotornet_app.a build/libmotornet.a -lgsl -lgslcblas -lcholmod -lsqlite3 -lyaml -lm"
+# the tools as the Makefile builds them (build/tools/), where the docs' commands run them
 for b in bench_energy bench_relax bench_linear bench_continuation trace_relax; do
-    cc $CFLAGS tools/$b.c $LIBS -o $OUT/$b
+    make --no-print-directory -s build/tools/$b
+    cp build/tools/$b $OUT/$b
 done
 skip() { case " $BENCH_SKIP " in *" $1 "*) return 0 ;; esac; return 1; }
 
