@@ -2,9 +2,9 @@
  * problems with known answers: the affine Q = 0 network, linear response against finite
  * differences, the bending and stretching regimes, stress against energy differences,
  * relaxed states that are minima (dense Hessian spectra, also with folded dipoles), the
- * relaxers agreeing with each other, a time budget, a start state (realize_run_from). The extremes of the parameter space are in
- * test_realize_extreme.c. Every test prints what it measured (cmocka's print_message) so that
- * the numbers can be quoted. */
+ * relaxers agreeing with each other, a time budget, a start state (realize_run_from). The
+ * extremes of the parameter space are in test_realize_extreme.c. Every test prints what it
+ * measured (cmocka's print_message) so that the numbers can be quoted. */
 #include "testutil.h"
 
 #include <gsl/gsl_eigen.h>
