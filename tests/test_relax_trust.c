@@ -4,11 +4,11 @@
  * strand) converge to a verified minimum (no negative Hessian eigenvalue
  * beyond the tolerance, measure_is_minimum) whose energy is newton's within 1e-8 relative, or
  * lower, or, where trust lands in another minimum (the strand span), whose G/G0 is newton's
- * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial point
- * only to second order, and near the end of a relaxation puts a step's bonds back to the lengths
- * the linear step predicts; the rigid turn of a floppy piece is an exact rotation, equal to the linear
- * step to first order, and refuses steps that deform the piece or are not concentrated on one; same
- * bytes with 1 and 2 threads (the cases: hard_cases.h). */
+ * within the ensemble's tolerance (G_TOL_STRAND); the objective's retraction changes a trial
+ * point only to second order, and near the end of a relaxation puts a step's bonds back to the
+ * lengths the linear step predicts; the rigid turn of a floppy piece is an exact rotation, equal
+ * to the linear step to first order, and refuses steps that deform the piece or are not
+ * concentrated on one; same bytes with 1 and 2 threads (the cases: hard_cases.h). */
 #include "testutil.h"
 
 #include <omp.h>
